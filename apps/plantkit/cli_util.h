@@ -1,0 +1,28 @@
+#ifndef PLANTKIT_APPS_PLANTKIT_CLI_UTIL_H_
+#define PLANTKIT_APPS_PLANTKIT_CLI_UTIL_H_
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "plantkit/data_formats/status.h"
+
+namespace plantkit {
+namespace cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitBadInput = 2;
+
+/// Parses argv with CLI11; on --help prints and returns kExitOk through
+/// *exit_code, on a usage error prints one line and sets kExitBadInput. Returns
+/// true when the command should run.
+bool ParseArgs(CLI::App& app, int argc, char** argv, int* exit_code);
+
+/// Prints "plantkit <command>: <message>" to stderr and returns the exit code
+/// for the status: 2 for bad input or a missing file, 1 otherwise, 0 when ok.
+int Fail(const std::string& command, const Status& status);
+
+}  // namespace cli
+}  // namespace plantkit
+
+#endif  // PLANTKIT_APPS_PLANTKIT_CLI_UTIL_H_

@@ -1,0 +1,18 @@
+#ifndef PLANTKIT_APPS_PLANTKIT_COMMANDS_H_
+#define PLANTKIT_APPS_PLANTKIT_COMMANDS_H_
+
+// One entry point per subcommand, each in its own run_<name>.cc (COLMAP style).
+// argv[0] is the subcommand name. Exit codes: 0 ok, 1 failure, 2 bad usage or
+// bad input.
+namespace plantkit {
+namespace cli {
+
+int RunDemo(int argc, char** argv);
+int RunInfo(int argc, char** argv);
+int RunMesh(int argc, char** argv);
+int RunReconstruct(int argc, char** argv);
+
+}  // namespace cli
+}  // namespace plantkit
+
+#endif  // PLANTKIT_APPS_PLANTKIT_COMMANDS_H_

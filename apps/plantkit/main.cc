@@ -1,0 +1,64 @@
+// plantkit: one binary, one subcommand per file (see commands.h).
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+// Keep sorted by name; `plantkit help` prints this table.
+const Command kCommands[] = {
+    {"demo", plantkit::cli::RunDemo,
+     "run the main job on the bundled digitized apple tree"},
+    {"info", plantkit::cli::RunInfo,
+     "summarize a plant (nodes, axes, orders, length) or a mesh"},
+    {"mesh", plantkit::cli::RunMesh,
+     "turn a skeleton into branch geometry (GLB, glTF, OBJ, PLY)"},
+    {"reconstruct", plantkit::cli::RunReconstruct,
+     "build a skeleton from a digitizer export or an MTG file"},
+};
+
+void PrintUsage() {
+  std::cout << "plantkit: 3D plant models from measurements of real plants\n\n"
+               "Usage: plantkit <command> [options]\n\nCommands:\n";
+  for (const Command& c : kCommands) {
+    std::cout << "  " << c.name << std::string(14 - std::strlen(c.name), ' ')
+              << c.summary << "\n";
+  }
+  std::cout
+      << "\nRun 'plantkit <command> --help' for the options of a command.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "help") == 0 ||
+      std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    PrintUsage();
+    return argc < 2 ? 2 : 0;
+  }
+  for (const Command& c : kCommands) {
+    if (std::strcmp(argv[1], c.name) == 0) {
+      try {
+        return c.run(argc - 1, argv + 1);
+      } catch (const std::exception& e) {
+        // Broken preconditions inside the library throw std::invalid_argument;
+        // report, never crash.
+        std::cerr << "plantkit " << c.name << ": " << e.what() << "\n";
+        return 1;
+      }
+    }
+  }
+  std::cerr << "plantkit: unknown command '" << argv[1]
+            << "'; run 'plantkit help' for the list\n";
+  return 2;
+}

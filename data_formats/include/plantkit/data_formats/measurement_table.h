@@ -1,0 +1,30 @@
+#ifndef PLANTKIT_DATA_FORMATS_MEASUREMENT_TABLE_H_
+#define PLANTKIT_DATA_FORMATS_MEASUREMENT_TABLE_H_
+
+#include <string>
+#include <vector>
+
+#include "plantkit/data_formats/status.h"
+
+namespace plantkit {
+
+/// A table of measurements as agronomists keep them: named columns, one row per
+/// observation, cells kept as text so group columns ("cultivar", "plant") and
+/// numbers live side by side.
+struct MeasurementTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;  ///< each of columns.size() cells
+  std::string source;  ///< file name used in messages, may be empty
+
+  int num_rows() const { return static_cast<int>(rows.size()); }
+  /// Column index, -1 when absent.
+  int ColumnIndex(const std::string& name) const;
+  /// Parses a whole column as numbers (C locale). Errors name the source, the
+  /// line (header is line 1) and the column; empty cells and NaN are errors.
+  Status NumericColumn(const std::string& name,
+                       std::vector<double>* values) const;
+};
+
+}  // namespace plantkit
+
+#endif  // PLANTKIT_DATA_FORMATS_MEASUREMENT_TABLE_H_

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian packages and npm test tooling plantkit needs. Idempotent and quiet when
+# everything is already present, so `make demo` / `make test` can call it every time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libceres-dev libpcl-dev libflann-dev libcgal-dev libtinygltf-dev
+  libusb-1.0-0-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev python3 python3-numpy python3-scipy
+)
+# Node.js may come from outside Debian (with its own npm); only ask Debian for it when absent.
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install_deps: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# glTF validator for the GLB checks in the tests (npm test tooling, kept in tools/node_modules).
+if [ ! -x tools/node_modules/.bin/gltf_validator ] && [ ! -f tools/node_modules/gltf-validator/package.json ]; then
+  echo "install_deps: installing npm gltf-validator"
+  (cd tools && npm install --no-audit --no-fund --silent >/dev/null)
+fi
