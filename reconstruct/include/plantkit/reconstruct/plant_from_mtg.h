@@ -1,0 +1,144 @@
+#ifndef PLANTKIT_RECONSTRUCT_PLANT_FROM_MTG_H_
+#define PLANTKIT_RECONSTRUCT_PLANT_FROM_MTG_H_
+
+// PlantGraph from an MTG document, with the AMAPmod/OpenAlea PlantFrame rules:
+// XX YY ZZ are the TOPS of the components, the base of a component is the top
+// of its father; components without coordinates are interpolated along their
+// axis (by index increments, AMAPmod "UseAxisIndexes") and trailing ones are
+// extrapolated with the last segment.
+//
+// What a node is: one PlantGraph node per MTG vertex of the chosen scale (the
+// top of that internode), plus the root, the base of the first internode. A
+// branch's first node has the bearing vertex's node as parent (an insertion
+// point is its parent's node), so `nodes` = graph.size() and `axes` =
+// graph.Axes().size() (every '+' axis and the trunk, trunk order 0), as the
+// CLI's `info` counts them.
+//
+// The root: the trunk's first component has no father, so, as PlantFrame
+// does, the root takes the XX YY ZZ of the nearest complex that has them
+// (agraf: U94 at 0,0,0); without one it is the origin (0,0,0) and the summary
+// says so.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "plantkit/data_formats/mtg.h"
+#include "plantkit/data_formats/plant_graph.h"
+#include "plantkit/data_formats/status.h"
+
+namespace plantkit {
+
+/// How unknown positions are spread along an axis between two known tops.
+enum class MtgInterpolation {
+  /// Weighted by index increments (AMAPmod LengthAlgo UseAxisIndexes): for
+  /// U3<U8<U14<U15 with U3, U15 known, U8 gets 5/12 of the distance. On an
+  /// index decrease the increment counts from 0. Equal to kHomogeneous on
+  /// `E6<<E10` ranges.
+  kAxisIndexes,
+  /// Equal steps (OpenAlea's compute_missing_points).
+  kHomogeneous,
+};
+
+/// "axis_indexes", "homogeneous".
+const char* ToString(MtgInterpolation interpolation);
+bool FromString(const std::string& name, MtgInterpolation* interpolation);
+
+/// Where a PlantGraph node's position came from.
+enum class MtgPlacement {
+  kRoot,          ///< the root: a complex's XX YY ZZ, or the origin
+  kMeasured,      ///< the vertex's own XX YY ZZ
+  kInterpolated,  ///< between two known tops on its axis (or base and top)
+  kExtrapolated,  ///< after the last known top of its axis, by the last step
+};
+
+/// "root", "measured", "interpolated", "extrapolated".
+const char* ToString(MtgPlacement placement);
+
+struct PlantFromMtgOptions {
+  /// Scale of the vertices that become nodes; -1 (default): the finest scale
+  /// whose vertices carry XX YY ZZ (agraf: 3, the internodes E and flowers F).
+  int scale = -1;
+  /// If not empty, only vertices of these classes become nodes (e.g. {"E"} to
+  /// leave agraf's flowers F out); a vertex of another class at the scale is
+  /// left out with what it bears.
+  std::vector<std::string> classes;
+  /// Which plant (scale-1 vertex) to build, by its label index (P1 -> 1); -1
+  /// (default): the first plant of the file.
+  int plant_index = -1;
+  /// Unit of XX YY ZZ: "mm", "cm", "m", or "auto" (default): a comment of the
+  /// file naming it ("# plantkit: length_unit=cm", "# units: cm",
+  /// "LengthUnit = ..."), else mm, the unit of digitized MTG files such as
+  /// agraf (OpenAlea's dressing default LengthUnit = 1 shows them in mm).
+  std::string length_unit = "auto";
+  /// Unit of the diameter feature: "0.1mm", "mm", "cm", "m", or "auto"
+  /// (default): a comment of the file naming it ("diameter_unit=mm"), else,
+  /// for an INT-typed diameter (agraf's TopDia), a tenth of the length unit,
+  /// as the dressing files shipped with agraf and walnut say (DiameterUnit =
+  /// 10); for a REAL one, the length unit.
+  std::string diameter_unit = "auto";
+  /// Feature holding the top diameter of each component; empty (default): the
+  /// first declared of TopDia, TopDiameter, Diameter, diameter, topdiameter,
+  /// TopDiam, Diam. A "radius" feature is used (x2) when none of them exists.
+  std::string diameter_feature;
+  MtgInterpolation interpolation = MtgInterpolation::kAxisIndexes;
+  /// Axes without any XX YY ZZ (agraf's flowers F, some short shoots) cannot
+  /// be placed. false (default): they are left out, with what they bear, and
+  /// counted in the summary; true: their nodes are put at their base point
+  /// (zero-length internodes) so the topology is kept.
+  bool keep_unplaced_axes = false;
+
+  /// False with a message naming the bad field and value.
+  bool IsValid(std::string* error) const;
+};
+
+struct PlantFromMtgSummary {
+  int vertices = 0;           ///< in the document, all scales
+  int plants = 0;             ///< scale-1 vertices in the document
+  std::string plant_label;    ///< the plant built, e.g. "P1"
+  int scale = 0;              ///< the scale used
+  int vertices_at_scale = 0;  ///< vertices of the plant at that scale
+  int with_coordinates = 0;   ///< of those, with XX YY ZZ (kMeasured)
+  int interpolated = 0;       ///< nodes placed by interpolation
+  int extrapolated = 0;       ///< nodes placed by extrapolation
+  int collapsed = 0;          ///< nodes put at their base (keep_unplaced)
+  int parents_inferred = 0;   ///< vertices whose father came from a complex
+  int unplaced = 0;           ///< vertices at the scale left out
+  /// Why vertices were left out: reason -> count, e.g. "axis without
+  /// coordinates" -> 23.
+  std::map<std::string, int> unplaced_reasons;
+  int nodes = 0;  ///< graph.size(): one per placed vertex, plus the root
+  int axes = 0;   ///< graph.Axes().size(), trunk included
+  std::string length_unit;         ///< the unit used for XX YY ZZ
+  std::string length_unit_source;  ///< "option", "comment line 3", "default"
+  std::string diameter_feature;    ///< the feature read, empty if none
+  std::string diameter_unit;       ///< the unit used for it
+  std::string root_origin;  ///< e.g. "XX YY ZZ of U94 (line 52)" or "origin"
+  /// One per graph node: where its position came from.
+  std::vector<MtgPlacement> placement;
+  /// One per graph node: the MTG vertex (index into document.vertices), -1 for
+  /// the root.
+  std::vector<int> vertex_of_node;
+  std::vector<std::string> warnings;  ///< e.g. partial coordinates, bad values
+
+  /// One line: "agraf.mtg: P1 scale 3: 2971 nodes, 836 measured, ...".
+  std::string BriefReport() const;
+};
+
+/// Builds the PlantGraph of one plant of `document`. InvalidInput (naming the
+/// file line) when the document has no plant, no vertex at the scale, a
+/// coordinate or diameter that is not a number, or bad options.
+Status PlantGraphFromMtg(const MtgDocument& document,
+                         const PlantFromMtgOptions& options,
+                         PlantGraph* graph,
+                         PlantFromMtgSummary* summary);
+
+/// ReadMtg + PlantGraphFromMtg; errors name the file and line.
+Status ReadPlantGraphFromMtgFile(const std::string& path,
+                                 const PlantFromMtgOptions& options,
+                                 PlantGraph* graph,
+                                 PlantFromMtgSummary* summary = nullptr);
+
+}  // namespace plantkit
+
+#endif  // PLANTKIT_RECONSTRUCT_PLANT_FROM_MTG_H_
