@@ -1,0 +1,133 @@
+#ifndef PLANTKIT_DATA_FORMATS_SCENE_IO_H_
+#define PLANTKIT_DATA_FORMATS_SCENE_IO_H_
+
+// Reading and writing Scenes as mesh files: GLB/glTF, OBJ (+MTL) and PLY.
+//
+// Frames. plantkit is Z up, metres. glTF is Y up, metres: the glTF writer maps
+// a position or normal (x, y, z) to (x, z, -y) and the reader maps it back, so
+// a tree stands upright in three.js, Blender and the Khronos viewer. OBJ and
+// PLY have no declared up axis; they are written in the plantkit frame (Z up),
+// which is what CloudCompare and MeshLab users of plant scans expect.
+//
+// Texture coordinates. plantkit UVs have their origin at the bottom left of
+// the image (OpenGL, OBJ, PLY). glTF puts it at the top left, so the glTF
+// writer stores (u, 1 - v) and the reader undoes it.
+//
+// What each format keeps:
+//   .glb   one self-contained binary file (the default choice).
+//   .gltf  JSON with the buffer embedded as a base64 data URI: one file, so it
+//          is written all or nothing like every other output; prefer .glb for
+//          large meshes (base64 costs a third more bytes).
+//   Both keep node names, materials (PBR metallic-roughness), node metadata as
+//   node `extras` (three.js `userData`) and scene metadata as scene `extras`.
+//   .obj   `o` per node, `v`/`vt`/`vn`, `usemtl`; materials go to a `.mtl`
+//          beside it (same stem) with Kd/d and the PBR extension Pr/Pm.
+//          Metadata is not kept.
+//   .ply   one merged mesh (node names, materials and metadata are not kept).
+//
+// Scenes with no triangle at all are refused (kInvalidInput) by every writer:
+// an empty model file is almost always a pipeline bug, not a wanted output.
+//
+// All writers go through WriteFileAtomically: on failure no output file (nor
+// .mtl) is left behind.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "plantkit/data_formats/scene.h"
+#include "plantkit/data_formats/status.h"
+
+namespace plantkit {
+
+/// How a glTF/GLB file maps SceneNodes to glTF nodes.
+enum class GltfNodeLayout {
+  /// One named glTF node (and mesh) per SceneNode, metadata in its `extras`;
+  /// what the viewer needs to pick organs.
+  kNodePerSceneNode,
+  /// One glTF node holding one mesh with one primitive per material: fewest
+  /// draw calls. Node names and metadata are lost.
+  kMerged,
+};
+const char* ToString(GltfNodeLayout layout);
+/// "node_per_scene_node" or "merged"; false on anything else.
+bool FromString(const std::string& text, GltfNodeLayout* layout);
+
+/// Encoding of PLY output.
+enum class PlyEncoding { kBinaryLittleEndian, kAscii };
+const char* ToString(PlyEncoding encoding);
+/// "binary_little_endian" or "ascii"; false on anything else.
+bool FromString(const std::string& text, PlyEncoding* encoding);
+
+struct SceneWriteOptions {
+  /// glTF/GLB only.
+  GltfNodeLayout gltf_layout = GltfNodeLayout::kNodePerSceneNode;
+  /// .gltf only: indented JSON (bigger, for reading by eye).
+  bool pretty_json = false;
+  /// .ply only. Binary is what MeshLab and CloudCompare load fastest.
+  PlyEncoding ply_encoding = PlyEncoding::kBinaryLittleEndian;
+  /// Write vertex normals / UVs when the meshes have them.
+  bool write_normals = true;
+  bool write_uvs = true;
+  /// glTF asset.generator and a comment line in OBJ/PLY. One line, non-empty.
+  std::string generator = "plantkit";
+
+  /// False (and why, naming the field) if an option is unusable.
+  bool IsValid(std::string* error) const;
+};
+
+/// Writes `scene` to `path`; the format follows the extension (.glb, .gltf,
+/// .obj, .ply, any case). Errors: kInvalidInput for an unknown extension, bad
+/// options, an empty scene or an inconsistent mesh (index out of range,
+/// attribute count, non-finite position), naming the node; kIoError when the
+/// file cannot be written. Normals are normalized on output; a zero normal
+/// becomes +Z.
+Status WriteScene(const std::string& path,
+                  const Scene& scene,
+                  const SceneWriteOptions& options = SceneWriteOptions());
+
+/// Reads a .glb, .gltf, .obj (with the .mtl files it names, looked up beside
+/// it) or .ply (ascii, binary little or big endian; vertex + face elements)
+/// into `scene` (replaced), converting to the plantkit frame. glTF node
+/// transforms are applied to the vertices; polygons are split into triangle
+/// fans. Errors name the file (and the line for OBJ and ascii PLY).
+Status ReadScene(const std::string& path, Scene* scene);
+
+/// OBJ from memory (what ReadScene and the fuzz target use). `source` names
+/// the text in errors ("tree.obj:12: ..."). Materials named by `usemtl` are
+/// added with default properties; the `mtllib` file names are appended to
+/// `mtllibs` (may be null) for the caller to resolve with ParseMtl.
+Status ParseObj(const std::string& text,
+                const std::string& source,
+                Scene* scene,
+                std::vector<std::string>* mtllibs = nullptr);
+
+/// MTL from memory: each `newmtl` updates the scene material of that name (or
+/// adds one) from Kd, d / Tr, Pr, Pm.
+Status ParseMtl(const std::string& text,
+                const std::string& source,
+                Scene* scene);
+
+/// PLY from memory (ascii, binary_little_endian or binary_big_endian). Vertex
+/// x y z, optional nx ny nz and texture_u texture_v (or s t, or u v); face
+/// vertex_indices (or vertex_index). Other elements are skipped. The result is
+/// one SceneNode named after `source`'s stem.
+Status ParsePly(const std::string& bytes,
+                const std::string& source,
+                Scene* scene);
+
+/// One element declared in a PLY header.
+struct PlyElementInfo {
+  std::string name;  ///< e.g. "vertex", "face", "edge"
+  std::int64_t count = 0;
+  std::vector<std::string> properties;  ///< property names in order
+};
+
+/// Reads only the header of a PLY file: lets `plantkit info` tell a skeleton
+/// (vertex + edge, no face) from a mesh without parsing the body.
+Status ReadPlyHeader(const std::string& path,
+                     std::vector<PlyElementInfo>* elements);
+
+}  // namespace plantkit
+
+#endif  // PLANTKIT_DATA_FORMATS_SCENE_IO_H_

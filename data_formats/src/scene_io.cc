@@ -1,0 +1,217 @@
+#include "plantkit/data_formats/scene_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+
+#include "plantkit/data_formats/atomic_file.h"
+#include "scene_io_internal.h"
+
+namespace plantkit {
+
+const char* ToString(GltfNodeLayout layout) {
+  switch (layout) {
+    case GltfNodeLayout::kNodePerSceneNode:
+      return "node_per_scene_node";
+    case GltfNodeLayout::kMerged:
+      return "merged";
+  }
+  return "unknown";
+}
+
+bool FromString(const std::string& text, GltfNodeLayout* layout) {
+  for (GltfNodeLayout l :
+       {GltfNodeLayout::kNodePerSceneNode, GltfNodeLayout::kMerged}) {
+    if (text == ToString(l)) {
+      *layout = l;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* ToString(PlyEncoding encoding) {
+  switch (encoding) {
+    case PlyEncoding::kBinaryLittleEndian:
+      return "binary_little_endian";
+    case PlyEncoding::kAscii:
+      return "ascii";
+  }
+  return "unknown";
+}
+
+bool FromString(const std::string& text, PlyEncoding* encoding) {
+  for (PlyEncoding e :
+       {PlyEncoding::kBinaryLittleEndian, PlyEncoding::kAscii}) {
+    if (text == ToString(e)) {
+      *encoding = e;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool SceneWriteOptions::IsValid(std::string* error) const {
+  if (generator.empty()) {
+    if (error) *error = "generator: must not be empty";
+    return false;
+  }
+  for (char c : generator) {
+    if (static_cast<unsigned char>(c) < 0x20) {
+      if (error) {
+        *error = "generator: '" + generator +
+                 "' contains a control character (must be one line)";
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
+Status WriteScene(const std::string& path,
+                  const Scene& scene,
+                  const SceneWriteOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) {
+    return Status::InvalidInput(path + ": SceneWriteOptions." + error);
+  }
+  const std::string ext = FileExtension(path);
+  if (ext != "glb" && ext != "gltf" && ext != "obj" && ext != "ply") {
+    return Status::InvalidInput(path + ": unknown mesh format '" + ext +
+                                "' (expected .glb, .gltf, .obj or .ply)");
+  }
+  Status status = internal::CheckSceneForWriting(path, scene);
+  if (!status.ok()) return status;
+  if (ext == "glb") return internal::WriteGltf(path, scene, options, true);
+  if (ext == "gltf") return internal::WriteGltf(path, scene, options, false);
+  if (ext == "obj") return internal::WriteObj(path, scene, options);
+  return internal::WritePly(path, scene, options);
+}
+
+Status ReadScene(const std::string& path, Scene* scene) {
+  const std::string ext = FileExtension(path);
+  *scene = Scene();
+  Status status;
+  if (ext == "glb" || ext == "gltf") {
+    status = internal::ReadGltf(path, scene);
+  } else if (ext == "obj") {
+    status = internal::ReadObj(path, scene);
+  } else if (ext == "ply") {
+    status = internal::ReadPly(path, scene);
+  } else {
+    return Status::InvalidInput(path + ": unknown mesh format '" + ext +
+                                "' (expected .glb, .gltf, .obj or .ply)");
+  }
+  if (!status.ok()) *scene = Scene();
+  return status;
+}
+
+namespace internal {
+
+Status CheckSceneForWriting(const std::string& path, const Scene& scene) {
+  if (scene.num_triangles() == 0) {
+    return Status::InvalidInput(path +
+                                ": nothing to write: the scene has no "
+                                "triangles (" +
+                                std::to_string(scene.nodes.size()) + " nodes)");
+  }
+  const int num_materials = static_cast<int>(scene.materials.size());
+  for (int k = 0; k < num_materials; ++k) {
+    const Material& m = scene.materials[k];
+    const auto in_unit = [](float v) { return v >= 0.0f && v <= 1.0f; };
+    if (!in_unit(m.base_color[0]) || !in_unit(m.base_color[1]) ||
+        !in_unit(m.base_color[2]) || !in_unit(m.base_color[3]) ||
+        !in_unit(m.roughness) || !in_unit(m.metallic)) {
+      return Status::InvalidInput(
+          path + ": material " + std::to_string(k) + " '" + m.name +
+          "': base_color, roughness and metallic must be in [0, 1]");
+    }
+  }
+  for (size_t k = 0; k < scene.nodes.size(); ++k) {
+    const SceneNode& node = scene.nodes[k];
+    const TriangleMesh& mesh = node.mesh;
+    const std::string where =
+        path + ": node " + std::to_string(k) + " '" + node.name + "': ";
+    if (node.material < -1 || node.material >= num_materials) {
+      return Status::InvalidInput(
+          where + "material " + std::to_string(node.material) +
+          " out of range (" + std::to_string(num_materials) + " materials)");
+    }
+    const size_t n = mesh.positions.size();
+    if (!mesh.normals.empty() && mesh.normals.size() != n) {
+      return Status::InvalidInput(where + std::to_string(mesh.normals.size()) +
+                                  " normals for " + std::to_string(n) +
+                                  " vertices");
+    }
+    if (!mesh.uvs.empty() && mesh.uvs.size() != n) {
+      return Status::InvalidInput(where + std::to_string(mesh.uvs.size()) +
+                                  " uvs for " + std::to_string(n) +
+                                  " vertices");
+    }
+    if (mesh.indices.size() % 3 != 0) {
+      return Status::InvalidInput(where + std::to_string(mesh.indices.size()) +
+                                  " indices is not a multiple of 3");
+    }
+    for (size_t i = 0; i < mesh.indices.size(); ++i) {
+      if (mesh.indices[i] >= n) {
+        return Status::InvalidInput(where + "index " + std::to_string(i) +
+                                    " = " + std::to_string(mesh.indices[i]) +
+                                    " out of range (" + std::to_string(n) +
+                                    " vertices)");
+      }
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (!mesh.positions[i].allFinite()) {
+        return Status::InvalidInput(where + "position " + std::to_string(i) +
+                                    " is not finite");
+      }
+    }
+    for (size_t i = 0; i < mesh.uvs.size(); ++i) {
+      if (!mesh.uvs[i].allFinite()) {
+        return Status::InvalidInput(where + "uv " + std::to_string(i) +
+                                    " is not finite");
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+Eigen::Vector3f UnitNormal(const Eigen::Vector3f& n) {
+  const float norm = n.norm();
+  if (!std::isfinite(norm) || norm < 1e-20f) return Eigen::Vector3f::UnitZ();
+  return n / norm;
+}
+
+void AppendFloat(float value, std::string* out) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out->append(buffer, result.ptr);
+}
+
+void AppendUint(std::uint64_t value, std::string* out) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out->append(buffer, result.ptr);
+}
+
+std::string WithoutExtension(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return path;
+  return path.substr(0, dot);
+}
+
+std::string StemOf(const std::string& path) {
+  const std::string base = WithoutExtension(path);
+  const size_t slash = base.find_last_of('/');
+  return slash == std::string::npos ? base : base.substr(slash + 1);
+}
+
+std::string DirectoryOf(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "" : path.substr(0, slash + 1);
+}
+
+}  // namespace internal
+}  // namespace plantkit

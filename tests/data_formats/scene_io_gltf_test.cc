@@ -1,0 +1,342 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/test_util.h"
+#include "data_formats/scene_io_test_util.h"
+#include "plantkit/data_formats/scene_io.h"
+
+namespace plantkit {
+namespace {
+
+using testing::GridMesh;
+using testing::TempDir;
+using testing::ThreeNodeScene;
+using testing::ValidateGltf;
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Parses the GLB container by hand (independent of tinygltf): JSON chunk and
+// BIN chunk.
+void SplitGlb(const std::string& bytes,
+              nlohmann::json* json,
+              std::string* bin) {
+  ASSERT_GE(bytes.size(), 20u);
+  ASSERT_EQ(bytes.substr(0, 4), "glTF");
+  std::uint32_t version, length, json_length, json_type;
+  std::memcpy(&version, bytes.data() + 4, 4);
+  std::memcpy(&length, bytes.data() + 8, 4);
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  std::memcpy(&json_type, bytes.data() + 16, 4);
+  EXPECT_EQ(version, 2u);
+  EXPECT_EQ(length, bytes.size());
+  EXPECT_EQ(json_type, 0x4E4F534Au);
+  EXPECT_EQ(json_length % 4, 0u);
+  *json = nlohmann::json::parse(bytes.substr(20, json_length));
+  const size_t bin_start = 20 + json_length;
+  ASSERT_GE(bytes.size(), bin_start + 8);
+  std::uint32_t bin_length;
+  std::memcpy(&bin_length, bytes.data() + bin_start, 4);
+  EXPECT_EQ(bin_length % 4, 0u);
+  *bin = bytes.substr(bin_start + 8, bin_length);
+}
+
+void ExpectValid(const std::string& path) {
+  const testing::CommandResult r = ValidateGltf(path);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(SceneIoGltf, GlbPerNodeIsValidAndKeepsNamesMaterialsExtras) {
+  const std::string dir = TempDir("scene_io_glb_per_node");
+  const std::string path = dir + "/tree.glb";
+  const Scene scene = ThreeNodeScene();
+  ASSERT_TRUE(WriteScene(path, scene).ok());
+  ExpectValid(path);
+
+  nlohmann::json json;
+  std::string bin;
+  SplitGlb(ReadBytes(path), &json, &bin);
+  EXPECT_EQ(json["asset"]["generator"], "plantkit");
+  ASSERT_EQ(json["nodes"].size(), 3u);
+  EXPECT_EQ(json["nodes"][0]["name"], "axis_0");
+  EXPECT_EQ(json["nodes"][1]["name"], "leaf_3");
+  EXPECT_EQ(json["nodes"][2]["name"], "flower_1");
+  EXPECT_EQ(json["nodes"][0]["extras"]["organ"], "internode");
+  EXPECT_EQ(json["nodes"][0]["extras"]["rank"], 7.0);
+  EXPECT_EQ(json["nodes"][1]["extras"]["organ"], "leaf");
+  EXPECT_EQ(json["nodes"][1]["extras"]["rank"], 3.0);
+  EXPECT_EQ(json["scenes"][0]["extras"]["species"], "Malus domestica");
+  ASSERT_EQ(json["materials"].size(), 2u);
+  EXPECT_EQ(json["materials"][1]["name"], "leaf");
+  EXPECT_FLOAT_EQ(
+      json["materials"][1]["pbrMetallicRoughness"]["baseColorFactor"][1]
+          .get<float>(),
+      0.6f);
+  EXPECT_FLOAT_EQ(json["materials"][1]["pbrMetallicRoughness"]["metallicFactor"]
+                      .get<float>(),
+                  0.25f);
+  EXPECT_EQ(json["materials"][1]["alphaMode"], "BLEND");
+
+  // Z up -> Y up: the trunk is 2 m tall along glTF +Y; the leaf at plantkit
+  // y in [0.1, 0.15] lies at glTF z in [-0.15, -0.1].
+  const auto& accessors = json["accessors"];
+  const auto& trunk = json["meshes"][json["nodes"][0]["mesh"].get<int>()];
+  const auto& pos =
+      accessors[trunk["primitives"][0]["attributes"]["POSITION"].get<int>()];
+  EXPECT_EQ(pos["count"], 35);
+  EXPECT_NEAR(pos["max"][1].get<double>(), 2.0, 1e-6);
+  EXPECT_NEAR(pos["min"][1].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(pos["max"][0].get<double>(), 0.2, 1e-6);
+  const auto& leaf = json["meshes"][json["nodes"][1]["mesh"].get<int>()];
+  const auto& leaf_pos =
+      accessors[leaf["primitives"][0]["attributes"]["POSITION"].get<int>()];
+  EXPECT_NEAR(leaf_pos["min"][2].get<double>(), -0.15, 1e-6);
+  EXPECT_NEAR(leaf_pos["max"][2].get<double>(), -0.1, 1e-6);
+  EXPECT_NEAR(leaf_pos["min"][1].get<double>(), 1.5, 1e-6);
+  // The trunk normal -Y (plantkit) is +Z in glTF.
+  const auto& nrm =
+      accessors[trunk["primitives"][0]["attributes"]["NORMAL"].get<int>()];
+  const auto& view = json["bufferViews"][nrm["bufferView"].get<int>()];
+  float n[3];
+  std::memcpy(n, bin.data() + view.value("byteOffset", size_t(0)), 12);
+  EXPECT_NEAR(n[0], 0.0f, 1e-6f);
+  EXPECT_NEAR(n[1], 0.0f, 1e-6f);
+  EXPECT_NEAR(n[2], 1.0f, 1e-6f);
+  // Small meshes use uint16 indices (5123); views are 4-byte aligned.
+  EXPECT_EQ(
+      accessors[trunk["primitives"][0]["indices"].get<int>()]["componentType"],
+      5123);
+  for (const auto& v : json["bufferViews"]) {
+    EXPECT_EQ(v.value("byteOffset", size_t(0)) % 4, 0u);
+    EXPECT_TRUE(v["target"] == 34962 || v["target"] == 34963);
+  }
+}
+
+TEST(SceneIoGltf, GlbMergedHasOnePrimitivePerMaterial) {
+  const std::string dir = TempDir("scene_io_glb_merged");
+  const std::string path = dir + "/tree.glb";
+  SceneWriteOptions options;
+  options.gltf_layout = GltfNodeLayout::kMerged;
+  ASSERT_TRUE(WriteScene(path, ThreeNodeScene(), options).ok());
+  ExpectValid(path);
+  nlohmann::json json;
+  std::string bin;
+  SplitGlb(ReadBytes(path), &json, &bin);
+  ASSERT_EQ(json["nodes"].size(), 1u);
+  ASSERT_EQ(json["meshes"].size(), 1u);
+  ASSERT_EQ(json["meshes"][0]["primitives"].size(), 3u);  // default, bark, leaf
+  int triangles = 0;
+  for (const auto& p : json["meshes"][0]["primitives"]) {
+    triangles +=
+        json["accessors"][p["indices"].get<int>()]["count"].get<int>() / 3;
+  }
+  EXPECT_EQ(triangles, 48 + 8 + 4);
+}
+
+TEST(SceneIoGltf, LargeMeshUsesUint32Indices) {
+  const std::string dir = TempDir("scene_io_glb_large");
+  const std::string path = dir + "/large.glb";
+  Scene scene;
+  SceneNode node;
+  node.name = "big";
+  // 300 x 300 quads: 90,601 vertices > 65,535.
+  node.mesh = GridMesh(300, 300, Eigen::Vector3f(0, 0, 0),
+                       Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0));
+  scene.nodes.push_back(node);
+  ASSERT_TRUE(WriteScene(path, scene).ok());
+  ExpectValid(path);
+  nlohmann::json json;
+  std::string bin;
+  SplitGlb(ReadBytes(path), &json, &bin);
+  const auto& prim = json["meshes"][0]["primitives"][0];
+  EXPECT_EQ(
+      json["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"],
+      301 * 301);
+  EXPECT_EQ(json["accessors"][prim["indices"].get<int>()]["componentType"],
+            5125);
+  EXPECT_EQ(json["accessors"][prim["indices"].get<int>()]["count"],
+            2 * 300 * 300 * 3);
+}
+
+TEST(SceneIoGltf, GltfEmbedsBufferAndIsValid) {
+  const std::string dir = TempDir("scene_io_gltf_embedded");
+  const std::string path = dir + "/tree.gltf";
+  SceneWriteOptions options;
+  options.pretty_json = true;
+  ASSERT_TRUE(WriteScene(path, ThreeNodeScene(), options).ok());
+  ExpectValid(path);
+  const nlohmann::json json = nlohmann::json::parse(ReadBytes(path));
+  ASSERT_EQ(json["buffers"].size(), 1u);
+  EXPECT_EQ(json["buffers"][0]["uri"].get<std::string>().rfind(
+                "data:application/octet-stream;base64,", 0),
+            0u);
+  // One file: nothing else beside it.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+}
+
+TEST(SceneIoGltf, EmptySceneIsRefusedAndLeavesNoFile) {
+  const std::string dir = TempDir("scene_io_glb_empty");
+  for (const char* ext : {".glb", ".gltf", ".obj", ".ply"}) {
+    const std::string path = dir + "/empty" + ext;
+    Scene scene;
+    scene.nodes.emplace_back();  // a node without triangles
+    const Status status = WriteScene(path, scene);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidInput) << ext;
+    EXPECT_NE(status.message().find("no triangles"), std::string::npos)
+        << status.message();
+    EXPECT_FALSE(std::filesystem::exists(path)) << path;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+TEST(SceneIoGltf, BadMeshNamesTheNode) {
+  const std::string dir = TempDir("scene_io_glb_bad");
+  Scene scene = ThreeNodeScene();
+  scene.nodes[1].mesh.indices[4] = 1000;
+  const Status status = WriteScene(dir + "/bad.glb", scene);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("'leaf_3'"), std::string::npos)
+      << status.message();
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.glb"));
+
+  scene = ThreeNodeScene();
+  scene.materials[0].base_color[0] = 1.5f;
+  EXPECT_EQ(WriteScene(dir + "/bad.glb", scene).code(),
+            StatusCode::kInvalidInput);
+  EXPECT_EQ(WriteScene(dir + "/bad.stl", ThreeNodeScene()).code(),
+            StatusCode::kInvalidInput);
+  SceneWriteOptions options;
+  options.generator = "";
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("generator"), std::string::npos);
+  EXPECT_EQ(WriteScene(dir + "/bad.glb", ThreeNodeScene(), options).code(),
+            StatusCode::kInvalidInput);
+}
+
+TEST(SceneIoGltf, EnumStrings) {
+  GltfNodeLayout layout;
+  ASSERT_TRUE(FromString("merged", &layout));
+  EXPECT_EQ(layout, GltfNodeLayout::kMerged);
+  EXPECT_STREQ(ToString(GltfNodeLayout::kNodePerSceneNode),
+               "node_per_scene_node");
+  EXPECT_FALSE(FromString("bogus", &layout));
+  PlyEncoding encoding;
+  ASSERT_TRUE(FromString("ascii", &encoding));
+  EXPECT_EQ(encoding, PlyEncoding::kAscii);
+}
+
+}  // namespace
+}  // namespace plantkit
+
+namespace plantkit {
+namespace {
+
+void ExpectSameScene(const Scene& expected, const Scene& actual) {
+  ASSERT_EQ(expected.nodes.size(), actual.nodes.size());
+  for (size_t k = 0; k < expected.nodes.size(); ++k) {
+    SCOPED_TRACE(expected.nodes[k].name);
+    EXPECT_EQ(expected.nodes[k].name, actual.nodes[k].name);
+    EXPECT_EQ(expected.nodes[k].material, actual.nodes[k].material);
+    EXPECT_EQ(expected.nodes[k].string_metadata,
+              actual.nodes[k].string_metadata);
+    EXPECT_EQ(expected.nodes[k].number_metadata,
+              actual.nodes[k].number_metadata);
+    testing::ExpectSameMesh(expected.nodes[k].mesh, actual.nodes[k].mesh);
+  }
+  ASSERT_EQ(expected.materials.size(), actual.materials.size());
+  for (size_t k = 0; k < expected.materials.size(); ++k) {
+    EXPECT_EQ(expected.materials[k].name, actual.materials[k].name);
+    EXPECT_TRUE(expected.materials[k].base_color.isApprox(
+        actual.materials[k].base_color, 1e-6f));
+    EXPECT_FLOAT_EQ(expected.materials[k].roughness,
+                    actual.materials[k].roughness);
+    EXPECT_FLOAT_EQ(expected.materials[k].metallic,
+                    actual.materials[k].metallic);
+  }
+  EXPECT_EQ(expected.metadata, actual.metadata);
+}
+
+TEST(SceneIoGltf, GlbAndGltfRoundTrip) {
+  const std::string dir = TempDir("scene_io_gltf_round_trip");
+  const Scene scene = ThreeNodeScene();
+  for (const char* name : {"/tree.glb", "/tree.gltf", "/TREE.GLB"}) {
+    SCOPED_TRACE(name);
+    const std::string path = dir + name;
+    ASSERT_TRUE(WriteScene(path, scene).ok());
+    ExpectValid(path);
+    Scene back;
+    const Status status = ReadScene(path, &back);
+    ASSERT_TRUE(status.ok()) << status.ToString();
+    ExpectSameScene(scene, back);
+  }
+}
+
+TEST(SceneIoGltf, MergedRoundTripGroupsByMaterial) {
+  const std::string dir = TempDir("scene_io_gltf_merged_round_trip");
+  const std::string path = dir + "/tree.glb";
+  SceneWriteOptions options;
+  options.gltf_layout = GltfNodeLayout::kMerged;
+  const Scene scene = ThreeNodeScene();
+  ASSERT_TRUE(WriteScene(path, scene, options).ok());
+  ExpectValid(path);
+  Scene back;
+  ASSERT_TRUE(ReadScene(path, &back).ok());
+  // Primitives in material order: default (flower), bark (trunk), leaf.
+  ASSERT_EQ(back.nodes.size(), 3u);
+  EXPECT_EQ(back.nodes[0].material, -1);
+  EXPECT_EQ(back.nodes[1].material, 0);
+  EXPECT_EQ(back.nodes[2].material, 1);
+  testing::ExpectSameMesh(scene.nodes[2].mesh, back.nodes[0].mesh);
+  testing::ExpectSameMesh(scene.nodes[0].mesh, back.nodes[1].mesh);
+  testing::ExpectSameMesh(scene.nodes[1].mesh, back.nodes[2].mesh);
+  EXPECT_EQ(back.num_triangles(), scene.num_triangles());
+}
+
+TEST(SceneIoGltf, LargeMeshRoundTrip) {
+  const std::string dir = TempDir("scene_io_gltf_large_round_trip");
+  const std::string path = dir + "/large.glb";
+  Scene scene;
+  SceneNode node;
+  node.name = "big";
+  node.mesh = GridMesh(256, 300, Eigen::Vector3f(-1, -2, 0.5f),
+                       Eigen::Vector3f(2, 0, 0), Eigen::Vector3f(0, 0, 3));
+  scene.nodes.push_back(node);
+  ASSERT_GT(scene.num_vertices(), 65535);
+  ASSERT_TRUE(WriteScene(path, scene).ok());
+  ExpectValid(path);
+  Scene back;
+  ASSERT_TRUE(ReadScene(path, &back).ok());
+  ASSERT_EQ(back.nodes.size(), 1u);
+  testing::ExpectSameMesh(scene.nodes[0].mesh, back.nodes[0].mesh);
+}
+
+TEST(SceneIoGltf, ReadErrorsNameTheFile) {
+  const std::string dir = TempDir("scene_io_gltf_read_errors");
+  Scene scene;
+  Status status = ReadScene(dir + "/missing.glb", &scene);
+  EXPECT_EQ(status.code(), StatusCode::kNotFound);
+  EXPECT_NE(status.message().find("missing.glb"), std::string::npos);
+  { std::ofstream(dir + "/junk.glb") << "this is not a GLB"; }
+  status = ReadScene(dir + "/junk.glb", &scene);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("junk.glb"), std::string::npos);
+  EXPECT_EQ(status.message().find('\n'), std::string::npos);
+}
+
+}  // namespace
+}  // namespace plantkit
