@@ -1,0 +1,227 @@
+#ifndef PLANTKIT_RECONSTRUCT_MEASUREMENT_REGULATION_H_
+#define PLANTKIT_RECONSTRUCT_MEASUREMENT_REGULATION_H_
+
+/// \file
+/// The measurement regulation: the rule by which an operator digitizes a plant
+/// with a stylus, one press per node, and how plantkit turns the presses into a
+/// PlantGraph (file format: plantkit/data_formats/digitizer_text.h and
+/// docs/digitizer_format.md).
+///
+/// Presses, in order:
+///  1. The first press is the base of the trunk (the root node).
+///  2. Each following press is the next node of the current branch, base to
+///  tip.
+///  3. A press within end_of_branch_tolerance of the previous press ends the
+///     branch (the operator presses the tip twice); it is not a new node.
+///  4. The press after an end of branch is the insertion point of a new branch.
+///     It must lie within insertion_tolerance of an already digitized axis
+///     (distance to the axis polyline, which includes the internode from the
+///     axis's bearing node to its first node). The branch is then borne by:
+///       - the node at the end of the nearest internode nearer to the foot of
+///         the perpendicular, when that foot lies within split_min_distance of
+///         it (or at an end of the internode); or
+///       - a new node inserted at the foot, splitting that internode in two,
+///         when the foot lies farther than split_min_distance from both ends.
+///     The split is made when the first node of the new branch is pressed (so
+///     a press sequence that stops right after an insertion point leaves the
+///     graph unchanged). A split node carries the feature "digitizer_split"=
+///     "1"; nodes made from presses carry "digitizer_line"=<line>.
+///     Farther than insertion_tolerance from every axis: kInvalidInput naming
+///     the line. Ties go to the axis digitized first, then the internode
+///     nearer the base.
+///  5. Right after an end of branch, another press within
+///     end_of_branch_tolerance of the ended tip is a repeated tip press: it is
+///     accepted (kRepeatedTip) and changes nothing.
+///  6. A press within end_of_branch_tolerance of the insertion point, right
+///     after it, would end a branch with no node: it is rejected
+///     (kInvalidInput, not accepted).
+/// Axes are numbered in digitizing order, which is also the order of
+/// PlantGraph::Axes(); branch types come from the branch order
+/// (DefaultBranchTypeForOrder). Nodes are numbered axis by axis in digitizing
+/// order, each axis base to tip, so a split renumbers the nodes after it.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "plantkit/data_formats/digitizer_text.h"
+#include "plantkit/data_formats/plant_graph.h"
+#include "plantkit/data_formats/status.h"
+
+namespace plantkit {
+
+struct MeasurementRegulationOptions {
+  /// [m] two consecutive presses at most this far apart mark the end of a
+  /// branch. Default 5 mm: well above the stylus noise (< 1 mm), well below an
+  /// internode.
+  double end_of_branch_tolerance = 0.005;
+  /// [m] an insertion point must lie at most this far from an already
+  /// digitized axis. Default 3 cm: the stylus touches the bark while the axis
+  /// polyline runs through the digitized node points.
+  double insertion_tolerance = 0.03;
+  /// [m] an insertion whose foot on the nearest internode lies closer than
+  /// this to an end node is attached to that node instead of splitting the
+  /// internode. Default 1 cm.
+  double split_min_distance = 0.01;
+
+  /// False, with the bad field and value in *error, unless all are finite and
+  /// 0 < end_of_branch_tolerance, 0 < insertion_tolerance,
+  /// 0 <= split_min_distance.
+  bool IsValid(std::string* error) const;
+};
+
+/// What one press was.
+enum class PressKind {
+  kFirstPoint,   ///< base of the trunk (the root node)
+  kNode,         ///< a new node on the current branch
+  kEndOfBranch,  ///< second press on the tip: the branch is complete
+  kRepeatedTip,  ///< one more press on the just-ended tip; ignored
+  kInsertion,    ///< insertion point of the next branch on a digitized axis
+};
+
+/// "first_point", "node", "end_of_branch", "repeated_tip", "insertion".
+const char* ToString(PressKind kind);
+
+/// The result of one accepted press. Node indices refer to graph() right after
+/// this press (a later split renumbers the nodes after the split point).
+struct PressOutcome {
+  PressKind kind = PressKind::kFirstPoint;
+  int source_line = 0;  ///< as given to AddPoint
+  /// Axis of the press: the current branch for kFirstPoint/kNode/kEndOfBranch/
+  /// kRepeatedTip, the new branch (not yet in graph().Axes() until its first
+  /// node) for kInsertion. Axes are numbered in digitizing order, trunk = 0.
+  int axis = -1;
+  /// kFirstPoint/kNode: index of the new node in graph(); kEndOfBranch/
+  /// kRepeatedTip: the tip node.
+  int node = -1;
+  /// kFirstPoint/kNode: position of the node along its axis, 0 = first node
+  /// of the axis (the root for the trunk).
+  int node_in_axis = -1;
+  /// [m] kNode: internode length (distance to the parent node, i.e. the
+  /// previous node or the bearing node); kEndOfBranch/kRepeatedTip: distance
+  /// to the tip; kInsertion: distance from the press to the bearing axis.
+  double distance = 0.0;
+
+  // kInsertion (and kNode for the first node of a branch that split an
+  // internode: split_node is then the index of the new node it is borne by).
+  int bearing_axis = -1;  ///< axis the new branch is inserted on
+  /// Node the new branch is borne by, or -1 when the insertion splits an
+  /// internode (the node is created with the branch's first node).
+  int bearing_node = -1;
+  bool splits_internode = false;
+  /// kInsertion with a split: the internode split_from -> split_to (parent ->
+  /// child indices in graph()) is cut at `attachment`.
+  int split_from = -1;
+  int split_to = -1;
+  /// kNode of the first node of a branch whose insertion split an internode:
+  /// index of the inserted node.
+  int split_node = -1;
+  Eigen::Vector3d attachment = Eigen::Vector3d::Zero();  ///< [m] on the axis
+
+  /// One line for an operator ("line 17: node 3 of axis 2, internode 4.1 cm").
+  std::string ToString() const;
+};
+
+/// Incremental reconstruction: feed presses one by one (a live digitizing
+/// session) or a whole file (PlantGraphFromDigitizer).
+class MeasurementRegulation {
+ public:
+  /// What the next press will be taken as.
+  enum class State {
+    kExpectFirstPoint,  ///< nothing pressed yet
+    kOnBranch,         ///< next press: a node of the current branch, or its end
+    kExpectInsertion,  ///< a branch just ended: next press inserts a new one
+  };
+
+  /// Throws std::invalid_argument (PLANTKIT_CHECK) when !options.IsValid().
+  explicit MeasurementRegulation(const MeasurementRegulationOptions& options =
+                                     MeasurementRegulationOptions());
+
+  /// Takes one press at p [m] (Z up). source_line is carried into the outcome
+  /// and messages ("line 17: ..."; 0 for "press 17" numbering by press
+  /// count). On kInvalidInput the press is not accepted and nothing changes.
+  /// outcome may be null.
+  Status AddPoint(const Eigen::Vector3d& p,
+                  int source_line,
+                  PressOutcome* outcome);
+  /// Same, with a name for messages ("plant.txt:17: ...").
+  Status AddPoint(const Eigen::Vector3d& p,
+                  int source_line,
+                  const std::string& source_name,
+                  PressOutcome* outcome);
+
+  /// Cancels the last accepted press (any kind), restoring the state before
+  /// it. kInvalidInput when there is no press to undo.
+  Status Undo();
+
+  /// The skeleton so far (axes whose insertion point was pressed but no node
+  /// yet are not in it).
+  const PlantGraph& graph() const { return graph_; }
+  State state() const { return state_; }
+  /// Number of accepted presses (all kinds).
+  int num_presses() const { return static_cast<int>(presses_.size()); }
+  /// The accepted presses in order (positions [m] and lines).
+  struct Press {
+    Eigen::Vector3d position;
+    int source_line;
+    std::string source_name;
+  };
+  const std::vector<Press>& presses() const { return presses_; }
+  /// Axes started so far, including a pending one (digitizing order).
+  int num_axes() const { return static_cast<int>(axes_.size()); }
+  const MeasurementRegulationOptions& options() const { return options_; }
+
+ private:
+  struct InternalNode {
+    Eigen::Vector3d position;
+    int source_line;
+    bool split;
+  };
+  struct InternalAxis {
+    std::vector<int> nodes;  // internal node ids, base to tip
+    int base = -1;           // internal id of the bearing node, -1 for trunk
+    int parent_axis = -1;
+    int order = 0;
+  };
+  // A pending insertion: the next node press creates the branch.
+  struct PendingInsertion {
+    int bearing_axis = -1;
+    int bearing_node = -1;   // internal id, or -1 for a split
+    int split_segment = -1;  // index in the bearing axis polyline
+    Eigen::Vector3d attachment = Eigen::Vector3d::Zero();
+    Eigen::Vector3d press = Eigen::Vector3d::Zero();
+  };
+
+  Status Apply(const Press& press, PressOutcome* outcome);
+  void Reset();
+  void RebuildGraph();
+  Eigen::Vector3d AxisPoint(const InternalAxis& axis, int k) const;
+  int AxisPointId(const InternalAxis& axis, int k) const;
+
+  MeasurementRegulationOptions options_;
+  std::vector<Press> presses_;
+  State state_ = State::kExpectFirstPoint;
+  std::vector<InternalNode> nodes_;
+  std::vector<InternalAxis> axes_;
+  bool pending_ = false;
+  PendingInsertion pending_insertion_;
+  Eigen::Vector3d last_press_ = Eigen::Vector3d::Zero();
+  std::vector<int> graph_index_;  // internal id -> graph() index
+  PlantGraph graph_;
+};
+
+/// Runs the regulation over a whole recording. Messages name the recording's
+/// source_name and the line. *graph is replaced.
+Status PlantGraphFromDigitizer(const DigitizerRecording& recording,
+                               const MeasurementRegulationOptions& options,
+                               PlantGraph* graph);
+
+/// ReadDigitizerText + PlantGraphFromDigitizer.
+Status ReadPlantGraphFromDigitizerFile(
+    const std::string& path,
+    const MeasurementRegulationOptions& options,
+    PlantGraph* graph);
+
+}  // namespace plantkit
+
+#endif  // PLANTKIT_RECONSTRUCT_MEASUREMENT_REGULATION_H_
