@@ -1,0 +1,129 @@
+#ifndef PLANTKIT_MODELING_BRANCH_MESH_H_
+#define PLANTKIT_MODELING_BRANCH_MESH_H_
+
+#include <functional>
+#include <string>
+
+#include "plantkit/data_formats/plant_graph.h"
+#include "plantkit/data_formats/scene.h"
+#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/status.h"
+
+namespace plantkit {
+
+/// Shape of the axis between its nodes: "bend" follows a cubic B-spline
+/// interpolating the nodes, "straight" follows the polyline.
+enum class BranchPosture { kBend, kStraight };
+/// Shape of an axis tip: "oblique" ends on a closed, obliquely cut cap;
+/// "cuspidal" narrows the last internode to a point (a cone).
+enum class TipPosture { kOblique, kCuspidal };
+
+const char* ToString(BranchPosture posture);
+bool FromString(const std::string& name, BranchPosture* posture);
+const char* ToString(TipPosture tip);
+bool FromString(const std::string& name, TipPosture* tip);
+
+/// Options of BuildBranchMesh (section 4 of "Methods and tools for modeling 3D
+/// plants with detailed features"). Every field has a species-file key in the
+/// `meshing` section with the same name (see BranchMeshOptionsFromSpecies).
+struct BranchMeshOptions {
+  BranchPosture posture = BranchPosture::kBend;
+  /// Cross-sections per internode: each internode is cut into this many
+  /// portions along the curve (>= 1).
+  int vertical_division = 4;
+  /// Points per cross-section circle (>= 3).
+  int horizon_division = 12;
+  /// Node bulge in [0, 1]: at every node inside an axis (not its base, not
+  /// its tip) the radius is r * (1 + convex_ratio * b(d)) with the raised
+  /// cosine b(d) = (1 + cos(pi d / w)) / 2 for d < w, 0 beyond; d is the
+  /// distance from the node in internode fractions (0 at the node, 1 at the
+  /// next node) and w = 0.25 the bulge half-width. Only cross-sections carry
+  /// the bulge, so with vertical_division < 4 only the node ring swells.
+  double convex_ratio = 0.1;
+  TipPosture tip = TipPosture::kOblique;
+  /// [deg] angle of the oblique cut at the tip, between the cap plane and the
+  /// cross-section plane, in [0, 80). The tilt is limited so the cut never
+  /// reaches the previous cross-section.
+  double tip_cut_angle_deg = 30.0;
+  /// Close the base of the trunk with a flat cap (branch bases start inside
+  /// their bearing axis and stay open).
+  bool cap_trunk_base = true;
+  /// One scene node holding every axis ("branches") instead of one node per
+  /// axis ("axis_<i>").
+  bool merged = false;
+  /// Texture coordinates per vertex: u in [0, 1] around the circumference, v
+  /// along the axis by the branch type's texture_mode: "tiling" v = arc length
+  /// / texture_length, "repeat" v = (arc length / axis length) *
+  /// texture_repeat (BranchTypeProperties of the species).
+  bool texture_coordinates = true;
+  /// Radii: nodes with radius 0 (unknown) get pipe-model radii from the
+  /// species' tip radii (measured radii kept) before meshing. When false, a
+  /// node without radius is an error.
+  bool fill_missing_radii = true;
+  /// Called with the fraction done in [0, 1] between axes; returning false
+  /// cancels (summary.cancelled, scene left unchanged). May be empty.
+  std::function<bool(double)> progress;
+
+  /// False (with the field and value in *error) when a field is out of range.
+  bool IsValid(std::string* error) const;
+};
+
+/// Reads the `meshing` section of a species file into *options (fields absent
+/// from the file keep their value). Keys: posture, vertical_division,
+/// horizon_division, convex_ratio, tip, tip_cut_angle_deg, cap_trunk_base,
+/// merged, texture_coordinates, fill_missing_radii. Other keys are ignored
+/// (the section may carry parameters of other stages). A bad value returns
+/// kInvalidInput naming "meshing/<key>".
+Status BranchMeshOptionsFromSpecies(const SpeciesParameters& species,
+                                    BranchMeshOptions* options);
+
+/// What BuildBranchMesh produced.
+struct BranchMeshSummary {
+  int num_axes = 0;          ///< axes of the skeleton
+  int num_meshed_axes = 0;   ///< axes that became tubes
+  int num_skipped_axes = 0;  ///< axes without any internode (a lone root)
+  int num_radii_filled = 0;  ///< node radii taken from the pipe model
+  int num_scene_nodes = 0;   ///< scene nodes added
+  long long num_vertices = 0;
+  long long num_triangles = 0;
+  bool cancelled = false;  ///< the progress callback asked to stop
+  double seconds = 0.0;    ///< wall time of the meshing
+  std::string BriefReport() const;
+};
+
+/// Number of triangles of one axis tube with `num_internodes` internodes
+/// (>= 1): 2 h (R - 1) side triangles over R = num_internodes * v + 1
+/// cross-sections, plus h for an oblique tip cap (a cuspidal tip replaces the
+/// last band by a fan of h triangles to the apex: 2 h (R - 2) + h), plus h
+/// for a trunk base cap. h = horizon_division, v = vertical_division.
+long long BranchTubeTriangleCount(const BranchMeshOptions& options,
+                                  int num_internodes,
+                                  bool base_cap);
+
+/// Meshes every axis of `plant` as a tube and appends it to *scene.
+///
+/// The curve of an axis runs from its insertion point (the node of the
+/// bearing axis it is borne on, i.e. a point on the parent's axis, so the
+/// child starts inside its parent and no gap shows) through its nodes;
+/// consecutive coincident nodes are skipped. Cross-sections are placed on the
+/// curve with rotation-minimizing frames (double reflection, no twist); the
+/// radius is interpolated linearly between node radii (the insertion point
+/// takes the radius of the axis' first node) and swollen at nodes by
+/// convex_ratio. Normals are per vertex (analytic normals of the swept tube);
+/// triangles are counter-clockwise seen from outside. Scene nodes are named
+/// "axis_<i>" (i = index in PlantGraph::Axes()) with metadata organ="branch",
+/// branch_type, order, axis_id, and one material per branch type ("bark_" +
+/// type name, colour from the species); with `merged` there is one node
+/// "branches" with the trunk's material. Output is deterministic.
+///
+/// Returns kInvalidInput for invalid options (naming the field), an invalid
+/// or empty plant, or a node without radius when fill_missing_radii is off.
+Status BuildBranchMesh(const PlantGraph& plant,
+                       const SpeciesParameters& species,
+                       const BranchMeshOptions& options,
+                       Scene* scene,
+                       BranchMeshSummary* summary);
+
+}  // namespace plantkit
+
+#endif  // PLANTKIT_MODELING_BRANCH_MESH_H_
