@@ -1,0 +1,238 @@
+#include "plantkit/data_formats/csv_table.h"
+
+#include <ostream>
+#include <vector>
+
+#include "plantkit/data_formats/atomic_file.h"
+
+namespace plantkit {
+namespace {
+
+bool IsBlank(char c) { return c == ' ' || c == '\t'; }
+
+std::string Trim(const std::string& s, char delimiter) {
+  size_t b = 0, e = s.size();
+  // A TAB delimiter is never trimmed away (it cannot be inside a cell).
+  auto blank = [&](char c) {
+    return c == ' ' || (c == '\t' && delimiter != '\t');
+  };
+  while (b < e && blank(s[b])) ++b;
+  while (e > b && blank(s[e - 1])) --e;
+  return s.substr(b, e - b);
+}
+
+// Picks the delimiter from the first line: the most frequent of , ; TAB
+// outside quotes; ',' when none occurs (a one-column table).
+char DetectDelimiter(const std::string& text, size_t begin) {
+  int commas = 0, semicolons = 0, tabs = 0;
+  bool quoted = false;
+  for (size_t i = begin; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') quoted = !quoted;
+    if (quoted) continue;
+    if (c == '\n' || c == '\r') break;
+    if (c == ',') ++commas;
+    if (c == ';') ++semicolons;
+    if (c == '\t') ++tabs;
+  }
+  if (semicolons > commas && semicolons >= tabs) return ';';
+  if (tabs > commas && tabs > semicolons) return '\t';
+  return ',';
+}
+
+}  // namespace
+
+Status ParseCsvTable(const std::string& text,
+                     const std::string& source_name,
+                     MeasurementTable* table) {
+  const std::string where = source_name.empty() ? "csv" : source_name;
+  MeasurementTable out;
+  out.source = source_name;
+  size_t pos = 0;
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;
+  const char delimiter = DetectDelimiter(text, pos);
+
+  int line = 1;  // line of the current character (1-based)
+  std::vector<std::string> cells;
+  std::string cell;
+  bool cell_quoted = false;  // the current cell started with a quote
+  bool row_has_content = false;
+  int row_line = 1;
+
+  auto end_cell = [&]() {
+    cells.push_back(cell_quoted ? cell : Trim(cell, delimiter));
+    cell.clear();
+    cell_quoted = false;
+  };
+  auto end_row = [&]() -> Status {
+    end_cell();
+    const bool blank =
+        !row_has_content && cells.size() == 1 && cells[0].empty();
+    if (!blank) {
+      if (out.columns.empty()) {
+        out.columns = cells;
+        for (size_t c = 0; c < out.columns.size(); ++c) {
+          if (out.columns[c].empty()) {
+            return Status::InvalidInput(
+                FileLineMessage(where, row_line,
+                                "empty column name in header (column " +
+                                    std::to_string(c + 1) + ")"));
+          }
+          for (size_t k = 0; k < c; ++k) {
+            if (out.columns[k] == out.columns[c]) {
+              return Status::InvalidInput(FileLineMessage(
+                  where, row_line,
+                  "duplicate column name '" + out.columns[c] + "'"));
+            }
+          }
+        }
+      } else if (cells.size() != out.columns.size()) {
+        return Status::InvalidInput(FileLineMessage(
+            where, row_line,
+            std::to_string(cells.size()) + " cells, header has " +
+                std::to_string(out.columns.size())));
+      } else {
+        out.rows.push_back(cells);
+      }
+    }
+    cells.clear();
+    row_has_content = false;
+    return Status::Ok();
+  };
+
+  while (pos < text.size()) {
+    const char c = text[pos];
+    if (c == '"' && Trim(cell, delimiter).empty() && !cell_quoted) {
+      // Quoted cell: read to the closing quote, "" is a literal quote.
+      cell.clear();
+      cell_quoted = true;
+      row_has_content = true;
+      const int open_line = line;
+      ++pos;
+      bool closed = false;
+      while (pos < text.size()) {
+        const char q = text[pos];
+        if (q == '"') {
+          if (pos + 1 < text.size() && text[pos + 1] == '"') {
+            cell.push_back('"');
+            pos += 2;
+            continue;
+          }
+          closed = true;
+          ++pos;
+          break;
+        }
+        if (q == '\n') ++line;
+        cell.push_back(q);
+        ++pos;
+      }
+      if (!closed) {
+        return Status::InvalidInput(
+            FileLineMessage(where, open_line, "unterminated quoted field"));
+      }
+      // Only blanks may follow the closing quote before the delimiter.
+      while (pos < text.size() && IsBlank(text[pos]) && text[pos] != delimiter)
+        ++pos;
+      if (pos < text.size() && text[pos] != delimiter && text[pos] != '\n' &&
+          text[pos] != '\r') {
+        return Status::InvalidInput(FileLineMessage(
+            where, line, "unexpected character after a quoted field"));
+      }
+      continue;
+    }
+    if (c == delimiter) {
+      row_has_content = true;
+      end_cell();
+      ++pos;
+      continue;
+    }
+    if (c == '\r' || c == '\n') {
+      Status s = end_row();
+      if (!s.ok()) return s;
+      if (c == '\r' && pos + 1 < text.size() && text[pos + 1] == '\n') ++pos;
+      ++pos;
+      ++line;
+      row_line = line;
+      continue;
+    }
+    if (c == '\0') {
+      return Status::InvalidInput(
+          FileLineMessage(where, line, "NUL byte: not a text file"));
+    }
+    if (cell_quoted) {
+      return Status::InvalidInput(FileLineMessage(
+          where, line, "unexpected character after a quoted field"));
+    }
+    if (!IsBlank(c)) row_has_content = true;
+    cell.push_back(c);
+    ++pos;
+  }
+  if (row_has_content || !cell.empty() || !cells.empty()) {
+    Status s = end_row();
+    if (!s.ok()) return s;
+  }
+  if (out.columns.empty()) {
+    return Status::InvalidInput(where + ": empty file (no header row)");
+  }
+  *table = std::move(out);
+  return Status::Ok();
+}
+
+Status ReadCsvTable(const std::string& path, MeasurementTable* table) {
+  std::string text;
+  Status s = ReadFileToString(path, &text);
+  if (!s.ok()) return s;
+  return ParseCsvTable(text, path, table);
+}
+
+std::string CsvTableToString(const MeasurementTable& table) {
+  auto quote = [](const std::string& s) {
+    bool need = s.empty() ? false
+                          : (s.front() == ' ' || s.front() == '\t' ||
+                             s.back() == ' ' || s.back() == '\t');
+    for (char c : s) {
+      if (c == ',' || c == '"' || c == ';' || c == '\n' || c == '\r' ||
+          c == '\t')
+        need = true;
+    }
+    if (!need) return s;
+    std::string q = "\"";
+    for (char c : s) {
+      if (c == '"') q.push_back('"');
+      q.push_back(c);
+    }
+    q.push_back('"');
+    return q;
+  };
+  std::string out;
+  auto row = [&](const std::vector<std::string>& cells) {
+    for (size_t i = 0; i < cells.size(); ++i) {
+      if (i) out.push_back(',');
+      out += quote(cells[i]);
+    }
+    // A one-column row with an empty cell would read back as a blank line.
+    if (cells.size() == 1 && cells[0].empty()) out += "\"\"";
+    out.push_back('\n');
+  };
+  row(table.columns);
+  for (const auto& r : table.rows) row(r);
+  return out;
+}
+
+Status WriteCsvTable(const std::string& path, const MeasurementTable& table) {
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    if (table.rows[r].size() != table.columns.size()) {
+      return Status::Internal(path + ": row " + std::to_string(r + 1) +
+                              " has " + std::to_string(table.rows[r].size()) +
+                              " cells, header has " +
+                              std::to_string(table.columns.size()));
+    }
+  }
+  const std::string text = CsvTableToString(table);
+  return WriteFileAtomically(path, [&](std::ostream& out) {
+    out << text;
+    return Status::Ok();
+  });
+}
+
+}  // namespace plantkit

@@ -1,0 +1,46 @@
+#ifndef PLANTKIT_FITTING_FIT_REPORT_H_
+#define PLANTKIT_FITTING_FIT_REPORT_H_
+
+#include <string>
+#include <vector>
+
+#include "plantkit/data_formats/status.h"
+#include "plantkit/fitting/curve_fit.h"
+#include "plantkit/fitting/model.h"
+#include "plantkit/fitting/validation_statistics.h"
+
+namespace plantkit {
+
+struct FitReportOptions {
+  std::string title = "plantkit fit report";
+  std::string data_source;      ///< file name shown under the title
+  std::string x_unit = "rank";  ///< substituted for [x] in parameter units
+  std::string y_unit;           ///< substituted for [y]; empty = "y units"
+  /// At most this many points are drawn per plot (an even subsample; the
+  /// statistics always use every point).
+  int max_plotted_points = 4000;
+};
+
+/// One self-contained HTML page (inline SVG and CSS, no scripts, no network):
+/// the data and the fitted law against x with the confidence band of the
+/// mean, the residuals against x, observed against predicted with the 1:1
+/// line, the parameter table with standard errors and confidence intervals,
+/// goodness of fit, the validation statistics of the law on its own data,
+/// and, when given, one row per group fit.
+std::string FitReportHtml(const Model& model,
+                          const FitData& data,
+                          const FitSummary& fit,
+                          const std::vector<FitSummary>& groups,
+                          const FitReportOptions& options);
+
+/// Writes FitReportHtml all or nothing.
+Status WriteFitReport(const std::string& path,
+                      const Model& model,
+                      const FitData& data,
+                      const FitSummary& fit,
+                      const std::vector<FitSummary>& groups,
+                      const FitReportOptions& options);
+
+}  // namespace plantkit
+
+#endif  // PLANTKIT_FITTING_FIT_REPORT_H_

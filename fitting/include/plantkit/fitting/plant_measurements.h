@@ -1,0 +1,52 @@
+#ifndef PLANTKIT_FITTING_PLANT_MEASUREMENTS_H_
+#define PLANTKIT_FITTING_PLANT_MEASUREMENTS_H_
+
+#include <string>
+
+#include "plantkit/data_formats/measurement_table.h"
+#include "plantkit/data_formats/plant_graph.h"
+#include "plantkit/data_formats/status.h"
+
+namespace plantkit {
+
+/// Which axes of a plant to measure.
+struct PlantMeasurementOptions {
+  /// Branch order of the axes to keep (0 = trunk); -1 keeps every order.
+  int branch_order = -1;
+  /// Branch type name to keep ("shoot", "main_branch", ... see
+  /// branch_type.h); empty keeps every type.
+  std::string branch_type;
+  /// [m] per output unit: 0.01 writes lengths in cm, the unit of the seed's
+  /// internode law.
+  double length_unit = 0.01;
+  /// Name of the output length unit, used in the column name.
+  std::string length_unit_name = "cm";
+  /// Node feature holding a digitized leaf's inclination and the factor to
+  /// degrees (the feature is written by the digitizer readers; MTG files may
+  /// carry e.g. "Inc" in tenths of a degree: factor 0.1).
+  std::string leaf_inclination_feature = "leaf_inclination_deg";
+  double leaf_inclination_factor = 1.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Internode length by rank from the axis top: one row per internode (node
+/// with a parent) of every selected axis, columns
+/// axis, order, branch_type, node, label, rank, internode_length_<unit>.
+/// rank = PlantGraph::RanksFromTop() (tip internode = 1); the length is the
+/// distance from the node to its parent. InvalidInput when the plant is
+/// invalid or nothing matches the selection.
+Status MeasureInternodeLengths(const PlantGraph& plant,
+                               const PlantMeasurementOptions& options,
+                               MeasurementTable* table);
+
+/// Leaf inclination by rank from the axis top, from the nodes that carry the
+/// leaf-inclination feature: columns axis, order, branch_type, node, label,
+/// rank, leaf_inclination_deg. InvalidInput when no node carries it.
+Status MeasureLeafInclinations(const PlantGraph& plant,
+                               const PlantMeasurementOptions& options,
+                               MeasurementTable* table);
+
+}  // namespace plantkit
+
+#endif  // PLANTKIT_FITTING_PLANT_MEASUREMENTS_H_

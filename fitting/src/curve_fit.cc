@@ -1,0 +1,843 @@
+#include "plantkit/fitting/curve_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace plantkit {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// All observations in one residual block: Ceres' per-block overhead would
+// dominate with one block per point, and a least-squares fit without robust
+// loss does not need them separated.
+class BatchCost : public ceres::CostFunction {
+ public:
+  BatchCost(const Model& model,
+            const FitData& data,
+            int begin,
+            int count,
+            const std::vector<double>& sqrt_w)
+      : model_(model),
+        data_(data),
+        begin_(begin),
+        count_(count),
+        sqrt_w_(sqrt_w),
+        d_(model.NumInputs()),
+        p_(model.NumParameters()) {
+    set_num_residuals(count);
+    mutable_parameter_block_sizes()->push_back(p_);
+  }
+
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    double* jac = jacobians ? jacobians[0] : nullptr;
+    model_.EvaluateMany(count_,
+                        data_.x.data() + static_cast<size_t>(begin_) * d_,
+                        parameters[0], residuals, jac);
+    const double* y = data_.y.data() + begin_;
+    if (sqrt_w_.empty()) {
+      for (int i = 0; i < count_; ++i) residuals[i] = y[i] - residuals[i];
+      if (jac) {
+        const size_t m = static_cast<size_t>(count_) * p_;
+        for (size_t k = 0; k < m; ++k) jac[k] = -jac[k];
+      }
+    } else {
+      const double* w = sqrt_w_.data() + begin_;
+      for (int i = 0; i < count_; ++i) {
+        residuals[i] = w[i] * (y[i] - residuals[i]);
+        if (jac) {
+          for (int j = 0; j < p_; ++j) jac[i * p_ + j] *= -w[i];
+        }
+      }
+    }
+    for (int i = 0; i < count_; ++i) {
+      if (!std::isfinite(residuals[i])) return false;  // e.g. exp overflow
+    }
+    return true;
+  }
+
+ private:
+  const Model& model_;
+  const FitData& data_;
+  const int begin_, count_;
+  const std::vector<double>& sqrt_w_;
+  const int d_, p_;
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  double m = v[mid];
+  if (v.size() % 2 == 0) {
+    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
+  }
+  return m;
+}
+
+// Regularized incomplete beta I_x(a, b) by Lentz's continued fraction.
+double BetaContinuedFraction(double a, double b, double x) {
+  const double kTiny = 1e-300;
+  double qab = a + b, qap = a + 1.0, qam = a - 1.0;
+  double c = 1.0, d = 1.0 - qab * x / qap;
+  if (std::abs(d) < kTiny) d = kTiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m <= 10000; ++m) {
+    const int m2 = 2 * m;
+    double aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+    d = 1.0 + aa * d;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = 1.0 + aa / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    h *= d * c;
+    aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+    d = 1.0 + aa * d;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = 1.0 + aa / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1.0) < 1e-16) break;
+  }
+  return h;
+}
+
+double IncompleteBeta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double front =
+      std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+               a * std::log(x) + b * std::log1p(-x));
+  if (x < (a + 1.0) / (a + b + 2.0)) {
+    return front * BetaContinuedFraction(a, b, x) / a;
+  }
+  return 1.0 - front * BetaContinuedFraction(b, a, 1.0 - x) / b;
+}
+
+Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(); }
+
+std::string CiKey(double level) {
+  std::ostringstream s;
+  s << "ci" << std::round(level * 100.0);
+  return s.str();
+}
+
+std::string Fmt(double v, int digits = 6) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+Json SummaryToJsonObject(const FitSummary& s) {
+  Json j;
+  j["model"] = s.model;
+  j["formula"] = s.formula;
+  if (!s.group.empty()) j["group"] = s.group;
+  j["x"] = s.x_name;
+  j["y"] = s.y_name;
+  j["converged"] = s.converged;
+  Json params = Json::object(), se = Json::object(), ci = Json::object(),
+       units = Json::object();
+  for (size_t k = 0; k < s.parameter_names.size(); ++k) {
+    const std::string& name = s.parameter_names[k];
+    params[name] =
+        NumberOrNull(k < s.parameters.size() ? s.parameters[k] : kNaN);
+    se[name] = NumberOrNull(k < s.std_errors.size() ? s.std_errors[k] : kNaN);
+    if (k < s.confidence_intervals.size()) {
+      ci[name] = Json::array({NumberOrNull(s.confidence_intervals[k].first),
+                              NumberOrNull(s.confidence_intervals[k].second)});
+    } else {
+      ci[name] = Json::array({Json(), Json()});
+    }
+    if (k < s.parameter_units.size()) units[name] = s.parameter_units[k];
+  }
+  j["params"] = params;
+  j["std_errors"] = se;
+  j[CiKey(s.confidence_level)] = ci;
+  j["confidence_level"] = s.confidence_level;
+  j["units"] = units;
+  Json corr = Json::array();
+  for (int r = 0; r < s.correlation.rows(); ++r) {
+    Json row = Json::array();
+    for (int c = 0; c < s.correlation.cols(); ++c)
+      row.push_back(NumberOrNull(s.correlation(r, c)));
+    corr.push_back(row);
+  }
+  j["correlation"] = corr;
+  j["covariance_ok"] = s.covariance_ok;
+  if (!s.covariance_message.empty())
+    j["covariance_message"] = s.covariance_message;
+  j["n"] = s.n;
+  j["dof"] = s.dof;
+  j["rss"] = NumberOrNull(s.rss);
+  j["residual_std_error"] = NumberOrNull(s.residual_std_error);
+  j["log_likelihood"] = NumberOrNull(s.log_likelihood);
+  j["aic"] = NumberOrNull(s.aic);
+  j["bic"] = NumberOrNull(s.bic);
+  j["information_criteria"] =
+      "R logLik.nls convention: k = p + 1 (residual variance counted)";
+  j["r2"] = NumberOrNull(s.r2);
+  j["loss"] = ToString(s.loss);
+  j["loss_scale"] = NumberOrNull(s.loss_scale);
+  j["termination"] = s.termination;
+  j["message"] = s.message;
+  j["iterations"] = s.iterations;
+  return j;
+}
+
+}  // namespace
+
+const char* ToString(LossType type) {
+  switch (type) {
+    case LossType::kNone:
+      return "none";
+    case LossType::kHuber:
+      return "huber";
+    case LossType::kCauchy:
+      return "cauchy";
+    case LossType::kSoftL1:
+      return "soft-l1";
+  }
+  return "none";
+}
+
+bool FromString(const std::string& name, LossType* type) {
+  static const std::map<std::string, LossType> kNames = {
+      {"none", LossType::kNone},      {"linear", LossType::kNone},
+      {"huber", LossType::kHuber},    {"cauchy", LossType::kCauchy},
+      {"soft-l1", LossType::kSoftL1}, {"soft_l1", LossType::kSoftL1},
+      {"softl1", LossType::kSoftL1}};
+  const auto it = kNames.find(name);
+  if (it == kNames.end()) return false;
+  *type = it->second;
+  return true;
+}
+
+bool FitOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (max_num_iterations < 1)
+    return fail("max_num_iterations = " + std::to_string(max_num_iterations) +
+                " must be >= 1");
+  if (!(function_tolerance >= 0.0))
+    return fail("function_tolerance = " + Fmt(function_tolerance) +
+                " must be >= 0");
+  if (!(gradient_tolerance >= 0.0))
+    return fail("gradient_tolerance = " + Fmt(gradient_tolerance) +
+                " must be >= 0");
+  if (!(parameter_tolerance >= 0.0))
+    return fail("parameter_tolerance = " + Fmt(parameter_tolerance) +
+                " must be >= 0");
+  if (!(confidence_level > 0.0 && confidence_level < 1.0))
+    return fail("confidence_level = " + Fmt(confidence_level) +
+                " must be in (0, 1)");
+  if (!(rank_tolerance > 0.0 && rank_tolerance < 1.0))
+    return fail("rank_tolerance = " + Fmt(rank_tolerance) +
+                " must be in (0, 1)");
+  if (std::isnan(loss_scale))
+    return fail("loss_scale = nan must be a number (<= 0 for automatic)");
+  for (size_t k = 0; k < initial_parameters.size(); ++k) {
+    if (!std::isfinite(initial_parameters[k]))
+      return fail("initial_parameters[" + std::to_string(k) +
+                  "] = " + Fmt(initial_parameters[k]) + " must be finite");
+  }
+  if (!lower_bounds.empty() && !upper_bounds.empty() &&
+      lower_bounds.size() == upper_bounds.size()) {
+    for (size_t k = 0; k < lower_bounds.size(); ++k) {
+      if (!(lower_bounds[k] < upper_bounds[k]))
+        return fail("lower_bounds[" + std::to_string(k) + "] = " +
+                    Fmt(lower_bounds[k]) + " must be below upper_bounds[" +
+                    std::to_string(k) + "] = " + Fmt(upper_bounds[k]));
+    }
+  }
+  return true;
+}
+
+double StudentTQuantile(double level, int dof) {
+  if (!(level > 0.0 && level < 1.0) || dof < 1) return kNaN;
+  // P(|T| <= t) = 1 - I_{dof / (dof + t^2)}(dof / 2, 1 / 2); bisection on t.
+  auto coverage = [&](double t) {
+    return 1.0 - IncompleteBeta(0.5 * dof, 0.5, dof / (dof + t * t));
+  };
+  double lo = 0.0, hi = 1.0;
+  while (coverage(hi) < level && hi < 1e12) hi *= 2.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (coverage(mid) < level ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+FitData SelectRows(const FitData& data,
+                   int num_inputs,
+                   const std::vector<int>& rows) {
+  FitData out;
+  out.x_name = data.x_name;
+  out.y_name = data.y_name;
+  out.x.reserve(rows.size() * num_inputs);
+  out.y.reserve(rows.size());
+  for (int r : rows) {
+    for (int k = 0; k < num_inputs; ++k)
+      out.x.push_back(data.x[static_cast<size_t>(r) * num_inputs + k]);
+    out.y.push_back(data.y[r]);
+    if (!data.weights.empty()) out.weights.push_back(data.weights[r]);
+  }
+  return out;
+}
+
+double FitSummary::Predict(const Model& model, const double* x) const {
+  return model.Evaluate(x, parameters.data(), nullptr);
+}
+
+Status FitCurve(const Model& model,
+                const FitData& data,
+                const FitOptions& options,
+                FitSummary* summary) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string error;
+  if (!options.IsValid(&error))
+    return Status::InvalidInput("fit options: " + error);
+  const int p = model.NumParameters();
+  const int d = model.NumInputs();
+  const int n = static_cast<int>(data.y.size());
+  const std::vector<ParameterInfo> info = model.Parameters();
+  if (data.x.size() != static_cast<size_t>(n) * d) {
+    return Status::InvalidInput("fit data: " + std::to_string(data.x.size()) +
+                                " x values for " + std::to_string(n) +
+                                " observations of " + std::to_string(d) +
+                                " inputs");
+  }
+  if (n < p + 1) {
+    return Status::InvalidInput(
+        "model '" + model.Name() + "' has " + std::to_string(p) +
+        " parameters and needs at least " + std::to_string(p + 1) +
+        " observations, got " + std::to_string(n));
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < d; ++k) {
+      if (!std::isfinite(data.x[static_cast<size_t>(i) * d + k]))
+        return Status::InvalidInput("observation " + std::to_string(i + 1) +
+                                    ": " + data.x_name + " is not finite");
+    }
+    if (!std::isfinite(data.y[i]))
+      return Status::InvalidInput("observation " + std::to_string(i + 1) +
+                                  ": " + data.y_name + " is not finite");
+  }
+  if (!data.weights.empty()) {
+    if (data.weights.size() != static_cast<size_t>(n))
+      return Status::InvalidInput(
+          "fit data: " + std::to_string(data.weights.size()) + " weights for " +
+          std::to_string(n) + " observations");
+    for (int i = 0; i < n; ++i) {
+      if (!(data.weights[i] > 0.0) || !std::isfinite(data.weights[i]))
+        return Status::InvalidInput("observation " + std::to_string(i + 1) +
+                                    ": weight must be positive and finite");
+    }
+  }
+  for (const auto* b : {&options.lower_bounds, &options.upper_bounds}) {
+    if (!b->empty() && b->size() != static_cast<size_t>(p))
+      return Status::InvalidInput("fit options: bounds need " +
+                                  std::to_string(p) + " values, got " +
+                                  std::to_string(b->size()));
+  }
+
+  FitSummary s;
+  s.model = model.Name();
+  s.formula = model.Formula();
+  s.x_name = data.x_name;
+  s.y_name = data.y_name;
+  for (const ParameterInfo& pi : info) {
+    s.parameter_names.push_back(pi.name);
+    s.parameter_units.push_back(pi.unit);
+  }
+  s.n = n;
+  s.num_parameters = p;
+  s.dof = n - p;
+  s.confidence_level = options.confidence_level;
+  s.loss = options.loss;
+
+  std::vector<double> start = options.initial_parameters;
+  if (start.empty()) {
+    std::vector<double> x1;
+    const std::vector<double>* xs = &data.x;
+    if (!model.InitialGuess(*xs, data.y, &start, &error))
+      return Status::InvalidInput("model '" + model.Name() +
+                                  "': no starting values: " + error);
+  } else if (start.size() != static_cast<size_t>(p)) {
+    return Status::InvalidInput("fit options: initial_parameters needs " +
+                                std::to_string(p) + " values, got " +
+                                std::to_string(start.size()));
+  }
+  // Clamp the start inside the bounds (Ceres requires a feasible start).
+  for (int k = 0; k < p; ++k) {
+    if (!options.lower_bounds.empty() && start[k] < options.lower_bounds[k])
+      start[k] = options.lower_bounds[k];
+    if (!options.upper_bounds.empty() && start[k] > options.upper_bounds[k])
+      start[k] = options.upper_bounds[k];
+  }
+  s.initial_parameters = start;
+
+  std::vector<double> sqrt_w;
+  if (!data.weights.empty()) {
+    sqrt_w.resize(n);
+    for (int i = 0; i < n; ++i) sqrt_w[i] = std::sqrt(data.weights[i]);
+  }
+  auto residuals_at = [&](const std::vector<double>& params,
+                          std::vector<double>* r, Eigen::MatrixXd* jac) {
+    r->resize(n);
+    std::vector<double> j_rowmajor;
+    if (jac) j_rowmajor.resize(static_cast<size_t>(n) * p);
+    model.EvaluateMany(n, data.x.data(), params.data(), r->data(),
+                       jac ? j_rowmajor.data() : nullptr);
+    for (int i = 0; i < n; ++i) {
+      const double w = sqrt_w.empty() ? 1.0 : sqrt_w[i];
+      (*r)[i] = w * (data.y[i] - (*r)[i]);
+    }
+    if (jac) {
+      *jac =
+          Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                   Eigen::RowMajor>>(j_rowmajor.data(), n, p);
+      if (!sqrt_w.empty())
+        *jac =
+            Eigen::Map<const Eigen::VectorXd>(sqrt_w.data(), n).asDiagonal() *
+            *jac;
+    }
+  };
+
+  std::vector<double> r;
+  double loss_scale = options.loss_scale;
+  if (options.loss != LossType::kNone && !(loss_scale > 0.0)) {
+    residuals_at(start, &r, nullptr);
+    std::vector<double> a(n);
+    for (int i = 0; i < n; ++i) a[i] = std::abs(r[i]);
+    loss_scale = 1.345 * 1.4826 * Median(a);
+    if (!(loss_scale > 0.0) || !std::isfinite(loss_scale)) loss_scale = 1.0;
+  }
+  s.loss_scale = options.loss == LossType::kNone ? 0.0 : loss_scale;
+
+  std::vector<double> params = start;
+  ceres::Problem::Options problem_options;
+  problem_options.enable_fast_removal = false;
+  ceres::Problem problem(problem_options);
+  if (options.loss == LossType::kNone) {
+    problem.AddResidualBlock(new BatchCost(model, data, 0, n, sqrt_w), nullptr,
+                             params.data());
+  } else {
+    // A robust loss acts on each residual, so each point is its own block.
+    for (int i = 0; i < n; ++i) {
+      ceres::LossFunction* loss = nullptr;
+      switch (options.loss) {
+        case LossType::kHuber:
+          loss = new ceres::HuberLoss(loss_scale);
+          break;
+        case LossType::kCauchy:
+          loss = new ceres::CauchyLoss(loss_scale);
+          break;
+        case LossType::kSoftL1:
+          loss = new ceres::SoftLOneLoss(loss_scale);
+          break;
+        case LossType::kNone:
+          break;
+      }
+      problem.AddResidualBlock(new BatchCost(model, data, i, 1, sqrt_w), loss,
+                               params.data());
+    }
+  }
+  for (int k = 0; k < p; ++k) {
+    if (!options.lower_bounds.empty() && std::isfinite(options.lower_bounds[k]))
+      problem.SetParameterLowerBound(params.data(), k, options.lower_bounds[k]);
+    if (!options.upper_bounds.empty() && std::isfinite(options.upper_bounds[k]))
+      problem.SetParameterUpperBound(params.data(), k, options.upper_bounds[k]);
+  }
+
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_num_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = options.gradient_tolerance;
+  so.parameter_tolerance = options.parameter_tolerance;
+  so.initial_trust_region_radius = 1e4;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  ceres::Solver::Summary cs;
+  ceres::Solve(so, &problem, &cs);
+
+  s.parameters = params;
+  s.termination = ceres::TerminationTypeToString(cs.termination_type);
+  s.message = cs.message;
+  s.iterations = static_cast<int>(cs.iterations.size()) - 1;
+  s.initial_cost = cs.initial_cost;
+  s.final_cost = cs.final_cost;
+  s.converged =
+      cs.termination_type == ceres::CONVERGENCE && cs.IsSolutionUsable();
+  if (cs.termination_type == ceres::NO_CONVERGENCE) {
+    s.message = "did not converge in " + std::to_string(s.iterations) +
+                " iterations: " + cs.message;
+  }
+
+  // Statistics at the solution from our own evaluation (no loss applied).
+  Eigen::MatrixXd jac;
+  residuals_at(params, &r, &jac);
+  double rss = 0.0;
+  for (double v : r) rss += v * v;
+  s.rss = rss;
+  if (!std::isfinite(rss)) s.converged = false;
+  const double s2 = rss / s.dof;
+  s.residual_std_error = std::sqrt(s2);
+  double sum_log_w = 0.0, wsum = 0.0, wy = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double w = data.weights.empty() ? 1.0 : data.weights[i];
+    sum_log_w += std::log(w);
+    wsum += w;
+    wy += w * data.y[i];
+  }
+  const double ybar = wy / wsum;
+  double sst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double w = data.weights.empty() ? 1.0 : data.weights[i];
+    sst += w * (data.y[i] - ybar) * (data.y[i] - ybar);
+  }
+  s.r2 = sst > 0.0 ? 1.0 - rss / sst : kNaN;
+  s.log_likelihood =
+      -0.5 * n * (std::log(2.0 * M_PI) + 1.0 - std::log(n) + std::log(rss)) +
+      0.5 * sum_log_w;
+  s.aic = -2.0 * s.log_likelihood + 2.0 * (p + 1);
+  s.bic = -2.0 * s.log_likelihood + std::log(n) * (p + 1);
+
+  // Covariance (J^T J)^-1 s^2 from the SVD of the column-scaled Jacobian;
+  // scaling keeps badly scaled parameters (NIST Misra1b, Bennett5) from
+  // looking singular.
+  double variance = options.scale_covariance ? s2 : 1.0;
+  if (options.loss != LossType::kNone) {
+    // Robust fit: rows weighted by rho'(s) as in IRLS; an approximation.
+    double wrss = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double sq = r[i] * r[i];
+      double rho[3];
+      const double a2 = loss_scale * loss_scale;
+      switch (options.loss) {
+        case LossType::kHuber:
+          ceres::HuberLoss(loss_scale).Evaluate(sq, rho);
+          break;
+        case LossType::kCauchy:
+          ceres::CauchyLoss(loss_scale).Evaluate(sq, rho);
+          break;
+        case LossType::kSoftL1:
+          ceres::SoftLOneLoss(loss_scale).Evaluate(sq, rho);
+          break;
+        case LossType::kNone:
+          rho[1] = 1.0;
+          break;
+      }
+      (void)a2;
+      const double w = std::max(rho[1], 0.0);
+      jac.row(i) *= std::sqrt(w);
+      wrss += w * sq;
+    }
+    if (options.scale_covariance) variance = wrss / s.dof;
+    s.covariance_message =
+        "robust fit: standard errors are approximate (IRLS weights)";
+  }
+  Eigen::VectorXd col = jac.colwise().norm().transpose();
+  std::vector<std::string> degenerate;
+  for (int k = 0; k < p; ++k) {
+    if (!(col[k] > 0.0) || !std::isfinite(col[k])) {
+      degenerate.push_back(s.parameter_names[k]);
+      col[k] = 1.0;
+    }
+  }
+  // A parameter whose 100 % change moves the fitted values by less than
+  // 1e-10 of the data has no influence (BoxBOD start 1 ends with
+  // exp(-b2 x) ~ 0); column scaling alone would hide it.
+  double y_norm = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double w = sqrt_w.empty() ? 1.0 : sqrt_w[i];
+    y_norm += w * w * data.y[i] * data.y[i];
+  }
+  y_norm = std::sqrt(y_norm);
+  for (int k = 0; k < p; ++k) {
+    if (params[k] != 0.0 && degenerate.size() < static_cast<size_t>(p) &&
+        col[k] * std::abs(params[k]) < 1e-10 * y_norm &&
+        std::find(degenerate.begin(), degenerate.end(), s.parameter_names[k]) ==
+            degenerate.end()) {
+      degenerate.push_back(s.parameter_names[k]);
+    }
+  }
+  const Eigen::MatrixXd js = jac * col.cwiseInverse().asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd;
+  bool regular = degenerate.empty() && js.allFinite();
+  if (regular) {
+    svd.compute(js, Eigen::ComputeThinV);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    if (!(sv[p - 1] > options.rank_tolerance * sv[0])) {
+      regular = false;
+      // The right singular vector of the smallest value names the
+      // parameters that cannot be told apart.
+      const Eigen::VectorXd v = svd.matrixV().col(p - 1);
+      for (int k = 0; k < p; ++k) {
+        if (std::abs(v[k]) > 0.3) degenerate.push_back(s.parameter_names[k]);
+      }
+    }
+  }
+  s.std_errors.assign(p, kNaN);
+  s.confidence_intervals.assign(p, {kNaN, kNaN});
+  s.covariance = Eigen::MatrixXd::Constant(p, p, kNaN);
+  s.correlation = Eigen::MatrixXd::Constant(p, p, kNaN);
+  if (regular) {
+    const Eigen::VectorXd inv_sv2 =
+        svd.singularValues().array().square().inverse();
+    const Eigen::MatrixXd& v = svd.matrixV();
+    Eigen::MatrixXd c = v * inv_sv2.asDiagonal() * v.transpose();
+    c = col.cwiseInverse().asDiagonal() * c * col.cwiseInverse().asDiagonal();
+    s.covariance = variance * c;
+    const double t = StudentTQuantile(options.confidence_level, s.dof);
+    for (int k = 0; k < p; ++k) {
+      s.std_errors[k] = std::sqrt(s.covariance(k, k));
+      s.confidence_intervals[k] = {params[k] - t * s.std_errors[k],
+                                   params[k] + t * s.std_errors[k]};
+    }
+    for (int a = 0; a < p; ++a)
+      for (int b = 0; b < p; ++b)
+        s.correlation(a, b) = c(a, b) / std::sqrt(c(a, a) * c(b, b));
+    s.covariance_ok = true;
+    for (int k = 0; k < p; ++k) {
+      const bool at_lower =
+          !options.lower_bounds.empty() && params[k] == options.lower_bounds[k];
+      const bool at_upper =
+          !options.upper_bounds.empty() && params[k] == options.upper_bounds[k];
+      if (at_lower || at_upper) {
+        s.covariance_message += (s.covariance_message.empty() ? "" : "; ") +
+                                s.parameter_names[k] +
+                                " is at its bound: its standard error ignores "
+                                "the bound";
+      }
+    }
+  } else {
+    std::string names;
+    for (const std::string& k : degenerate)
+      names += (names.empty() ? "" : ", ") + k;
+    s.covariance_message = "Jacobian is rank deficient at the solution (" +
+                           names + " not identifiable): no covariance";
+    if (s.converged) {
+      // A flat direction at the end means the point is not a regular
+      // minimum (BoxBOD from start 1): not a result.
+      s.converged = false;
+      s.termination = "RANK_DEFICIENT";
+      s.message = s.covariance_message;
+    }
+  }
+  s.time_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+  *summary = std::move(s);
+  return Status::Ok();
+}
+
+Status FitGroups(const Model& model,
+                 const FitData& data,
+                 const std::vector<std::string>& group_of_row,
+                 const FitOptions& options,
+                 GroupedFit* result) {
+  if (group_of_row.size() != data.y.size()) {
+    return Status::InvalidInput(
+        "grouped fit: " + std::to_string(group_of_row.size()) +
+        " group labels for " + std::to_string(data.y.size()) + " observations");
+  }
+  GroupedFit out;
+  Status st = FitCurve(model, data, options, &out.pooled);
+  if (!st.ok()) return st;
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<int>> rows;
+  for (size_t i = 0; i < group_of_row.size(); ++i) {
+    auto& v = rows[group_of_row[i]];
+    if (v.empty()) order.push_back(group_of_row[i]);
+    v.push_back(static_cast<int>(i));
+  }
+  for (const std::string& g : order) {
+    FitSummary s;
+    const FitData sub = SelectRows(data, model.NumInputs(), rows[g]);
+    Status gs = FitCurve(model, sub, options, &s);
+    if (!gs.ok()) {
+      s = FitSummary();
+      s.model = model.Name();
+      s.formula = model.Formula();
+      s.x_name = data.x_name;
+      s.y_name = data.y_name;
+      s.n = static_cast<int>(rows[g].size());
+      for (const ParameterInfo& pi : model.Parameters()) {
+        s.parameter_names.push_back(pi.name);
+        s.parameter_units.push_back(pi.unit);
+      }
+      s.num_parameters = model.NumParameters();
+      s.converged = false;
+      s.termination = "NOT_FITTED";
+      s.message = gs.message();
+    }
+    s.group = g;
+    out.groups.push_back(std::move(s));
+  }
+  *result = std::move(out);
+  return Status::Ok();
+}
+
+std::string FitSummary::BriefReport() const {
+  std::ostringstream o;
+  o.imbue(std::locale::classic());
+  o << model;
+  if (!group.empty()) o << " [" << group << "]";
+  o << " n=" << n << ":";
+  if (!converged) {
+    o << " NOT CONVERGED (" << termination << "): " << message;
+    return o.str();
+  }
+  for (size_t k = 0; k < parameters.size(); ++k)
+    o << " " << parameter_names[k] << "=" << Fmt(parameters[k]);
+  o << " RSE=" << Fmt(residual_std_error, 4) << " R2=" << Fmt(r2, 4) << " ("
+    << termination << ", " << iterations << " iterations)";
+  return o.str();
+}
+
+std::string FitSummary::FullReport() const {
+  std::ostringstream o;
+  o.imbue(std::locale::classic());
+  o << "Model: " << model << "   " << formula << "\n";
+  if (!group.empty()) o << "Group: " << group << "\n";
+  o << "Data: " << y_name << " against " << x_name << ", n = " << n
+    << ", p = " << num_parameters << ", dof = " << dof << "\n";
+  o << "Loss: " << ToString(loss);
+  if (loss != LossType::kNone) o << " (scale " << Fmt(loss_scale, 4) << ")";
+  o << "\n";
+  o << "Solver: Ceres Levenberg-Marquardt, DENSE_QR: " << termination
+    << " after " << iterations << " iterations (" << Fmt(time_seconds * 1e3, 3)
+    << " ms): " << message << "\n";
+  if (!converged) {
+    o << "The fit did NOT converge; no result is reported.\n";
+    return o.str();
+  }
+  const int level = static_cast<int>(std::round(confidence_level * 100));
+  o << "\n"
+    << std::left << std::setw(10) << "parameter" << std::right << std::setw(16)
+    << "estimate" << std::setw(14) << "std. error" << std::setw(30)
+    << (std::to_string(level) + "% confidence interval") << "\n";
+  for (size_t k = 0; k < parameters.size(); ++k) {
+    o << std::left << std::setw(10) << parameter_names[k] << std::right
+      << std::setw(16) << Fmt(parameters[k], 8) << std::setw(14)
+      << Fmt(std_errors[k], 4) << std::setw(14)
+      << Fmt(confidence_intervals[k].first, 6) << " .. " << std::left
+      << std::setw(12) << Fmt(confidence_intervals[k].second, 6) << std::right
+      << "\n";
+  }
+  if (!covariance_message.empty()) o << "Note: " << covariance_message << "\n";
+  if (covariance_ok && num_parameters > 1) {
+    o << "\nCorrelation of the estimates:\n";
+    for (int a = 0; a < correlation.rows(); ++a) {
+      o << "  " << std::left << std::setw(8) << parameter_names[a]
+        << std::right;
+      for (int b = 0; b <= a; ++b)
+        o << std::setw(9) << std::fixed << std::setprecision(4)
+          << correlation(a, b) << std::defaultfloat;
+      o << "\n";
+    }
+  }
+  o << "\nRSS = " << Fmt(rss, 8)
+    << "   residual standard error = " << Fmt(residual_std_error, 6) << " on "
+    << dof << " dof\n";
+  o << "R2 (1 - RSS/SST) = " << Fmt(r2, 6) << "\n";
+  o << "logLik = " << Fmt(log_likelihood, 8) << "   AIC = " << Fmt(aic, 8)
+    << "   BIC = " << Fmt(bic, 8) << "   (R convention, k = p + 1)\n";
+  return o.str();
+}
+
+std::string FitSummary::ToJson() const {
+  return SummaryToJsonObject(*this).dump(2);
+}
+
+std::string GroupedFitToJson(const GroupedFit& fit) {
+  Json j = SummaryToJsonObject(fit.pooled);
+  Json groups = Json::object();
+  for (const FitSummary& g : fit.groups)
+    groups[g.group] = SummaryToJsonObject(g);
+  j["groups"] = groups;
+  return j.dump(2);
+}
+
+Status FitSummaryFromJson(const std::string& json_text,
+                          const std::string& source,
+                          FitSummary* summary) {
+  Json j;
+  try {
+    j = Json::parse(json_text);
+  } catch (const std::exception& e) {
+    return Status::InvalidInput(source + ": not JSON: " + e.what());
+  }
+  if (!j.is_object())
+    return Status::InvalidInput(source + ": not a JSON object");
+  FitSummary s;
+  try {
+    if (!j.contains("model") || !j["model"].is_string())
+      return Status::InvalidInput(source + ": missing string 'model'");
+    s.model = j["model"].get<std::string>();
+    if (j.contains("formula") && j["formula"].is_string())
+      s.formula = j["formula"].get<std::string>();
+    if (j.contains("x") && j["x"].is_string())
+      s.x_name = j["x"].get<std::string>();
+    if (j.contains("y") && j["y"].is_string())
+      s.y_name = j["y"].get<std::string>();
+    if (!j.contains("params") || !j["params"].is_object())
+      return Status::InvalidInput(source + ": missing object 'params'");
+    for (const auto& [name, value] : j["params"].items()) {
+      if (!value.is_number())
+        return Status::InvalidInput(source + ": params." + name +
+                                    " is not a number");
+      s.parameter_names.push_back(name);
+      s.parameters.push_back(value.get<double>());
+    }
+    if (j.contains("std_errors") && j["std_errors"].is_object()) {
+      for (const std::string& name : s.parameter_names) {
+        const auto& v =
+            j["std_errors"].contains(name) ? j["std_errors"][name] : Json();
+        s.std_errors.push_back(v.is_number() ? v.get<double>() : kNaN);
+      }
+    }
+    if (j.contains("n") && j["n"].is_number_integer()) s.n = j["n"].get<int>();
+    if (j.contains("rss") && j["rss"].is_number())
+      s.rss = j["rss"].get<double>();
+    if (j.contains("converged") && j["converged"].is_boolean())
+      s.converged = j["converged"].get<bool>();
+    else
+      return Status::InvalidInput(source + ": missing boolean 'converged'");
+    if (j.contains("residual_std_error") && j["residual_std_error"].is_number())
+      s.residual_std_error = j["residual_std_error"].get<double>();
+    if (j.contains("r2") && j["r2"].is_number()) s.r2 = j["r2"].get<double>();
+  } catch (const std::exception& e) {
+    return Status::InvalidInput(source + ": " + e.what());
+  }
+  s.num_parameters = static_cast<int>(s.parameters.size());
+  *summary = std::move(s);
+  return Status::Ok();
+}
+
+}  // namespace plantkit

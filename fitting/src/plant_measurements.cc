@@ -1,0 +1,155 @@
+#include "plantkit/fitting/plant_measurements.h"
+
+#include <cmath>
+#include <iomanip>
+#include <locale>
+#include <sstream>
+
+#include "plantkit/data_formats/branch_type.h"
+
+namespace plantkit {
+namespace {
+
+std::string Number(double v) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+bool ParseNumber(const std::string& text, double* v) {
+  std::istringstream in(text);
+  in.imbue(std::locale::classic());
+  in >> *v;
+  return in && (in >> std::ws).eof() && std::isfinite(*v);
+}
+
+// Common walk: calls `row` for every node with a parent on a selected axis.
+template <typename RowFn>
+Status ForSelectedNodes(const PlantGraph& plant,
+                        const PlantMeasurementOptions& options,
+                        RowFn row) {
+  std::string error;
+  if (!options.IsValid(&error))
+    return Status::InvalidInput("measure options: " + error);
+  if (plant.empty()) return Status::InvalidInput("plant: no nodes");
+  if (!plant.IsValid(&error)) return Status::InvalidInput("plant: " + error);
+  BranchType wanted = BranchType::kTrunk;
+  if (!options.branch_type.empty() &&
+      !FromString(options.branch_type, &wanted)) {
+    return Status::InvalidInput("measure options: branch_type = '" +
+                                options.branch_type + "' is not a branch type");
+  }
+  const std::vector<Axis> axes = plant.Axes();
+  const std::vector<int> ranks = plant.RanksFromTop();
+  for (size_t a = 0; a < axes.size(); ++a) {
+    const Axis& axis = axes[a];
+    if (options.branch_order >= 0 && axis.order != options.branch_order)
+      continue;
+    if (!options.branch_type.empty() && axis.branch_type != wanted) continue;
+    for (int node : axis.nodes) {
+      if (plant.node(node).parent < 0) continue;  // the root ends no internode
+      row(static_cast<int>(a), axis, node, ranks[node]);
+    }
+  }
+  return Status::Ok();
+}
+
+std::vector<std::string> BaseCells(
+    const PlantGraph& plant, int a, const Axis& axis, int node, int rank) {
+  return {std::to_string(a),          std::to_string(axis.order),
+          ToString(axis.branch_type), std::to_string(node),
+          plant.node(node).label,     std::to_string(rank)};
+}
+
+std::string Selection(const PlantMeasurementOptions& o) {
+  std::string s;
+  if (o.branch_order >= 0) s += " of order " + std::to_string(o.branch_order);
+  if (!o.branch_type.empty()) s += " of type " + o.branch_type;
+  return s;
+}
+
+}  // namespace
+
+bool PlantMeasurementOptions::IsValid(std::string* error) const {
+  if (branch_order < -1) {
+    if (error)
+      *error =
+          "branch_order = " + std::to_string(branch_order) + " must be >= -1";
+    return false;
+  }
+  if (!(length_unit > 0.0) || !std::isfinite(length_unit)) {
+    if (error) *error = "length_unit = " + Number(length_unit) + " must be > 0";
+    return false;
+  }
+  if (!std::isfinite(leaf_inclination_factor)) {
+    if (error) *error = "leaf_inclination_factor must be finite";
+    return false;
+  }
+  return true;
+}
+
+Status MeasureInternodeLengths(const PlantGraph& plant,
+                               const PlantMeasurementOptions& options,
+                               MeasurementTable* table) {
+  MeasurementTable out;
+  out.columns = {"axis",
+                 "order",
+                 "branch_type",
+                 "node",
+                 "label",
+                 "rank",
+                 "internode_length_" + options.length_unit_name};
+  Status st = ForSelectedNodes(
+      plant, options, [&](int a, const Axis& axis, int node, int rank) {
+        std::vector<std::string> cells = BaseCells(plant, a, axis, node, rank);
+        cells.push_back(
+            Number(plant.InternodeLength(node) / options.length_unit));
+        out.rows.push_back(std::move(cells));
+      });
+  if (!st.ok()) return st;
+  if (out.rows.empty())
+    return Status::InvalidInput("plant: no internode on an axis" +
+                                Selection(options));
+  *table = std::move(out);
+  return Status::Ok();
+}
+
+Status MeasureLeafInclinations(const PlantGraph& plant,
+                               const PlantMeasurementOptions& options,
+                               MeasurementTable* table) {
+  MeasurementTable out;
+  out.columns = {"axis",  "order", "branch_type",         "node",
+                 "label", "rank",  "leaf_inclination_deg"};
+  std::string bad;
+  Status st = ForSelectedNodes(
+      plant, options, [&](int a, const Axis& axis, int node, int rank) {
+        const auto& f = plant.node(node).features;
+        const auto it = f.find(options.leaf_inclination_feature);
+        if (it == f.end() || it->second.empty()) return;
+        double v = 0.0;
+        if (!ParseNumber(it->second, &v)) {
+          if (bad.empty())
+            bad = "node " + std::to_string(node) + " (" +
+                  plant.node(node).label + "): feature " +
+                  options.leaf_inclination_feature + " = '" + it->second +
+                  "' is not a number";
+          return;
+        }
+        std::vector<std::string> cells = BaseCells(plant, a, axis, node, rank);
+        cells.push_back(Number(v * options.leaf_inclination_factor));
+        out.rows.push_back(std::move(cells));
+      });
+  if (!st.ok()) return st;
+  if (!bad.empty()) return Status::InvalidInput("plant: " + bad);
+  if (out.rows.empty())
+    return Status::InvalidInput(
+        "plant: no node carries the leaf feature '" +
+        options.leaf_inclination_feature + "'" +
+        (Selection(options).empty() ? "" : " on an axis" + Selection(options)) +
+        " (were the leaves digitized?)");
+  *table = std::move(out);
+  return Status::Ok();
+}
+
+}  // namespace plantkit
