@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "plantkit/data_formats/ply_encoding.h"
 #include "plantkit/data_formats/scene.h"
 #include "plantkit/data_formats/status.h"
 
@@ -54,7 +55,7 @@ const char* ToString(GltfNodeLayout layout);
 bool FromString(const std::string& text, GltfNodeLayout* layout);
 
 /// Encoding of PLY output.
-enum class PlyEncoding { kBinaryLittleEndian, kAscii };
+// PlyEncoding: plantkit/data_formats/ply_encoding.h (shared with the other PLY writer).
 const char* ToString(PlyEncoding encoding);
 /// "binary_little_endian" or "ascii"; false on anything else.
 bool FromString(const std::string& text, PlyEncoding* encoding);
