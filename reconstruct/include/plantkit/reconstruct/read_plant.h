@@ -1,0 +1,51 @@
+#ifndef PLANTKIT_RECONSTRUCT_READ_PLANT_H_
+#define PLANTKIT_RECONSTRUCT_READ_PLANT_H_
+
+/// \file
+/// One entry point for every plant file: the format follows the extension
+/// (case-insensitive):
+///   .txt   digitizer text, through the measurement regulation
+///          (plantkit/reconstruct/measurement_regulation.h)
+///   .mtg   MTG coding file (plantkit/reconstruct/plant_from_mtg.h)
+///   .json  PlantGraph JSON (plantkit/data_formats/plant_graph_json.h)
+///   .ply   PLY skeleton (plantkit/data_formats/ply_skeleton.h)
+/// Any other extension: kInvalidInput naming the file.
+
+#include <string>
+
+#include "plantkit/data_formats/plant_graph.h"
+#include "plantkit/data_formats/status.h"
+#include "plantkit/reconstruct/measurement_regulation.h"
+#include "plantkit/reconstruct/plant_from_mtg.h"
+
+namespace plantkit {
+
+struct ReadPlantOptions {
+  MeasurementRegulationOptions regulation;  ///< for .txt
+  PlantFromMtgOptions mtg;                  ///< for .mtg
+
+  /// False with the bad field ("regulation.insertion_tolerance = -1 ...").
+  bool IsValid(std::string* error) const;
+};
+
+/// What ReadPlant did.
+struct ReadPlantSummary {
+  /// "digitizer", "mtg", "plant_graph_json", "ply_skeleton".
+  std::string format;
+  PlantFromMtgSummary mtg;  ///< filled for .mtg
+};
+
+/// The file extensions ReadPlant understands, e.g. for a --help text:
+/// ".txt, .mtg, .json, .ply".
+std::string ReadPlantExtensions();
+
+/// Reads any plant file into *graph (replaced). Errors name the file and,
+/// when the format has them, the line.
+Status ReadPlant(const std::string& path,
+                 const ReadPlantOptions& options,
+                 PlantGraph* graph,
+                 ReadPlantSummary* summary = nullptr);
+
+}  // namespace plantkit
+
+#endif  // PLANTKIT_RECONSTRUCT_READ_PLANT_H_
