@@ -1,0 +1,367 @@
+#include "plantkit/modeling/internode_segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace plantkit {
+namespace {
+
+constexpr long kMaxNodes = 10000000;  // guards against absurd options
+
+// Deterministic uniform value in [-1, 1] (independent of the standard
+// library's distribution implementation, so output is identical everywhere).
+double UniformSigned(std::mt19937_64* rng) {
+  const double u01 =
+      static_cast<double>((*rng)() >> 11) * (1.0 / 9007199254740992.0);
+  return 2.0 * u01 - 1.0;
+}
+
+// Multiplies lengths by (1 + v u) with zero length-weighted mean u in [-1, 1],
+// so their sum is unchanged.
+void ApplyVariation(double variation_percent,
+                    std::mt19937_64* rng,
+                    std::vector<double>* lengths) {
+  if (variation_percent <= 0.0 || lengths->empty()) return;
+  std::vector<double> u(lengths->size());
+  double weighted = 0.0, total = 0.0;
+  for (size_t i = 0; i < u.size(); ++i) {
+    u[i] = UniformSigned(rng);
+    weighted += (*lengths)[i] * u[i];
+    total += (*lengths)[i];
+  }
+  if (total <= 0.0) return;
+  const double mean = weighted / total;
+  double max_abs = 0.0;
+  for (double& x : u) {
+    x -= mean;
+    max_abs = std::max(max_abs, std::abs(x));
+  }
+  const double scale = max_abs > 1.0 ? 1.0 / max_abs : 1.0;
+  const double v = variation_percent / 100.0;
+  for (size_t i = 0; i < u.size(); ++i) (*lengths)[i] *= 1.0 + v * u[i] * scale;
+}
+
+// An axis polyline: point k is a node of the input (ids[k]); s[k] arc length.
+struct Polyline {
+  std::vector<int> ids;
+  std::vector<double> s;
+  double length() const { return s.back(); }
+};
+
+struct NewNode {
+  double s = 0.0;     // arc length along the axis polyline
+  int original = -1;  // input node kept here, -1 for a new node
+};
+
+}  // namespace
+
+const char* ToString(SegmentationMode mode) {
+  return mode == SegmentationMode::kEqual ? "equal" : "allometric";
+}
+
+bool FromString(const std::string& name, SegmentationMode* mode) {
+  if (name == "equal") {
+    *mode = SegmentationMode::kEqual;
+    return true;
+  }
+  if (name == "allometric") {
+    *mode = SegmentationMode::kAllometric;
+    return true;
+  }
+  return false;
+}
+
+bool InternodeSegmentationOptions::IsValid(std::string* error) const {
+  std::ostringstream why;
+  if (mode == SegmentationMode::kEqual && internode_count <= 0 &&
+      !(std::isfinite(internode_length) && internode_length > 0.0)) {
+    why << "internode_length = " << internode_length << " (must be > 0 m)";
+  } else if (internode_count < 0) {
+    why << "internode_count = " << internode_count << " (must be >= 0)";
+  } else if (!std::isfinite(p1) || !std::isfinite(p2) || !std::isfinite(p3)) {
+    why << "p1, p2, p3 = " << p1 << ", " << p2 << ", " << p3
+        << " (must be finite)";
+  } else if (mode == SegmentationMode::kAllometric && !(p1 + p2 + p3 > 0.0)) {
+    why << "p1 + p2 + p3 = " << p1 + p2 + p3
+        << " (the tip internode y(1) must be > 0 cm)";
+  } else if (max_internodes_per_axis < 1) {
+    why << "max_internodes_per_axis = " << max_internodes_per_axis
+        << " (must be >= 1)";
+  } else if (!(std::isfinite(variation_percent) && variation_percent >= 0.0 &&
+               variation_percent < 100.0)) {
+    why << "variation_percent = " << variation_percent
+        << " (must be in [0, 100))";
+  }
+  if (why.str().empty()) return true;
+  if (error) *error = why.str();
+  return false;
+}
+
+double AllometricInternodeLength(const InternodeSegmentationOptions& options,
+                                 int rank_from_top) {
+  const double x = rank_from_top;
+  return (options.p1 * x * x + options.p2 * x + options.p3) / 100.0;
+}
+
+std::string InternodeSegmentationSummary::BriefReport() const {
+  int internodes = 0;
+  for (const AxisSegmentation& a : axes) internodes += a.internodes;
+  std::ostringstream out;
+  out << axes.size() << " axes: " << original_nodes << " -> " << nodes
+      << " nodes, " << internodes << " internodes";
+  return out.str();
+}
+
+Status SegmentInternodes(const PlantGraph& input,
+                         const InternodeSegmentationOptions& options,
+                         PlantGraph* output,
+                         InternodeSegmentationSummary* summary) {
+  std::string error;
+  if (!options.IsValid(&error)) {
+    return Status::InvalidInput("internode segmentation options: " + error);
+  }
+  if (input.empty())
+    return Status::InvalidInput("internode segmentation: empty plant graph");
+  if (!input.IsValid(&error)) {
+    return Status::InvalidInput(
+        "internode segmentation: invalid plant graph: " + error);
+  }
+  if (output == &input) {
+    return Status::InvalidInput(
+        "internode segmentation: output must not be the input");
+  }
+  InternodeSegmentationSummary local;
+  InternodeSegmentationSummary& sum = summary ? *summary : local;
+  sum = InternodeSegmentationSummary();
+  sum.original_nodes = input.size();
+
+  std::mt19937_64 rng(options.seed);
+  const std::vector<Axis> axes = input.Axes();
+  auto bears_branches = [&](int i) {
+    const int successor = input.Successor(i) >= 0 ? 1 : 0;
+    return static_cast<int>(input.Children(i).size()) > successor;
+  };
+
+  PlantGraph out;
+  // Input node -> output node that its branches are borne by.
+  std::vector<int> attach(input.size(), -1);
+  long total_nodes = 0;
+
+  for (size_t a = 0; a < axes.size(); ++a) {
+    const Axis& axis = axes[a];
+    Polyline poly;
+    if (axis.base_node >= 0) poly.ids.push_back(axis.base_node);
+    poly.ids.insert(poly.ids.end(), axis.nodes.begin(), axis.nodes.end());
+    poly.s.push_back(0.0);
+    for (size_t k = 1; k < poly.ids.size(); ++k) {
+      poly.s.push_back(poly.s.back() + (input.node(poly.ids[k]).position -
+                                        input.node(poly.ids[k - 1]).position)
+                                           .norm());
+    }
+    const double L = poly.length();
+    AxisSegmentation info;
+    info.axis = static_cast<int>(a);
+    info.original_internodes = static_cast<int>(poly.ids.size()) - 1;
+    info.length = L;
+
+    // The nodes of the new axis as arc lengths (for a branch, the bearing node
+    // at s = 0 is not part of it).
+    std::vector<NewNode> nodes;
+    if (axis.base_node < 0) nodes.push_back({0.0, poly.ids[0]});
+
+    if (L <= 0.0 || poly.ids.size() < 2) {
+      // Nothing to divide (a single node or zero length): keep the axis.
+      for (size_t k = 1; k < poly.ids.size(); ++k)
+        nodes.push_back({poly.s[k], poly.ids[k]});
+    } else if (options.mode == SegmentationMode::kEqual) {
+      const int segments = static_cast<int>(poly.ids.size()) - 1;
+      std::vector<long> count(segments, 1);
+      if (options.internode_count > 0) {
+        std::vector<std::pair<double, int>> remainder;
+        long assigned = 0;
+        for (int k = 0; k < segments; ++k) {
+          const double q =
+              options.internode_count * (poly.s[k + 1] - poly.s[k]) / L;
+          count[k] = std::max(1L, static_cast<long>(std::floor(q)));
+          assigned += count[k];
+          remainder.emplace_back(-(q - std::floor(q)), k);
+        }
+        std::stable_sort(remainder.begin(), remainder.end());
+        for (size_t r = 0;
+             r < remainder.size() && assigned < options.internode_count; ++r) {
+          ++count[remainder[r].second];
+          ++assigned;
+        }
+      } else {
+        for (int k = 0; k < segments; ++k) {
+          const double q =
+              (poly.s[k + 1] - poly.s[k]) / options.internode_length;
+          if (q > kMaxNodes) {
+            return Status::InvalidInput(
+                "internode segmentation: internode_length = " +
+                std::to_string(options.internode_length) +
+                " m would create too many internodes");
+          }
+          count[k] = std::max(1L, std::lround(q));
+        }
+      }
+      for (int k = 0; k < segments; ++k) {
+        total_nodes += count[k];
+        if (total_nodes > kMaxNodes) {
+          return Status::InvalidInput("internode segmentation: more than " +
+                                      std::to_string(kMaxNodes) + " nodes");
+        }
+        const double seg = poly.s[k + 1] - poly.s[k];
+        std::vector<double> lengths(count[k], seg / count[k]);
+        ApplyVariation(options.variation_percent, &rng, &lengths);
+        double s = poly.s[k];
+        for (long j = 0; j + 1 < count[k]; ++j) {
+          s += lengths[j];
+          nodes.push_back({s, -1});
+        }
+        nodes.push_back({poly.s[k + 1], poly.ids[k + 1]});
+      }
+    } else {
+      // Allometric: lengths by rank from the top, y(1) at the tip.
+      std::vector<double> law;  // law[x - 1] = y(x) [m]
+      double sum_y = 0.0;
+      int best_n = 1;
+      for (int x = 1; x <= options.max_internodes_per_axis; ++x) {
+        if (x > kMaxNodes) {
+          return Status::InvalidInput(
+              "internode segmentation: the law p1, p2, p3 needs more than " +
+              std::to_string(kMaxNodes) + " internodes to fill an axis");
+        }
+        const double y = AllometricInternodeLength(options, x);
+        if (!(y > 0.0)) break;
+        law.push_back(y);
+        const double previous = sum_y;
+        sum_y += y;
+        best_n = x;
+        if (sum_y >= L) {
+          if (x > 1 && L - previous < sum_y - L) {
+            best_n = x - 1;
+            law.pop_back();
+            sum_y = previous;
+          }
+          break;
+        }
+      }
+      info.scale = L / sum_y;
+      // From the base: ranks best_n, ..., 1.
+      std::vector<double> lengths;
+      for (int x = best_n; x >= 1; --x)
+        lengths.push_back(law[x - 1] * info.scale);
+      ApplyVariation(options.variation_percent, &rng, &lengths);
+      std::vector<NewNode> bounds;  // interior boundaries, then the tip
+      double s = 0.0;
+      for (size_t j = 0; j + 1 < lengths.size(); ++j) {
+        s += lengths[j];
+        bounds.push_back({s, -1});
+      }
+      bounds.push_back({L, poly.ids.back()});
+      // Original nodes bearing branches (not the tip, which is always kept).
+      for (size_t k = 1; k + 1 < poly.ids.size(); ++k) {
+        const int id = poly.ids[k];
+        if (!bears_branches(id)) continue;
+        const double sk = poly.s[k];
+        if (options.keep_branch_nodes) {
+          size_t best = 0;
+          for (size_t j = 1; j < bounds.size(); ++j) {
+            if (std::abs(bounds[j].s - sk) < std::abs(bounds[best].s - sk))
+              best = j;
+          }
+          const bool is_tip = best + 1 == bounds.size();
+          if (!is_tip && bounds[best].original < 0) {
+            bounds[best] = {sk, id};
+          } else {
+            auto at = std::upper_bound(
+                bounds.begin(), bounds.end(), sk,
+                [](double v, const NewNode& n) { return v < n.s; });
+            bounds.insert(at, {sk, id});
+          }
+          ++info.kept_branch_nodes;
+        }
+      }
+      total_nodes += static_cast<long>(bounds.size());
+      nodes.insert(nodes.end(), bounds.begin(), bounds.end());
+    }
+
+    // Emit the axis.
+    const BranchType type = input.node(axis.nodes.front()).branch_type;
+    std::vector<int> emitted;
+    int segment = 0;
+    for (size_t j = 0; j < nodes.size(); ++j) {
+      const NewNode& nn = nodes[j];
+      int index;
+      if (nn.original >= 0) {
+        const PlantNode& src = input.node(nn.original);
+        if (j == 0 && axis.base_node < 0) {
+          index = out.AddRoot(src.position, src.radius, src.branch_type);
+        } else {
+          const int parent = j == 0 ? attach[axis.base_node] : emitted.back();
+          index = out.AddNode(parent,
+                              j == 0 ? EdgeType::kBranch : EdgeType::kSuccessor,
+                              src.position, src.radius, src.branch_type);
+        }
+        out.mutable_node(index).label = src.label;
+        out.mutable_node(index).features = src.features;
+      } else {
+        // A point on the polyline at arc nn.s, radius interpolated.
+        while (segment + 2 < static_cast<int>(poly.s.size()) &&
+               poly.s[segment + 1] < nn.s) {
+          ++segment;
+        }
+        const double s0 = poly.s[segment], s1 = poly.s[segment + 1];
+        const double t =
+            s1 > s0 ? std::clamp((nn.s - s0) / (s1 - s0), 0.0, 1.0) : 0.0;
+        const PlantNode& n0 = input.node(poly.ids[segment]);
+        const PlantNode& n1 = input.node(poly.ids[segment + 1]);
+        const Eigen::Vector3d p = n0.position + t * (n1.position - n0.position);
+        const double r = n0.radius + t * (n1.radius - n0.radius);
+        const int parent = j == 0 ? attach[axis.base_node] : emitted.back();
+        index = out.AddNode(parent,
+                            j == 0 ? EdgeType::kBranch : EdgeType::kSuccessor,
+                            p, r, type);
+        out.mutable_node(index).features["segmented"] = "1";
+      }
+      emitted.push_back(index);
+    }
+    info.internodes =
+        static_cast<int>(emitted.size()) - (axis.base_node < 0 ? 1 : 0);
+    for (size_t j = 0; j < emitted.size(); ++j) {
+      if (j == 0 && axis.base_node >= 0) {
+        info.chord_length += out.InternodeLength(emitted[j]);
+      } else if (j > 0) {
+        info.chord_length += out.InternodeLength(emitted[j]);
+      }
+    }
+    // Where the branches of this axis's original nodes go.
+    for (size_t k = (axis.base_node >= 0 ? 1 : 0); k < poly.ids.size(); ++k) {
+      const int id = poly.ids[k];
+      int found = -1;
+      for (size_t j = 0; j < nodes.size(); ++j) {
+        if (nodes[j].original == id) found = static_cast<int>(j);
+      }
+      if (found < 0 && bears_branches(id)) {
+        // Re-attach to the new node nearest along the curve.
+        found = 0;
+        for (size_t j = 1; j < nodes.size(); ++j) {
+          if (std::abs(nodes[j].s - poly.s[k]) <
+              std::abs(nodes[found].s - poly.s[k])) {
+            found = static_cast<int>(j);
+          }
+        }
+      }
+      if (found >= 0) attach[id] = emitted[found];
+    }
+    sum.axes.push_back(info);
+  }
+  sum.nodes = out.size();
+  *output = std::move(out);
+  return Status::Ok();
+}
+
+}  // namespace plantkit

@@ -1,0 +1,227 @@
+#include "plantkit/modeling/internode_segmentation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/test_util.h"
+#include "plantkit/reconstruct/measurement_regulation.h"
+
+namespace plantkit {
+namespace {
+
+// A straight vertical trunk of `length` m drawn with the given coarse points
+// (z values).
+PlantGraph StraightTrunk(const std::vector<double>& z) {
+  PlantGraph g;
+  g.AddRoot(Eigen::Vector3d(0, 0, z[0]), 0.02);
+  for (size_t i = 1; i < z.size(); ++i) {
+    g.AddNode(static_cast<int>(i) - 1, EdgeType::kSuccessor,
+              Eigen::Vector3d(0, 0, z[i]), 0.02 - 0.01 * z[i]);
+  }
+  return g;
+}
+
+std::vector<double> TrunkInternodes(const PlantGraph& g) {
+  std::vector<double> lengths;
+  const std::vector<Axis> axes = g.Axes();
+  for (int k : axes[0].nodes) {
+    if (k != 0) lengths.push_back(g.InternodeLength(k));
+  }
+  return lengths;
+}
+
+PlantGraph YoungApple() {
+  PlantGraph g;
+  Status s = ReadPlantGraphFromDigitizerFile(
+      testing::DataPath("digitizer/young_apple.txt"),
+      MeasurementRegulationOptions(), &g);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  return g;
+}
+
+TEST(InternodeSegmentation, EqualByLengthSplitsEachSegment) {
+  const PlantGraph in = StraightTrunk({0.0, 0.3, 1.0});
+  InternodeSegmentationOptions o;
+  o.mode = SegmentationMode::kEqual;
+  o.internode_length = 0.1;
+  PlantGraph out;
+  InternodeSegmentationSummary summary;
+  ASSERT_TRUE(SegmentInternodes(in, o, &out, &summary).ok());
+  // 0.3 m -> 3 internodes, 0.7 m -> 7.
+  ASSERT_EQ(out.size(), 11);
+  for (double l : TrunkInternodes(out)) EXPECT_NEAR(l, 0.1, 1e-12);
+  EXPECT_NEAR(out.TotalLength(), 1.0, 1e-12);
+  EXPECT_EQ(out.node(0).position, in.node(0).position);
+  EXPECT_EQ(out.node(10).position, in.node(2).position);
+  EXPECT_EQ(out.node(3).position, in.node(1).position);  // original kept
+  // Radius interpolated along the arc: 0.02 - 0.01 z.
+  EXPECT_NEAR(out.node(5).radius, 0.02 - 0.01 * 0.5, 1e-12);
+  ASSERT_EQ(summary.axes.size(), 1u);
+  EXPECT_EQ(summary.axes[0].internodes, 10);
+  EXPECT_EQ(summary.axes[0].original_internodes, 2);
+}
+
+TEST(InternodeSegmentation, EqualByCountSharesByLength) {
+  const PlantGraph in = StraightTrunk({0.0, 0.3, 1.0});
+  InternodeSegmentationOptions o;
+  o.mode = SegmentationMode::kEqual;
+  o.internode_count = 5;
+  PlantGraph out;
+  ASSERT_TRUE(SegmentInternodes(in, o, &out, nullptr).ok());
+  // Quotas 1.5 and 3.5: floors 1 and 3, the tie on the remainder goes to the
+  // first segment -> 2 + 3.
+  const std::vector<double> l = TrunkInternodes(out);
+  ASSERT_EQ(l.size(), 5u);
+  EXPECT_NEAR(l[0], 0.15, 1e-12);
+  EXPECT_NEAR(l[1], 0.15, 1e-12);
+  for (int i = 2; i < 5; ++i) EXPECT_NEAR(l[i], 0.7 / 3.0, 1e-12);
+}
+
+TEST(InternodeSegmentation, AllometricFollowsTheAppleLaw) {
+  // 50 cm trunk. Apple law y(x) = -0.06 x^2 + 0.821 x + 3.707 cm, worked by
+  // hand: y(1..9) = 4.468 5.109 5.630 6.031 6.312 6.473 6.514 6.435 6.236;
+  // S8 = 46.972 (3.028 short of 50), S9 = 53.208 (3.208 over): 8 internodes,
+  // scaled by 50 / 46.972.
+  const double y[] = {4.468, 5.109, 5.630, 6.031, 6.312, 6.473, 6.514, 6.435};
+  const PlantGraph in = StraightTrunk({0.0, 0.2, 0.5});
+  InternodeSegmentationOptions o;  // allometric apple defaults
+  PlantGraph out;
+  InternodeSegmentationSummary summary;
+  ASSERT_TRUE(SegmentInternodes(in, o, &out, &summary).ok());
+  const std::vector<double> l = TrunkInternodes(out);  // base to tip
+  ASSERT_EQ(l.size(), 8u);
+  for (int x = 1; x <= 8; ++x) {
+    EXPECT_NEAR(l[8 - x], y[x - 1] / 100.0 * 50.0 / 46.972, 1e-12) << x;
+    EXPECT_NEAR(l[8 - x] / l[7], y[x - 1] / y[0], 1e-12) << x;
+  }
+  EXPECT_NEAR(out.TotalLength(), 0.5, 1e-12);
+  EXPECT_EQ(out.node(out.size() - 1).position, in.node(2).position);
+  EXPECT_NEAR(summary.axes[0].scale, 50.0 / 46.972, 1e-12);
+  // Ranks from the top of the new graph match the law's x.
+  const std::vector<int> rank = out.RanksFromTop();
+  EXPECT_EQ(rank[out.size() - 1], 1);
+  EXPECT_EQ(rank[1], 8);
+}
+
+TEST(InternodeSegmentation, VariationIsSeededAndBounded) {
+  const PlantGraph in = StraightTrunk({0.0, 0.4, 1.2});
+  InternodeSegmentationOptions o;
+  PlantGraph plain, a, b, c;
+  ASSERT_TRUE(SegmentInternodes(in, o, &plain, nullptr).ok());
+  o.variation_percent = 20.0;
+  o.seed = 7;
+  ASSERT_TRUE(SegmentInternodes(in, o, &a, nullptr).ok());
+  ASSERT_TRUE(SegmentInternodes(in, o, &b, nullptr).ok());
+  o.seed = 8;
+  ASSERT_TRUE(SegmentInternodes(in, o, &c, nullptr).ok());
+  ASSERT_EQ(a.size(), plain.size());
+  ASSERT_EQ(c.size(), plain.size());
+  bool differs = false;
+  for (int i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.node(i).position, b.node(i).position) << i;  // same seed
+    if ((a.node(i).position - c.node(i).position).norm() > 1e-6) differs = true;
+  }
+  EXPECT_TRUE(differs) << "seeds 7 and 8 gave the same internodes";
+  const std::vector<double> l0 = TrunkInternodes(plain);
+  const std::vector<double> la = TrunkInternodes(a);
+  double max_dev = 0.0;
+  for (size_t i = 0; i < l0.size(); ++i) {
+    const double dev = std::abs(la[i] / l0[i] - 1.0);
+    EXPECT_LE(dev, 0.20 + 1e-12) << i;
+    max_dev = std::max(max_dev, dev);
+  }
+  EXPECT_GT(max_dev, 0.05);  // the variation did something
+  EXPECT_NEAR(a.TotalLength(), 1.2, 1e-12);
+  EXPECT_EQ(a.node(a.size() - 1).position, in.node(2).position);
+}
+
+TEST(InternodeSegmentation, BranchNodesStayOnTheirBearingAxis) {
+  const PlantGraph in = YoungApple();
+  const std::vector<Axis> in_axes = in.Axes();
+  for (SegmentationMode mode :
+       {SegmentationMode::kEqual, SegmentationMode::kAllometric}) {
+    InternodeSegmentationOptions o;
+    o.mode = mode;
+    o.internode_length = 0.04;
+    o.variation_percent = 10.0;
+    PlantGraph out;
+    InternodeSegmentationSummary summary;
+    Status s = SegmentInternodes(in, o, &out, &summary);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    std::string error;
+    ASSERT_TRUE(out.IsValid(&error)) << error;
+    const std::vector<Axis> out_axes = out.Axes();
+    ASSERT_EQ(out_axes.size(), in_axes.size());
+    EXPECT_GT(out.size(), in.size());
+    for (size_t a = 0; a < in_axes.size(); ++a) {
+      EXPECT_EQ(out_axes[a].parent_axis, in_axes[a].parent_axis);
+      EXPECT_EQ(out_axes[a].branch_type, in_axes[a].branch_type);
+      // Same tip; a branch is borne by a node at its original bearing point.
+      EXPECT_EQ(out.node(out_axes[a].nodes.back()).position,
+                in.node(in_axes[a].nodes.back()).position);
+      if (in_axes[a].base_node >= 0) {
+        EXPECT_EQ(out.node(out_axes[a].base_node).position,
+                  in.node(in_axes[a].base_node).position)
+            << "axis " << a << " mode " << ToString(mode);
+      }
+    }
+    if (mode == SegmentationMode::kEqual) {
+      // Every original node kept: exact total length.
+      EXPECT_NEAR(out.TotalLength(), in.TotalLength(), 1e-12);
+    } else {
+      // Chords cut the corners of the polyline: never longer.
+      EXPECT_LE(out.TotalLength(), in.TotalLength() + 1e-12);
+      double arcs = 0.0;
+      for (const AxisSegmentation& as : summary.axes) arcs += as.length;
+      EXPECT_NEAR(arcs, in.TotalLength(), 1e-12);
+    }
+  }
+}
+
+TEST(InternodeSegmentation, WithoutKeepingBranchNodesChildrenReattachNearby) {
+  const PlantGraph in = YoungApple();
+  InternodeSegmentationOptions o;
+  o.keep_branch_nodes = false;
+  PlantGraph out;
+  ASSERT_TRUE(SegmentInternodes(in, o, &out, nullptr).ok());
+  const std::vector<Axis> in_axes = in.Axes();
+  const std::vector<Axis> out_axes = out.Axes();
+  ASSERT_EQ(out_axes.size(), in_axes.size());
+  for (size_t a = 1; a < in_axes.size(); ++a) {
+    // The new bearing node is on the bearing axis, within one internode
+    // (< 7 cm, the apple law's longest) of the original insertion.
+    const double d = (out.node(out_axes[a].base_node).position -
+                      in.node(in_axes[a].base_node).position)
+                         .norm();
+    EXPECT_LT(d, 0.07) << a;
+    EXPECT_EQ(out.AxisOfNodes()[out_axes[a].base_node],
+              out_axes[a].parent_axis);
+  }
+}
+
+TEST(InternodeSegmentationOptions, IsValidNamesTheField) {
+  InternodeSegmentationOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error));
+  o.variation_percent = 100;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("variation_percent = 100"), std::string::npos);
+  o = InternodeSegmentationOptions();
+  o.p1 = 0;
+  o.p2 = 0;
+  o.p3 = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("p1 + p2 + p3"), std::string::npos);
+  o = InternodeSegmentationOptions();
+  o.mode = SegmentationMode::kEqual;
+  o.internode_length = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("internode_length = 0"), std::string::npos);
+  PlantGraph out;
+  EXPECT_EQ(SegmentInternodes(StraightTrunk({0, 1}), o, &out, nullptr).code(),
+            StatusCode::kInvalidInput);
+}
+
+}  // namespace
+}  // namespace plantkit
