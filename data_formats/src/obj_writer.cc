@@ -1,11 +1,186 @@
+// Wavefront OBJ + MTL writer, plantkit frame (metres, Z up).
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+#include "plantkit/data_formats/atomic_file.h"
 #include "scene_io_internal.h"
 
 namespace plantkit {
 namespace internal {
+namespace {
 
-// Being written; says so instead of pretending.
-Status WriteObj(const std::string& path, const Scene&, const SceneWriteOptions&) {
-  return Status::Internal(path + ": WriteObj is not implemented yet");
+constexpr size_t kFlushBytes = 1 << 20;
+
+// OBJ/MTL names are single tokens for many readers.
+std::string Token(const std::string& name, const std::string& fallback) {
+  std::string out = name.empty() ? fallback : name;
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) <= ' ') c = '_';
+  }
+  return out;
+}
+
+// Node names may contain spaces (the rest of the line is the name) but not
+// line breaks.
+std::string OneLineName(const std::string& name, const std::string& fallback) {
+  std::string out = name.empty() ? fallback : name;
+  for (char& c : out) {
+    if (c == '\n' || c == '\r') c = '_';
+  }
+  return out;
+}
+
+void AppendMaterial(const std::string& name,
+                    const Material& m,
+                    std::string* out) {
+  *out += "newmtl " + name + "\n";
+  const auto line = [out](const char* key, std::initializer_list<float> v) {
+    *out += key;
+    for (float x : v) {
+      *out += ' ';
+      AppendFloat(x, out);
+    }
+    *out += '\n';
+  };
+  line("Ka", {0.0f, 0.0f, 0.0f});
+  line("Kd", {m.base_color[0], m.base_color[1], m.base_color[2]});
+  line("Ks", {0.04f, 0.04f, 0.04f});
+  // Blender's mapping between roughness and the Phong exponent.
+  line("Ns", {1000.0f * (1.0f - m.roughness) * (1.0f - m.roughness)});
+  line("d", {m.base_color[3]});
+  *out += "illum 2\n";
+  // PBR extension (Blender, tinyobjloader): exact roughness and metallic.
+  line("Pr", {m.roughness});
+  line("Pm", {m.metallic});
+  *out += '\n';
+}
+
+}  // namespace
+
+Status WriteObj(const std::string& path,
+                const Scene& scene,
+                const SceneWriteOptions& options) {
+  bool uses_default = false;
+  for (const SceneNode& node : scene.nodes) {
+    if (node.material < 0 && !node.mesh.empty()) uses_default = true;
+  }
+  const bool has_mtl = !scene.materials.empty();
+  std::vector<std::string> material_names;
+  for (size_t k = 0; k < scene.materials.size(); ++k) {
+    material_names.push_back(
+        Token(scene.materials[k].name, "material_" + std::to_string(k)));
+  }
+  const std::string mtl_path = WithoutExtension(path) + ".mtl";
+  const std::string mtl_file = StemOf(path) + ".mtl";
+  if (has_mtl) {
+    Status status = WriteFileAtomically(mtl_path, [&](std::ostream& out) {
+      std::string text = "# " + options.generator + "\n\n";
+      for (size_t k = 0; k < scene.materials.size(); ++k) {
+        AppendMaterial(material_names[k], scene.materials[k], &text);
+      }
+      // Nodes without a material must not inherit the previous `usemtl`.
+      if (uses_default) AppendMaterial("default", Material(), &text);
+      out << text;
+      return Status::Ok();
+    });
+    if (!status.ok()) return status;
+  }
+
+  Status status = WriteFileAtomically(
+      path,
+      [&](std::ostream& out) {
+        std::string text;
+        text.reserve(kFlushBytes + 4096);
+        text += "# " + options.generator + "\n";
+        text += "# plantkit frame: metres, Z up\n";
+        if (has_mtl) text += "mtllib " + mtl_file + "\n";
+        std::uint64_t base = 1;  // OBJ indices are global and 1-based
+        for (size_t k = 0; k < scene.nodes.size(); ++k) {
+          const SceneNode& node = scene.nodes[k];
+          const TriangleMesh& mesh = node.mesh;
+          if (mesh.empty()) continue;
+          const bool normals = options.write_normals && !mesh.normals.empty();
+          const bool uvs = options.write_uvs && !mesh.uvs.empty();
+          text +=
+              "o " + OneLineName(node.name, "node_" + std::to_string(k)) + "\n";
+          for (const Eigen::Vector3f& p : mesh.positions) {
+            text += "v ";
+            AppendFloat(p.x(), &text);
+            text += ' ';
+            AppendFloat(p.y(), &text);
+            text += ' ';
+            AppendFloat(p.z(), &text);
+            text += '\n';
+            if (text.size() > kFlushBytes) {
+              out << text;
+              text.clear();
+            }
+          }
+          if (uvs) {
+            for (const Eigen::Vector2f& t : mesh.uvs) {
+              text += "vt ";
+              AppendFloat(t.x(), &text);
+              text += ' ';
+              AppendFloat(t.y(), &text);
+              text += '\n';
+              if (text.size() > kFlushBytes) {
+                out << text;
+                text.clear();
+              }
+            }
+          }
+          if (normals) {
+            for (const Eigen::Vector3f& n : mesh.normals) {
+              const Eigen::Vector3f u = UnitNormal(n);
+              text += "vn ";
+              AppendFloat(u.x(), &text);
+              text += ' ';
+              AppendFloat(u.y(), &text);
+              text += ' ';
+              AppendFloat(u.z(), &text);
+              text += '\n';
+              if (text.size() > kFlushBytes) {
+                out << text;
+                text.clear();
+              }
+            }
+          }
+          if (has_mtl) {
+            text += "usemtl ";
+            text += node.material >= 0 ? material_names[node.material]
+                                       : std::string("default");
+            text += '\n';
+          }
+          for (size_t i = 0; i < mesh.indices.size(); i += 3) {
+            text += 'f';
+            for (int c = 0; c < 3; ++c) {
+              const std::uint64_t v = base + mesh.indices[i + c];
+              text += ' ';
+              AppendUint(v, &text);
+              if (uvs || normals) {
+                text += '/';
+                if (uvs) AppendUint(v, &text);
+                if (normals) {
+                  text += '/';
+                  AppendUint(v, &text);
+                }
+              }
+            }
+            text += '\n';
+            if (text.size() > kFlushBytes) {
+              out << text;
+              text.clear();
+            }
+          }
+          base += mesh.positions.size();
+        }
+        out << text;
+        return Status::Ok();
+      },
+      /*binary=*/true);
+  if (!status.ok() && has_mtl) std::remove(mtl_path.c_str());
+  return status;
 }
 
 }  // namespace internal

@@ -1,11 +1,108 @@
+// PLY mesh writer: the scene merged into one mesh, plantkit frame (metres, Z
+// up). Vertex x y z [nx ny nz] [texture_u texture_v] as MeshLab (vcglib) and
+// VTK name them; face `list uchar uint vertex_indices`.
+#include <cstring>
+#include <ostream>
+
+#include "plantkit/data_formats/atomic_file.h"
 #include "scene_io_internal.h"
 
 namespace plantkit {
 namespace internal {
+namespace {
 
-// Being written; says so instead of pretending.
-Status WritePly(const std::string& path, const Scene&, const SceneWriteOptions&) {
-  return Status::Internal(path + ": WritePly is not implemented yet");
+constexpr size_t kFlushBytes = 1 << 20;
+
+// Little endian whatever the host order.
+void AppendLe32(std::uint32_t bits, std::string* out) {
+  const char bytes[4] = {static_cast<char>(bits & 0xff),
+                         static_cast<char>((bits >> 8) & 0xff),
+                         static_cast<char>((bits >> 16) & 0xff),
+                         static_cast<char>((bits >> 24) & 0xff)};
+  out->append(bytes, 4);
+}
+
+void AppendLeFloat(float value, std::string* out) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &value, 4);
+  AppendLe32(bits, out);
+}
+
+}  // namespace
+
+Status WritePly(const std::string& path,
+                const Scene& scene,
+                const SceneWriteOptions& options) {
+  const TriangleMesh mesh = scene.Merged();
+  const bool normals = options.write_normals && !mesh.normals.empty();
+  const bool uvs = options.write_uvs && !mesh.uvs.empty();
+  const bool binary = options.ply_encoding == PlyEncoding::kBinaryLittleEndian;
+  return WriteFileAtomically(
+      path,
+      [&](std::ostream& out) {
+        std::string text = "ply\nformat ";
+        text += ToString(options.ply_encoding);
+        text += " 1.0\ncomment generator " + options.generator + "\n";
+        text += "comment plantkit frame: metres, Z up\n";
+        text +=
+            "element vertex " + std::to_string(mesh.positions.size()) + "\n";
+        text += "property float x\nproperty float y\nproperty float z\n";
+        if (normals) {
+          text += "property float nx\nproperty float ny\nproperty float nz\n";
+        }
+        if (uvs) text += "property float texture_u\nproperty float texture_v\n";
+        text += "element face " + std::to_string(mesh.num_triangles()) + "\n";
+        text += "property list uchar uint vertex_indices\nend_header\n";
+        text.reserve(kFlushBytes + 256);
+        const auto value = [&](float v, bool last) {
+          if (binary) {
+            AppendLeFloat(v, &text);
+          } else {
+            AppendFloat(v, &text);
+            text += last ? '\n' : ' ';
+          }
+        };
+        for (size_t i = 0; i < mesh.positions.size(); ++i) {
+          const Eigen::Vector3f& p = mesh.positions[i];
+          value(p.x(), false);
+          value(p.y(), false);
+          value(p.z(), !normals && !uvs);
+          if (normals) {
+            const Eigen::Vector3f n = UnitNormal(mesh.normals[i]);
+            value(n.x(), false);
+            value(n.y(), false);
+            value(n.z(), !uvs);
+          }
+          if (uvs) {
+            value(mesh.uvs[i].x(), false);
+            value(mesh.uvs[i].y(), true);
+          }
+          if (text.size() > kFlushBytes) {
+            out << text;
+            text.clear();
+          }
+        }
+        for (size_t i = 0; i < mesh.indices.size(); i += 3) {
+          if (binary) {
+            text += static_cast<char>(3);
+            for (int c = 0; c < 3; ++c) AppendLe32(mesh.indices[i + c], &text);
+          } else {
+            text += '3';
+            for (int c = 0; c < 3; ++c) {
+              text += ' ';
+              AppendUint(mesh.indices[i + c], &text);
+            }
+            text += '\n';
+          }
+          if (text.size() > kFlushBytes) {
+            out << text;
+            text.clear();
+          }
+        }
+        out << text;
+        return Status::Ok();
+      },
+      /*binary=*/true);
 }
 
 }  // namespace internal

@@ -54,8 +54,7 @@ const char* ToString(GltfNodeLayout layout);
 /// "node_per_scene_node" or "merged"; false on anything else.
 bool FromString(const std::string& text, GltfNodeLayout* layout);
 
-/// Encoding of PLY output.
-// PlyEncoding: plantkit/data_formats/ply_encoding.h (shared with the other PLY writer).
+/// PlyEncoding (ply_encoding.h) is shared with the skeleton PLY writer.
 const char* ToString(PlyEncoding encoding);
 /// "binary_little_endian" or "ascii"; false on anything else.
 bool FromString(const std::string& text, PlyEncoding* encoding);

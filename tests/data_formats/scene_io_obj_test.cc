@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/test_util.h"
+#include "data_formats/scene_io_test_util.h"
+#include "plantkit/data_formats/scene_io.h"
+
+namespace plantkit {
+namespace {
+
+using testing::ExpectSameMesh;
+using testing::TempDir;
+using testing::ThreeNodeScene;
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int CountLines(const std::string& text, const std::string& prefix) {
+  int n = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(prefix, 0) == 0) ++n;
+  }
+  return n;
+}
+
+TEST(SceneIoObj, WritesObjAndMtlWithIndependentCounts) {
+  const std::string dir = TempDir("scene_io_obj_write");
+  ASSERT_TRUE(WriteScene(dir + "/tree.obj", ThreeNodeScene()).ok());
+  const std::string obj = ReadText(dir + "/tree.obj");
+  const std::string mtl = ReadText(dir + "/tree.mtl");
+  // 4x6, 2x2 and 1x2 grids: 35 + 9 + 6 vertices, 48 + 8 + 4 triangles.
+  EXPECT_EQ(CountLines(obj, "v "), 50);
+  EXPECT_EQ(CountLines(obj, "vt "), 50);
+  EXPECT_EQ(CountLines(obj, "vn "), 50);
+  EXPECT_EQ(CountLines(obj, "f "), 60);
+  EXPECT_EQ(CountLines(obj, "o "), 3);
+  EXPECT_EQ(CountLines(obj, "usemtl "), 3);
+  EXPECT_EQ(CountLines(obj, "mtllib tree.mtl"), 1);
+  EXPECT_NE(obj.find("o leaf_3\n"), std::string::npos);
+  EXPECT_NE(obj.find("usemtl bark\n"), std::string::npos);
+  // bark, leaf and the default for the flower, which has no material.
+  EXPECT_EQ(CountLines(mtl, "newmtl "), 3);
+  EXPECT_NE(mtl.find("newmtl leaf\nKa 0 0 0\nKd 0.1 0.6 0.1\n"),
+            std::string::npos)
+      << mtl;
+  EXPECT_NE(mtl.find("d 0.5\n"), std::string::npos);
+  EXPECT_NE(mtl.find("Pm 0.25\n"), std::string::npos);
+  // The first face of the second node refers to its own vertices, after the
+  // trunk's 35: grid vertex (0,0), (1,0), (1,1) -> 36, 37, 40.
+  EXPECT_NE(obj.find("f 36/36/36 37/37/37 40/40/40\n"), std::string::npos);
+}
+
+TEST(SceneIoObj, RoundTrip) {
+  const std::string dir = TempDir("scene_io_obj_round_trip");
+  const std::string path = dir + "/tree.obj";
+  const Scene scene = ThreeNodeScene();
+  ASSERT_TRUE(WriteScene(path, scene).ok());
+  Scene back;
+  const Status status = ReadScene(path, &back);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(back.nodes.size(), 3u);
+  ASSERT_EQ(back.materials.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_EQ(back.nodes[k].name, scene.nodes[k].name);
+    ExpectSameMesh(scene.nodes[k].mesh, back.nodes[k].mesh);
+  }
+  EXPECT_EQ(back.nodes[0].material, 0);
+  EXPECT_EQ(back.nodes[1].material, 1);
+  EXPECT_EQ(back.nodes[2].material, 2);
+  EXPECT_EQ(back.materials[2].name, "default");
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(back.materials[k].name, scene.materials[k].name);
+    EXPECT_TRUE(back.materials[k].base_color.isApprox(
+        scene.materials[k].base_color, 1e-6f));
+    EXPECT_FLOAT_EQ(back.materials[k].roughness, scene.materials[k].roughness);
+    EXPECT_FLOAT_EQ(back.materials[k].metallic, scene.materials[k].metallic);
+  }
+}
+
+TEST(SceneIoObj, NoMaterialsMeansNoMtl) {
+  const std::string dir = TempDir("scene_io_obj_no_mtl");
+  Scene scene = ThreeNodeScene();
+  scene.materials.clear();
+  for (SceneNode& node : scene.nodes) node.material = -1;
+  ASSERT_TRUE(WriteScene(dir + "/plain.obj", scene).ok());
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plain.mtl"));
+  Scene back;
+  ASSERT_TRUE(ReadScene(dir + "/plain.obj", &back).ok());
+  EXPECT_TRUE(back.materials.empty());
+  EXPECT_EQ(back.num_triangles(), 60);
+}
+
+TEST(SceneIoObj, ParsesHandWrittenObj) {
+  // A unit square as one quad (fan-split into 2 triangles), a triangle with
+  // negative (relative) indices, shared positions with different normals.
+  const std::string text =
+      "# hand written\n"
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\r\n"
+      "vn 0 0 1\nvn 0 0 -1\n"
+      "g quad\n"
+      "f 1//1 2//1 3//1 4//1\n"
+      "g flip\n"
+      "usemtl red\n"
+      "f -4//2 -2//2 -3//2\n";
+  Scene scene;
+  const Status status = ParseObj(text, "hand.obj", &scene);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(scene.nodes.size(), 2u);
+  EXPECT_EQ(scene.nodes[0].name, "quad");
+  EXPECT_EQ(scene.nodes[0].mesh.num_vertices(), 4);
+  EXPECT_EQ(scene.nodes[0].mesh.num_triangles(), 2);
+  EXPECT_EQ(scene.nodes[0].mesh.indices,
+            (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
+  EXPECT_EQ(scene.nodes[0].material, -1);
+  EXPECT_TRUE(scene.nodes[0].mesh.uvs.empty());
+  EXPECT_EQ(scene.nodes[1].name, "flip");
+  EXPECT_EQ(scene.nodes[1].material, 0);
+  ASSERT_EQ(scene.materials.size(), 1u);
+  EXPECT_EQ(scene.materials[0].name, "red");
+  ASSERT_EQ(scene.nodes[1].mesh.num_vertices(), 3);
+  // Vertices in the order of their `v` lines: v1, v2, v3; the face is
+  // v1 v3 v2.
+  EXPECT_EQ(scene.nodes[1].mesh.positions[1], Eigen::Vector3f(1, 0, 0));
+  EXPECT_EQ(scene.nodes[1].mesh.positions[2], Eigen::Vector3f(1, 1, 0));
+  EXPECT_EQ(scene.nodes[1].mesh.indices, (std::vector<std::uint32_t>{0, 2, 1}));
+  EXPECT_EQ(scene.nodes[1].mesh.normals[0], Eigen::Vector3f(0, 0, -1));
+}
+
+TEST(SceneIoObj, ErrorsNameFileAndLine) {
+  Scene scene;
+  Status status =
+      ParseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "t.obj", &scene);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(status.message().rfind("t.obj:4: ", 0), 0u) << status.message();
+  status = ParseObj("v 0 0 0\nv 1 zero 0\n", "t.obj", &scene);
+  EXPECT_EQ(status.message().rfind("t.obj:2: ", 0), 0u) << status.message();
+  status = ParseObj("v 0 0 0\nv 1 0 0\nf 1 2\n", "t.obj", &scene);
+  EXPECT_EQ(status.message().rfind("t.obj:3: ", 0), 0u) << status.message();
+  status = ParseMtl("Kd 1 0 0\n", "t.mtl", &scene);
+  EXPECT_EQ(status.message().rfind("t.mtl:1: ", 0), 0u) << status.message();
+
+  const std::string dir = TempDir("scene_io_obj_errors");
+  { std::ofstream(dir + "/bad.obj") << "o a\nv 0 0 0\nf 1 1 x\n"; }
+  status = ReadScene(dir + "/bad.obj", &scene);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("bad.obj:3: "), std::string::npos)
+      << status.message();
+  EXPECT_TRUE(scene.nodes.empty());
+  EXPECT_EQ(ReadScene(dir + "/missing.obj", &scene).code(),
+            StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace plantkit
