@@ -9,6 +9,8 @@
 #include <tuple>
 #include <utility>
 
+#include "common/test_util.h"
+#include "plantkit/data_formats/scene_io.h"
 #include "plantkit/modeling/bspline_curve.h"
 
 namespace plantkit {
@@ -558,6 +560,30 @@ TEST(BranchMeshTest, OptionsFromSpeciesMeshingSection) {
   species.meshing_strings["tip"] = "round";
   s = BranchMeshOptionsFromSpecies(species, &o);
   EXPECT_NE(s.message().find("meshing/tip"), std::string::npos) << s.message();
+}
+
+TEST(BranchMeshTest, GlbOfTheMeshPassesTheValidator) {
+  const std::string dir = testing::TempDir("branch_mesh_glb");
+  for (bool merged : {false, true}) {
+    BranchMeshOptions o;
+    o.merged = merged;
+    o.tip = merged ? TipPosture::kCuspidal : TipPosture::kOblique;
+    Scene scene;
+    BranchMeshSummary summary;
+    ASSERT_TRUE(
+        BuildBranchMesh(SmallTree(), DefaultAppleSpecies(), o, &scene, &summary)
+            .ok());
+    const std::string path =
+        dir + (merged ? "/tree_merged.glb" : "/tree_axes.glb");
+    const Status s = WriteScene(path, scene);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    const testing::CommandResult v = testing::ValidateGltf(path);
+    EXPECT_EQ(v.exit_code, 0) << v.output;
+    Scene back;
+    ASSERT_TRUE(ReadScene(path, &back).ok());
+    EXPECT_EQ(back.num_triangles(), scene.num_triangles());
+    EXPECT_EQ(back.nodes.size(), scene.nodes.size());
+  }
 }
 
 TEST(BranchMeshTest, EnumStrings) {
