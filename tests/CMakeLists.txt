@@ -22,7 +22,7 @@ foreach(_module data_formats fitting reconstruct modeling acquisition apps)
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_module}/*_test.cc)
   if(_tests)
     plantkit_add_test(NAME ${_module}_test SOURCES ${_tests}
-      LIBS plantkit::${_module} plantkit::data_formats plantkit::fitting plantkit::reconstruct
+      LIBS plantkit::data_formats plantkit::fitting plantkit::reconstruct
            plantkit::modeling plantkit::acquisition nlohmann_json::nlohmann_json GTest::gmock)
   endif()
 endforeach()
