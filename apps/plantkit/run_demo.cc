@@ -1,17 +1,204 @@
+// plantkit demo: the main job on the bundled real digitized apple tree
+// (agraf.mtg, OpenAlea). MTG -> PlantGraph -> skeleton files -> measured
+// internodes -> fitted internode law + report -> species file -> pipe-model
+// branch mesh -> GLB and OBJ.
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_util.h"
 #include "commands.h"
+#include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/csv_table.h"
+#include "plantkit/data_formats/measurement_table.h"
+#include "plantkit/data_formats/mtg.h"
+#include "plantkit/data_formats/plant_graph_json.h"
+#include "plantkit/data_formats/ply_skeleton.h"
+#include "plantkit/data_formats/scene_io.h"
+#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/fitting/curve_fit.h"
+#include "plantkit/fitting/fit_report.h"
+#include "plantkit/fitting/model.h"
+#include "plantkit/fitting/plant_measurements.h"
+#include "plantkit/modeling/branch_mesh.h"
+#include "plantkit/reconstruct/read_plant.h"
 
 namespace plantkit {
 namespace cli {
+namespace {
 
-// Placeholder until the subcommand lands; says so instead of pretending.
+bool FileExists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+// The bundled tree: $PLANTKIT_DATA_DIR, then the source tree, then the install
+// prefix.
+std::string FindBundledTree() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("PLANTKIT_DATA_DIR")) dirs.push_back(env);
+  dirs.push_back(PLANTKIT_SOURCE_DATA_DIR);
+  dirs.push_back(PLANTKIT_INSTALL_DATA_DIR);
+  for (const std::string& dir : dirs) {
+    const std::string path = dir + "/agraf.mtg";
+    if (FileExists(path)) return path;
+  }
+  return "";
+}
+
+Status MakeDirectories(const std::string& dir) {
+  std::string partial;
+  std::istringstream parts(dir);
+  std::string part;
+  if (!dir.empty() && dir[0] == '/') partial = "/";
+  while (std::getline(parts, part, '/')) {
+    if (part.empty()) continue;
+    partial += part + "/";
+    if (::mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
+      return Status::IoError(dir + ": cannot create directory");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 int RunDemo(int argc, char** argv) {
-  (void)argc;
-  (void)argv;
-  std::cerr << "plantkit demo: not implemented yet\n";
-  return kExitFailure;
+  CLI::App app{
+      "Run the main job on the bundled digitized apple tree ('Braeburn', "
+      "agraf.mtg): reconstruct the skeleton, measure its internodes, fit the "
+      "internode-length law, and mesh its branches.",
+      "demo"};
+  std::string out_dir = "plantkit_demo";
+  std::string input;
+  app.add_option("-o,--output", out_dir, "output directory (created)");
+  app.add_option("--input", input,
+                 "plant file to use instead of the bundled apple tree");
+  int code = 0;
+  if (!ParseArgs(app, argc, argv, &code)) return code;
+
+  if (input.empty()) {
+    input = FindBundledTree();
+    if (input.empty()) {
+      return Fail("demo", Status::NotFound(
+                              "agraf.mtg not found (set PLANTKIT_DATA_DIR to "
+                              "the folder holding it)"));
+    }
+  }
+  Status s = MakeDirectories(out_dir);
+  if (!s.ok()) return Fail("demo", s);
+  std::vector<std::pair<std::string, std::string>> written;
+  auto out = [&](const std::string& name) { return out_dir + "/" + name; };
+
+  // 1. Skeleton.
+  PlantGraph plant;
+  ReadPlantSummary read_summary;
+  s = ReadPlant(input, ReadPlantOptions(), &plant, &read_summary);
+  if (!s.ok()) return Fail("demo", s);
+  std::cout << "plantkit demo: " << input << "\n"
+            << "  skeleton: " << plant.size() << " nodes, "
+            << plant.Axes().size() << " axes, max branch order "
+            << plant.MaxBranchOrder() << ", total length " << std::fixed
+            << std::setprecision(2) << plant.TotalLength() << " m\n";
+  if ((s = WritePlantGraphJson(out("skeleton.json"), plant)).ok())
+    written.push_back({out("skeleton.json"), "skeleton (PlantGraph JSON)"});
+  if (s.ok() && (s = WritePlySkeleton(out("skeleton.ply"), plant)).ok())
+    written.push_back({out("skeleton.ply"), "skeleton (PLY vertices + edges)"});
+  if (s.ok() && (s = WriteMtg(out("skeleton.mtg"), plant)).ok())
+    written.push_back({out("skeleton.mtg"), "skeleton (MTG, XX YY ZZ in mm)"});
+  if (!s.ok()) return Fail("demo", s);
+
+  // 2. Internode lengths by rank from the axis top, and the seed's law fitted
+  // to them.
+  MeasurementTable internodes;
+  PlantMeasurementOptions measure;
+  if (!(s = MeasureInternodeLengths(plant, measure, &internodes)).ok())
+    return Fail("demo", s);
+  if (!(s = WriteCsvTable(out("internode_lengths.csv"), internodes)).ok())
+    return Fail("demo", s);
+  written.push_back({out("internode_lengths.csv"), "internode length by rank"});
+
+  const std::string y_column = "internode_length_" + measure.length_unit_name;
+  FitData data;
+  data.x_name = "rank";
+  data.y_name = y_column;
+  if (!(s = internodes.NumericColumn("rank", &data.x)).ok() ||
+      !(s = internodes.NumericColumn(y_column, &data.y)).ok())
+    return Fail("demo", s);
+  std::unique_ptr<Model> law = CreateModel("quadratic");
+  FitSummary fit;
+  if (!(s = FitCurve(*law, data, FitOptions(), &fit)).ok())
+    return Fail("demo", s);
+  if (!fit.converged) {
+    return Fail("demo", Status::Internal("internode law did not converge: " +
+                                         fit.message));
+  }
+  s = WriteFileAtomically(out("internode_fit.json"), [&](std::ostream& os) {
+    os << fit.ToJson() << "\n";
+    return Status::Ok();
+  });
+  if (!s.ok()) return Fail("demo", s);
+  written.push_back({out("internode_fit.json"), "fitted internode law"});
+  FitReportOptions report;
+  report.title = "Internode length by rank, apple 'Braeburn' (agraf.mtg)";
+  report.data_source = input;
+  report.y_unit = measure.length_unit_name;
+  if (!(s = WriteFitReport(out("internode_fit_report.html"), *law, data, fit,
+                           {}, report))
+           .ok())
+    return Fail("demo", s);
+  written.push_back({out("internode_fit_report.html"), "fit report"});
+  std::cout << "  internode law (" << fit.n
+            << " internodes): y[cm] = " << std::setprecision(4)
+            << fit.parameters[0] << " x^2 + " << fit.parameters[1] << " x + "
+            << fit.parameters[2] << ", R^2 = " << std::setprecision(3) << fit.r2
+            << "\n";
+
+  SpeciesParameters species = DefaultAppleSpecies();
+  species.name = "Malus domestica 'Braeburn' (fitted on agraf.mtg)";
+  LawParameters& fitted = species.laws["internode_length"];
+  fitted.model = "quadratic";
+  fitted.names = fit.parameter_names;
+  fitted.values = fit.parameters;
+  fitted.x_unit = "rank";
+  fitted.y_unit = measure.length_unit_name;
+  if (!(s = WriteSpeciesParameters(out("species.json"), species)).ok())
+    return Fail("demo", s);
+  written.push_back({out("species.json"), "species file with the fitted law"});
+
+  // 3. Branch geometry: pipe-model radii where the file has no diameter,
+  // B-spline axes.
+  Scene scene;
+  BranchMeshOptions mesh_options;
+  if (!(s = BranchMeshOptionsFromSpecies(species, &mesh_options)).ok())
+    return Fail("demo", s);
+  BranchMeshSummary mesh_summary;
+  if (!(s = BuildBranchMesh(plant, species, mesh_options, &scene,
+                            &mesh_summary))
+           .ok())
+    return Fail("demo", s);
+  scene.metadata["source"] = input;
+  SceneWriteOptions write_options;
+  for (const char* name : {"branches.glb", "branches.obj"}) {
+    if (!(s = WriteScene(out(name), scene, write_options)).ok())
+      return Fail("demo", s);
+  }
+  written.push_back(
+      {out("branches.glb"), "branch mesh (open in Blender or a browser)"});
+  written.push_back({out("branches.obj"), "branch mesh (OBJ + MTL)"});
+  std::cout << "  branch mesh: " << mesh_summary.num_meshed_axes << " axes, "
+            << scene.num_vertices() << " vertices, " << scene.num_triangles()
+            << " triangles\n\nWrote:\n";
+  for (const auto& [path, what] : written) {
+    std::cout << "  " << path << "  (" << what << ")\n";
+  }
+  return kExitOk;
 }
 
 }  // namespace cli
