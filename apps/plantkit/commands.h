@@ -7,10 +7,12 @@
 namespace plantkit {
 namespace cli {
 
+int RunAcquire(int argc, char** argv);
 int RunDemo(int argc, char** argv);
 int RunInfo(int argc, char** argv);
 int RunMesh(int argc, char** argv);
 int RunReconstruct(int argc, char** argv);
+int RunSimulatePolhemus(int argc, char** argv);
 
 }  // namespace cli
 }  // namespace plantkit

@@ -17,6 +17,8 @@ struct Command {
 
 // Keep sorted by name; `plantkit help` prints this table.
 const Command kCommands[] = {
+    {"acquire", plantkit::cli::RunAcquire,
+     "digitize a plant with a Polhemus stylus into a journaled session file"},
     {"demo", plantkit::cli::RunDemo,
      "run the main job on the bundled digitized apple tree"},
     {"info", plantkit::cli::RunInfo,
@@ -25,13 +27,15 @@ const Command kCommands[] = {
      "turn a skeleton into branch geometry (GLB, glTF, OBJ, PLY)"},
     {"reconstruct", plantkit::cli::RunReconstruct,
      "build a skeleton from a digitizer export or an MTG file"},
+    {"simulate-polhemus", plantkit::cli::RunSimulatePolhemus,
+     "simulate a Polhemus PATRIOT on a pseudo-terminal (tests, training)"},
 };
 
 void PrintUsage() {
   std::cout << "plantkit: 3D plant models from measurements of real plants\n\n"
                "Usage: plantkit <command> [options]\n\nCommands:\n";
   for (const Command& c : kCommands) {
-    std::cout << "  " << c.name << std::string(14 - std::strlen(c.name), ' ')
+    std::cout << "  " << c.name << std::string(std::strlen(c.name) < 14 ? 14 - std::strlen(c.name) : 1, ' ')
               << c.summary << "\n";
   }
   std::cout

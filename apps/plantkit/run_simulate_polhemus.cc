@@ -1,0 +1,132 @@
+// plantkit simulate-polhemus: a PATRIOT on a pseudo-terminal, pressing the
+// stylus at the points of a digitizer text file.
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "plantkit/acquisition/polhemus_simulator.h"
+#include "plantkit/data_formats/digitizer_text.h"
+
+namespace plantkit {
+namespace cli {
+namespace {
+
+bool ParseVector(const std::string& text, Eigen::Vector3d* v) {
+  std::istringstream s(text);
+  s.imbue(std::locale::classic());
+  char c1 = 0, c2 = 0;
+  double x, y, z;
+  if (!(s >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',') return false;
+  std::string rest;
+  if (s >> rest) return false;
+  *v = Eigen::Vector3d(x, y, z);
+  return true;
+}
+
+}  // namespace
+
+int RunSimulatePolhemus(int argc, char** argv) {
+  CLI::App app{
+      "Simulate a Polhemus PATRIOT on a pseudo-terminal: it answers the "
+      "command set and presses the stylus at each point of SCRIPT (a digitizer "
+      "text file, plant frame). Prints the terminal path on stdout, one event "
+      "per line on stderr, and exits by itself.",
+      "simulate-polhemus"};
+  std::string script, link, origin = "0.4,0,-0.6", json_out;
+  PolhemusSimulatorOptions o;
+  double bias_mm = o.bias_rms_m * 1000.0;
+  app.add_option("script", script, "digitizer text file with the presses")
+      ->required();
+  app.add_option("--link", link,
+                 "also create this symlink to the terminal (removed at exit)");
+  app.add_option("--seed", o.seed, "random seed of the error model and faults");
+  app.add_option("--stations", o.stations,
+                 "1 = stylus, 2 = stylus + reference");
+  app.add_option(
+      "--origin", origin,
+      "[m] x,y,z of the plant origin in the transmitter frame, Z up");
+  app.add_option("--bias-rms-mm", bias_mm, "[mm] RMS of the repeatable bias");
+  app.add_option("--jitter-per-m", o.jitter_per_m,
+                 "[m/m] jitter standard deviation per metre of range");
+  app.add_option("--bump-after", o.bump_after_press,
+                 "move the pot after this press (tests motion compensation)");
+  app.add_option("--first-press", o.first_press,
+                 "0-based index of the first press (to resume)");
+  app.add_option("--press-interval", o.press_interval_s, "[s] between presses");
+  app.add_option("--start-delay", o.start_delay_s,
+                 "[s] of host silence before the first press");
+  app.add_option("--linger", o.linger_s,
+                 "[s] to keep serving after the script");
+  app.add_option("--timeout", o.timeout_s, "[s] hard limit");
+  app.add_option("--garbage", o.garbage_probability,
+                 "probability of random bytes before a press record");
+  app.add_option("--drop", o.drop_probability,
+                 "probability of a dropped press");
+  app.add_option("--truncate", o.truncate_probability,
+                 "probability of a truncated press record");
+  app.add_option("--hangup-after", o.hangup_after_presses,
+                 "hang up after this many presses");
+  app.add_option("--summary-json", json_out,
+                 "write the fate of every press to this JSON file at exit");
+  int exit_code = 0;
+  if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
+  if (!ParseVector(origin, &o.plant_origin_m)) {
+    return Fail(
+        "simulate-polhemus",
+        Status::InvalidInput("--origin '" + origin + "': expected x,y,z"));
+  }
+  o.bias_rms_m = bias_mm / 1000.0;
+  DigitizerRecording rec;
+  Status s = ReadDigitizerText(script, &rec);
+  if (!s.ok()) return Fail("simulate-polhemus", s);
+  for (const DigitizerPoint& p : rec.points) o.presses.push_back(p.position);
+  std::string error;
+  if (!o.IsValid(&error)) {
+    return Fail("simulate-polhemus", Status::InvalidInput(error));
+  }
+  std::signal(SIGPIPE, SIG_IGN);
+  PolhemusSimulatorSummary summary;
+  s = RunPolhemusSimulatorOnPty(
+      o,
+      [&](const std::string& path) {
+        if (!link.empty()) {
+          unlink(link.c_str());
+          if (symlink(path.c_str(), link.c_str()) != 0) {
+            std::cerr << "plantkit simulate-polhemus: cannot create " << link
+                      << "\n";
+          }
+        }
+        std::cout << path << std::endl;
+      },
+      [](const std::string& line) {
+        std::cerr << "simulate-polhemus: " << line << std::endl;
+      },
+      &summary);
+  if (!link.empty()) unlink(link.c_str());
+  if (!json_out.empty()) {
+    nlohmann::json j;
+    j["presses_made"] = summary.presses_made;
+    j["records_sent"] = summary.records_sent;
+    j["garbage_bursts"] = summary.garbage_bursts;
+    j["hung_up"] = summary.hung_up;
+    j["peer_closed"] = summary.peer_closed;
+    nlohmann::json fates = nlohmann::json::array();
+    for (const auto& [index, fate] : summary.fates) {
+      fates.push_back({{"press", index}, {"fate", ToString(fate)}});
+    }
+    j["fates"] = fates;
+    std::ofstream out(json_out);
+    out << j.dump(1) << "\n";
+  }
+  return Fail("simulate-polhemus", s);
+}
+
+}  // namespace cli
+}  // namespace plantkit
