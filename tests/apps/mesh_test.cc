@@ -1,0 +1,207 @@
+// End-to-end tests of `plantkit mesh`.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "common/test_util.h"
+#include "plantkit/data_formats/plant_graph_json.h"
+#include "plantkit/data_formats/scene_io.h"
+#include "plantkit/modeling/branch_mesh.h"
+#include "plantkit/reconstruct/read_plant.h"
+
+namespace plantkit {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CommandResult;
+using testing::DataPath;
+using testing::PlantkitExecutable;
+using testing::RunCommand;
+using testing::TempDir;
+using testing::ValidateGltf;
+
+CommandResult Mesh(const std::string& args) {
+  return RunCommand("'" + PlantkitExecutable() + "' mesh " + args);
+}
+
+// The last line of the output that parses as a JSON object.
+nlohmann::json JsonLine(const std::string& output) {
+  size_t start = 0;
+  nlohmann::json found;
+  while (start < output.size()) {
+    size_t end = output.find('\n', start);
+    if (end == std::string::npos) end = output.size();
+    const std::string line = output.substr(start, end - start);
+    if (!line.empty() && line[0] == '{') {
+      found = nlohmann::json::parse(line, nullptr, false);
+    }
+    start = end + 1;
+  }
+  return found;
+}
+
+int CountLines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+TEST(MeshCommandTest, DigitizedAppleToValidGlb) {
+  const std::string dir = TempDir("mesh_apple");
+  const std::string input = DataPath("digitizer/young_apple.txt");
+  const std::string out = dir + "/apple.glb";
+  const CommandResult r = Mesh("'" + input + "' -o '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(out));
+  const CommandResult v = ValidateGltf(out);
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+
+  PlantGraph plant;
+  ASSERT_TRUE(ReadPlant(input, ReadPlantOptions(), &plant).ok());
+  const nlohmann::json j = JsonLine(r.output);
+  ASSERT_TRUE(j.is_object()) << r.output;
+  EXPECT_EQ(j["axes"], plant.Axes().size());
+  EXPECT_EQ(j["nodes"], plant.size());
+  EXPECT_EQ(j["vertical_division"], BranchMeshOptions().vertical_division);
+  EXPECT_EQ(j["posture"], "bend");
+
+  Scene back;
+  ASSERT_TRUE(ReadScene(out, &back).ok());
+  EXPECT_EQ(back.nodes.size(), plant.Axes().size());
+  EXPECT_EQ(back.num_triangles(), j["triangles"].get<long long>());
+  EXPECT_EQ(back.nodes[0].name, "axis_0");
+  // It said what it wrote.
+  EXPECT_NE(r.output.find("-> " + out), std::string::npos) << r.output;
+}
+
+TEST(MeshCommandTest, FlagsOverrideTheSpeciesFile) {
+  const std::string dir = TempDir("mesh_species");
+  const std::string species = dir + "/species.json";
+  WriteText(species, R"({
+  "name": "test species",
+  "branch_types": [{"type": "trunk", "tip_radius": 0.004},
+                   {"type": "main_branch", "tip_radius": 0.002}],
+  "meshing": {"vertical_division": 2, "horizon_division": 6,
+              "tip": "cuspidal", "merged": true, "posture": "straight"}
+})");
+  const std::string input = DataPath("digitizer/young_apple.txt");
+  const std::string out = dir + "/apple.glb";
+  const CommandResult r =
+      Mesh("'" + input + "' -o '" + out + "' --species '" + species +
+           "' --horizon-division 8 --posture bend --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = JsonLine(r.output);
+  ASSERT_TRUE(j.is_object()) << r.output;
+  EXPECT_EQ(j["vertical_division"], 2);  // from the file
+  EXPECT_EQ(j["horizon_division"], 8);   // the flag wins
+  EXPECT_EQ(j["posture"], "bend");       // the flag wins
+  EXPECT_EQ(j["tip"], "cuspidal");
+  EXPECT_EQ(j["merged"], true);
+  EXPECT_EQ(j["scene_nodes"], 1);
+  EXPECT_EQ(j["species"], "test species");
+  EXPECT_EQ(ValidateGltf(out).exit_code, 0) << ValidateGltf(out).output;
+
+  // The same mesh through the library with the same options.
+  PlantGraph plant;
+  ASSERT_TRUE(ReadPlant(input, ReadPlantOptions(), &plant).ok());
+  BranchMeshOptions o;
+  o.vertical_division = 2;
+  o.horizon_division = 8;
+  o.tip = TipPosture::kCuspidal;
+  o.merged = true;
+  SpeciesParameters sp;
+  ASSERT_TRUE(ReadSpeciesParameters(species, &sp).ok());
+  Scene scene;
+  BranchMeshSummary summary;
+  ASSERT_TRUE(BuildBranchMesh(plant, sp, o, &scene, &summary).ok());
+  EXPECT_EQ(j["triangles"], summary.num_triangles);
+
+  // --no-merged overrides "merged": true.
+  const CommandResult r2 = Mesh("'" + input + "' -o '" + out + "' --species '" +
+                                species + "' --no-merged --json");
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  EXPECT_EQ(JsonLine(r2.output)["merged"], false);
+  EXPECT_EQ(JsonLine(r2.output)["scene_nodes"], plant.Axes().size());
+  EXPECT_EQ(ValidateGltf(out).exit_code, 0);
+}
+
+TEST(MeshCommandTest, WritesEveryMeshFormat) {
+  const std::string dir = TempDir("mesh_formats");
+  // A small PlantGraph JSON input without radii (the pipe model fills them).
+  PlantGraph g;
+  g.AddRoot({0, 0, 0});
+  int a = g.AddNode(0, EdgeType::kSuccessor, {0, 0, 0.3});
+  g.AddNode(a, EdgeType::kSuccessor, {0.02, 0, 0.6});
+  g.AddNode(a, EdgeType::kBranch, {0.2, 0, 0.45}, 0.0, BranchType::kMainBranch);
+  const std::string input = dir + "/plant.json";
+  ASSERT_TRUE(WritePlantGraphJson(input, g).ok());
+  for (const char* ext : {"glb", "gltf", "obj", "ply"}) {
+    const std::string out = dir + "/plant." + ext;
+    const CommandResult r = Mesh("'" + input + "' -o '" + out +
+                                 "' --tip cuspidal --convex-ratio 0.3 --json");
+    ASSERT_EQ(r.exit_code, 0) << ext << ": " << r.output;
+    ASSERT_TRUE(fs::exists(out)) << ext;
+    const nlohmann::json j = JsonLine(r.output);
+    EXPECT_EQ(j["radii_from_pipe_model"], 4);
+    Scene back;
+    ASSERT_TRUE(ReadScene(out, &back).ok()) << ext;
+    EXPECT_EQ(back.num_triangles(), j["triangles"].get<long long>()) << ext;
+    if (std::string(ext) == "glb" || std::string(ext) == "gltf") {
+      const CommandResult v = ValidateGltf(out);
+      EXPECT_EQ(v.exit_code, 0) << v.output;
+    }
+  }
+}
+
+TEST(MeshCommandTest, BadInputIsOneLineExit2AndNoOutput) {
+  const std::string dir = TempDir("mesh_bad");
+  const std::string good = DataPath("digitizer/young_apple.txt");
+  const std::string broken = dir + "/broken.json";
+  WriteText(broken, "{\"format\": \"plantkit.plant_graph\", \"nodes\": [");
+  const std::string bad_species = dir + "/bad_species.json";
+  WriteText(bad_species, R"({"meshing": {"horizon_division": 2}})");
+  const std::string out = dir + "/out.glb";
+  const std::string cases[] = {
+      "'" + dir + "/missing.txt' -o '" + out + "'",
+      "'" + broken + "' -o '" + out + "'",
+      "'" + good + "' -o '" + dir + "/out.stl'",
+      "'" + good + "' -o '" + out + "' --vertical-division 0",
+      "'" + good + "' -o '" + out + "' --convex-ratio 2",
+      "'" + good + "' -o '" + out + "' --species '" + bad_species + "'",
+      "'" + good + "' -o '" + out + "' --species '" + dir + "/none.json'",
+  };
+  for (const std::string& args : cases) {
+    const CommandResult r = Mesh(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_EQ(CountLines(r.output), 1) << args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << args;
+    EXPECT_FALSE(fs::exists(dir + "/out.stl")) << args;
+  }
+  // The species error names the field.
+  const CommandResult r =
+      Mesh("'" + good + "' -o '" + out + "' --species '" + bad_species + "'");
+  EXPECT_NE(r.output.find("meshing/horizon_division"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("bad_species.json"), std::string::npos) << r.output;
+}
+
+TEST(MeshCommandTest, HelpListsTheMeshingFlags) {
+  const CommandResult r = Mesh("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* flag :
+       {"--posture", "--vertical-division", "--horizon-division",
+        "--convex-ratio", "--tip", "--merged", "--species"}) {
+    EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
+  }
+}
+
+}  // namespace
+}  // namespace plantkit
