@@ -1,17 +1,181 @@
+// plantkit reconstruct INPUT -o OUT: a skeleton (PlantGraph) from a digitizer
+// export, an MTG file, a PlantGraph JSON or a PLY skeleton, optionally
+// segmented into internodes, written as PlantGraph JSON, MTG or PLY.
+#include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
 
 #include "cli_util.h"
 #include "commands.h"
+#include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/mtg.h"
+#include "plantkit/data_formats/plant_graph_json.h"
+#include "plantkit/data_formats/ply_skeleton.h"
+#include "plantkit/modeling/internode_segmentation.h"
+#include "plantkit/reconstruct/read_plant.h"
 
 namespace plantkit {
 namespace cli {
+namespace {
 
-// Placeholder until the subcommand lands; says so instead of pretending.
+constexpr char kCommand[] = "reconstruct";
+
+Status WritePlant(const std::string& path,
+                  const PlantGraph& graph,
+                  bool ply_binary) {
+  const std::string ext = FileExtension(path);
+  if (ext == "json") return WritePlantGraphJson(path, graph);
+  if (ext == "mtg") return WriteMtg(path, graph);
+  if (ext == "ply") {
+    return WritePlySkeleton(
+        path, graph,
+        ply_binary ? PlyEncoding::kBinaryLittleEndian : PlyEncoding::kAscii);
+  }
+  return Status::InvalidInput(path +
+                              ": unknown output extension (expected "
+                              ".json, .mtg or .ply)");
+}
+
+}  // namespace
+
 int RunReconstruct(int argc, char** argv) {
-  (void)argc;
-  (void)argv;
-  std::cerr << "plantkit reconstruct: not implemented yet\n";
-  return kExitFailure;
+  CLI::App app(
+      "Build a plant skeleton from a digitizer export (.txt, measurement "
+      "regulation, see docs/digitizer_format.md), an MTG file (.mtg), a "
+      "PlantGraph JSON (.json) or a PLY skeleton (.ply); optionally segment "
+      "its axes into internodes; write .json, .mtg or .ply.",
+      kCommand);
+  std::string input;
+  std::string output;
+  ReadPlantOptions read_options;
+  InternodeSegmentationOptions seg;
+  std::string segment = "none";
+  bool no_keep_branch_nodes = false;
+  bool ply_binary = false;
+  bool json_output = false;
+  app.add_option("INPUT", input, "plant file: " + ReadPlantExtensions())
+      ->required();
+  app.add_option("-o,--output", output, "output file: .json, .mtg or .ply")
+      ->required();
+  app.add_option("--end-of-branch-tolerance",
+                 read_options.regulation.end_of_branch_tolerance,
+                 "[m] two presses this close end a branch (digitizer input)")
+      ->capture_default_str();
+  app.add_option("--insertion-tolerance",
+                 read_options.regulation.insertion_tolerance,
+                 "[m] max distance of an insertion point from its axis")
+      ->capture_default_str();
+  app.add_option("--split-min-distance",
+                 read_options.regulation.split_min_distance,
+                 "[m] insertion nearer than this to a node attaches to it "
+                 "instead of splitting the internode")
+      ->capture_default_str();
+  app.add_option("--segment", segment,
+                 "internode segmentation: none, equal or allometric")
+      ->check(CLI::IsMember({"none", "equal", "allometric"}))
+      ->capture_default_str();
+  app.add_option("--internode-length", seg.internode_length,
+                 "[m] equal: target internode length")
+      ->capture_default_str();
+  app.add_option("--internode-count", seg.internode_count,
+                 "equal: internodes per axis instead of --internode-length")
+      ->capture_default_str();
+  app.add_option("--p1", seg.p1,
+                 "allometric: y = p1 x^2 + p2 x + p3 [cm], x = rank from top")
+      ->capture_default_str();
+  app.add_option("--p2", seg.p2, "allometric: see --p1")->capture_default_str();
+  app.add_option("--p3", seg.p3, "allometric: see --p1")->capture_default_str();
+  app.add_option("--variation", seg.variation_percent,
+                 "[%] random variation of internode lengths")
+      ->capture_default_str();
+  app.add_option("--seed", seg.seed, "seed of the variation")
+      ->capture_default_str();
+  app.add_flag("--no-keep-branch-nodes", no_keep_branch_nodes,
+               "allometric: re-attach branches to the nearest new node "
+               "instead of keeping their original insertion nodes");
+  app.add_flag("--ply-binary", ply_binary,
+               "write PLY as binary_little_endian (default ascii)");
+  app.add_flag("--json", json_output, "print a JSON summary to stdout");
+
+  int exit_code = kExitOk;
+  if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
+
+  const std::string out_ext = FileExtension(output);
+  if (out_ext != "json" && out_ext != "mtg" && out_ext != "ply") {
+    return Fail(kCommand, Status::InvalidInput(
+                              output + ": unknown output extension (expected "
+                                       ".json, .mtg or .ply)"));
+  }
+  std::string error;
+  if (!read_options.regulation.IsValid(&error)) {
+    return Fail(kCommand, Status::InvalidInput("--" + error));
+  }
+
+  PlantGraph graph;
+  ReadPlantSummary read_summary;
+  Status status = ReadPlant(input, read_options, &graph, &read_summary);
+  if (!status.ok()) return Fail(kCommand, status);
+  const int read_nodes = graph.size();
+
+  InternodeSegmentationSummary seg_summary;
+  const bool segmented = segment != "none";
+  if (segmented) {
+    FromString(segment, &seg.mode);
+    seg.keep_branch_nodes = !no_keep_branch_nodes;
+    if (!seg.IsValid(&error)) {
+      return Fail(kCommand, Status::InvalidInput("segmentation: " + error));
+    }
+    PlantGraph coarse = std::move(graph);
+    graph = PlantGraph();
+    status = SegmentInternodes(coarse, seg, &graph, &seg_summary);
+    if (!status.ok()) return Fail(kCommand, status);
+  }
+
+  status = WritePlant(output, graph, ply_binary);
+  if (!status.ok()) return Fail(kCommand, status);
+
+  const size_t axes = graph.Axes().size();
+  char length[64];
+  std::snprintf(length, sizeof(length), "%.3f", graph.TotalLength());
+  std::cerr << input << ": " << read_summary.format << ", " << read_nodes
+            << " nodes";
+  if (segmented) {
+    std::cerr << "; " << segment << " segmentation: " << graph.size()
+              << " nodes";
+  }
+  std::cerr << ", " << axes << " axes, max order " << graph.MaxBranchOrder()
+            << ", total length " << length << " m -> " << output << "\n";
+  if (json_output) {
+    nlohmann::json j;
+    j["input"] = input;
+    j["input_format"] = read_summary.format;
+    j["output"] = output;
+    j["nodes_read"] = read_nodes;
+    j["nodes"] = graph.size();
+    j["axes"] = axes;
+    j["max_branch_order"] = graph.MaxBranchOrder();
+    j["total_length_m"] = graph.TotalLength();
+    if (segmented) {
+      nlohmann::json s;
+      s["mode"] = segment;
+      s["seed"] = seg.seed;
+      s["variation_percent"] = seg.variation_percent;
+      nlohmann::json per_axis = nlohmann::json::array();
+      for (const AxisSegmentation& a : seg_summary.axes) {
+        per_axis.push_back({{"axis", a.axis},
+                            {"original_internodes", a.original_internodes},
+                            {"internodes", a.internodes},
+                            {"length_m", a.length},
+                            {"chord_length_m", a.chord_length},
+                            {"scale", a.scale}});
+      }
+      s["axes"] = per_axis;
+      j["segmentation"] = s;
+    }
+    std::cout << j.dump() << "\n";
+  }
+  return kExitOk;
 }
 
 }  // namespace cli
