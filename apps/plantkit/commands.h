@@ -9,10 +9,13 @@ namespace cli {
 
 int RunAcquire(int argc, char** argv);
 int RunDemo(int argc, char** argv);
+int RunFit(int argc, char** argv);
 int RunInfo(int argc, char** argv);
+int RunMeasure(int argc, char** argv);
 int RunMesh(int argc, char** argv);
 int RunReconstruct(int argc, char** argv);
 int RunSimulatePolhemus(int argc, char** argv);
+int RunValidate(int argc, char** argv);
 
 }  // namespace cli
 }  // namespace plantkit

@@ -21,14 +21,20 @@ const Command kCommands[] = {
      "digitize a plant with a Polhemus stylus into a journaled session file"},
     {"demo", plantkit::cli::RunDemo,
      "run the main job on the bundled digitized apple tree"},
+    {"fit", plantkit::cli::RunFit,
+     "fit a law (internode length, leaf inclination) to measurements"},
     {"info", plantkit::cli::RunInfo,
      "summarize a plant (nodes, axes, orders, length) or a mesh"},
+    {"measure", plantkit::cli::RunMeasure,
+     "extract internode lengths or leaf inclinations by rank from a plant"},
     {"mesh", plantkit::cli::RunMesh,
      "turn a skeleton into branch geometry (GLB, glTF, OBJ, PLY)"},
     {"reconstruct", plantkit::cli::RunReconstruct,
      "build a skeleton from a digitizer export or an MTG file"},
     {"simulate-polhemus", plantkit::cli::RunSimulatePolhemus,
      "simulate a Polhemus PATRIOT on a pseudo-terminal (tests, training)"},
+    {"validate", plantkit::cli::RunValidate,
+     "compare a fitted law with measurements (Bias, MSD, RMSD, EF, CV)"},
 };
 
 void PrintUsage() {

@@ -305,6 +305,41 @@ FitData SelectRows(const FitData& data,
   return out;
 }
 
+Status FitDataFromTable(const MeasurementTable& table,
+                        const std::string& x,
+                        const std::string& y,
+                        const std::string& weight,
+                        FitData* data) {
+  const std::string where = table.source.empty() ? "table" : table.source;
+  FitData out;
+  out.x_name = x;
+  out.y_name = y;
+  for (const std::string& c : {x, y}) {
+    if (table.ColumnIndex(c) < 0) {
+      std::vector<double> unused;
+      return table.NumericColumn(c, &unused);  // names the columns present
+    }
+  }
+  if (table.rows.empty())
+    return Status::InvalidInput(where + ": no data rows (only a header)");
+  Status st = table.NumericColumn(x, &out.x);
+  if (!st.ok()) return st;
+  st = table.NumericColumn(y, &out.y);
+  if (!st.ok()) return st;
+  if (!weight.empty()) {
+    st = table.NumericColumn(weight, &out.weights);
+    if (!st.ok()) return st;
+    for (size_t i = 0; i < out.weights.size(); ++i) {
+      if (!(out.weights[i] > 0.0))
+        return Status::InvalidInput(
+            FileLineMessage(where, static_cast<int>(i) + 2,
+                            "column '" + weight + "': weight must be > 0"));
+    }
+  }
+  *data = std::move(out);
+  return Status::Ok();
+}
+
 double FitSummary::Predict(const Model& model, const double* x) const {
   return model.Evaluate(x, parameters.data(), nullptr);
 }
@@ -647,6 +682,31 @@ Status FitCurve(const Model& model,
       s.converged = false;
       s.termination = "RANK_DEFICIENT";
       s.message = s.covariance_message;
+    }
+  }
+  if (options.loss != LossType::kNone && !(options.loss_scale > 0.0) &&
+      s.converged) {
+    // The automatic scale came from residuals at the start, inflated by the
+    // very outliers the loss is for; re-estimate it at the robust solution
+    // and solve once more from there.
+    std::vector<double> a(n);
+    for (int i = 0; i < n; ++i) a[i] = std::abs(r[i]);
+    const double scale = 1.345 * 1.4826 * Median(a);
+    if (scale > 0.0 && std::isfinite(scale)) {
+      FitOptions again = options;
+      again.initial_parameters = params;
+      again.loss_scale = scale;
+      FitSummary second;
+      Status st = FitCurve(model, data, again, &second);
+      if (st.ok() && second.converged) {
+        second.initial_parameters = s.initial_parameters;
+        second.iterations += s.iterations;
+        second.time_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+                .count();
+        *summary = std::move(second);
+        return Status::Ok();
+      }
     }
   }
   s.time_seconds =

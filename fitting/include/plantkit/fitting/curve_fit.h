@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "plantkit/data_formats/measurement_table.h"
 #include "plantkit/data_formats/status.h"
 #include "plantkit/fitting/model.h"
 
@@ -152,6 +153,16 @@ std::string GroupedFitToJson(const GroupedFit& fit);
 /// Two-sided Student t quantile: P(|T| <= q) = level for `dof` degrees of
 /// freedom (dof >= 1, level in (0, 1)).
 double StudentTQuantile(double level, int dof);
+
+/// Builds FitData from the numeric columns `x` and `y` of a table (and
+/// `weight` when not empty). Errors name the table's source, the line and the
+/// column: a missing column is kNotFound, a table without data rows or a
+/// cell that is not a finite number kInvalidInput.
+Status FitDataFromTable(const MeasurementTable& table,
+                        const std::string& x,
+                        const std::string& y,
+                        const std::string& weight,
+                        FitData* data);
 
 /// Subset of the rows of `data` (shared by grouping and cross-validation).
 FitData SelectRows(const FitData& data,

@@ -1,0 +1,78 @@
+// plantkit measure PLANT -o TABLE.csv --what internode-length|leaf-inclination
+#include <iostream>
+#include <string>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "plantkit/data_formats/csv_table.h"
+#include "plantkit/fitting/plant_measurements.h"
+#include "plantkit/reconstruct/read_plant.h"
+
+namespace plantkit {
+namespace cli {
+
+int RunMeasure(int argc, char** argv) {
+  CLI::App app{
+      "Extract a measurement table from a plant: internode length or "
+      "leaf inclination by rank from the axis top",
+      "measure"};
+  std::string plant_path, out_path, what = "internode-length", branch_type,
+                                    unit = "cm",
+                                    leaf_feature = "leaf_inclination_deg";
+  int order = -1;
+  double leaf_factor = 1.0;
+  app.add_option("PLANT", plant_path,
+                 "plant file (" + ReadPlantExtensions() + ")")
+      ->required();
+  app.add_option("-o,--output", out_path, "TABLE.csv to write")->required();
+  app.add_option("--what", what, "internode-length or leaf-inclination");
+  app.add_option("--order", order,
+                 "branch order of the axes to measure (-1: all)");
+  app.add_option("--branch-type", branch_type,
+                 "branch type of the axes to measure (trunk, main_branch, "
+                 "lateral_branch, leaf_cluster_branch, shoot, user_<n>)");
+  app.add_option("--unit", unit, "length unit of the table: m, cm or mm");
+  app.add_option("--leaf-feature", leaf_feature,
+                 "node feature holding the leaf inclination");
+  app.add_option("--leaf-factor", leaf_factor,
+                 "factor from the feature to degrees (0.1 for tenths)");
+  int exit_code = 0;
+  if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
+  if (what != "internode-length" && what != "leaf-inclination")
+    return Fail("measure", Status::InvalidInput(
+                               "--what: '" + what +
+                               "' (internode-length or leaf-inclination)"));
+  PlantMeasurementOptions options;
+  options.branch_order = order;
+  options.branch_type = branch_type;
+  options.leaf_inclination_feature = leaf_feature;
+  options.leaf_inclination_factor = leaf_factor;
+  if (unit == "m") {
+    options.length_unit = 1.0;
+  } else if (unit == "cm") {
+    options.length_unit = 0.01;
+  } else if (unit == "mm") {
+    options.length_unit = 0.001;
+  } else {
+    return Fail("measure",
+                Status::InvalidInput("--unit: '" + unit + "' (m, cm or mm)"));
+  }
+  options.length_unit_name = unit;
+  PlantGraph plant;
+  Status st = ReadPlant(plant_path, ReadPlantOptions(), &plant);
+  if (!st.ok()) return Fail("measure", st);
+  MeasurementTable table;
+  st = what == "leaf-inclination"
+           ? MeasureLeafInclinations(plant, options, &table)
+           : MeasureInternodeLengths(plant, options, &table);
+  if (!st.ok())
+    return Fail("measure", Status(st.code(), plant_path + ": " + st.message()));
+  st = WriteCsvTable(out_path, table);
+  if (!st.ok()) return Fail("measure", st);
+  std::cerr << "plantkit measure: " << table.num_rows() << " rows written to "
+            << out_path << "\n";
+  return kExitOk;
+}
+
+}  // namespace cli
+}  // namespace plantkit

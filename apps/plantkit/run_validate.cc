@@ -1,0 +1,186 @@
+// plantkit validate --fit FIT.json DATA [--cv K] [--x COL --y COL] [--json]
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/csv_table.h"
+#include "plantkit/fitting/cross_validation.h"
+#include "plantkit/fitting/curve_fit.h"
+#include "plantkit/fitting/model.h"
+#include "plantkit/fitting/plant_measurements.h"
+#include "plantkit/fitting/validation_statistics.h"
+#include "plantkit/reconstruct/read_plant.h"
+
+namespace plantkit {
+namespace cli {
+namespace {
+
+Status LoadTable(const std::string& path,
+                 const std::string& what,
+                 MeasurementTable* table) {
+  const std::string ext = FileExtension(path);
+  if (ext == "csv" || ext == "tsv") return ReadCsvTable(path, table);
+  PlantGraph plant;
+  Status st = ReadPlant(path, ReadPlantOptions(), &plant);
+  if (!st.ok()) return st;
+  PlantMeasurementOptions measure;
+  st = what == "leaf-inclination"
+           ? MeasureLeafInclinations(plant, measure, table)
+           : MeasureInternodeLengths(plant, measure, table);
+  if (!st.ok()) return Status(st.code(), path + ": " + st.message());
+  table->source = path;
+  return Status::Ok();
+}
+
+}  // namespace
+
+int RunValidate(int argc, char** argv) {
+  CLI::App app{
+      "Compare a fitted law with measurements: Bias, MSD and its "
+      "decompositions, RMSD, EF, d, ...; optionally cross-validate",
+      "validate"};
+  std::string fit_path, data_path, x_col, y_col, cv_group, what;
+  int cv = 0;
+  std::uint64_t seed = 1;
+  bool json = false;
+  app.add_option("--fit", fit_path, "FIT.json written by 'plantkit fit'")
+      ->required();
+  app.add_option("DATA", data_path, "measurements: CSV table or plant file")
+      ->required();
+  app.add_option("--x", x_col,
+                 "predictor column (default: the one in FIT.json)");
+  app.add_option("--y", y_col,
+                 "observed column (default: the one in FIT.json)");
+  app.add_option("--cv", cv,
+                 "also k-fold cross-validate the law on DATA (K >= 2)");
+  app.add_option(
+      "--cv-group", cv_group,
+      "also leave-one-group-out cross-validate, groups from this column");
+  app.add_option("--seed", seed, "seed of the k-fold assignment");
+  app.add_option("--what", what,
+                 "for a plant file: internode-length or leaf-inclination "
+                 "(default from the law)");
+  app.add_flag("--json", json, "print one JSON object to stdout");
+  int exit_code = 0;
+  if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
+
+  std::string text;
+  Status st = ReadFileToString(fit_path, &text);
+  if (!st.ok()) return Fail("validate", st);
+  FitSummary fit;
+  st = FitSummaryFromJson(text, fit_path, &fit);
+  if (!st.ok()) return Fail("validate", st);
+  std::unique_ptr<Model> model = CreateModel(fit.model);
+  if (!model)
+    return Fail(
+        "validate",
+        Status::InvalidInput(fit_path + ": unknown model '" + fit.model + "'"));
+  if (!fit.converged)
+    return Fail(
+        "validate",
+        Status::InvalidInput(
+            fit_path + ": the fit did not converge; nothing to validate"));
+  // Parameters in the model's order, by name.
+  std::map<std::string, double> by_name;
+  for (size_t k = 0; k < fit.parameters.size(); ++k)
+    by_name[fit.parameter_names[k]] = fit.parameters[k];
+  std::vector<double> params;
+  for (const ParameterInfo& pi : model->Parameters()) {
+    const auto it = by_name.find(pi.name);
+    if (it == by_name.end())
+      return Fail("validate",
+                  Status::InvalidInput(fit_path + ": params." + pi.name +
+                                       " missing for model " + fit.model));
+    params.push_back(it->second);
+  }
+  fit.parameters = params;
+  if (cv == 1 || cv < 0)
+    return Fail("validate", Status::InvalidInput("--cv " + std::to_string(cv) +
+                                                 ": K must be >= 2"));
+  if (what.empty())
+    what = fit.model == "exp-decay" ? "leaf-inclination" : "internode-length";
+
+  MeasurementTable table;
+  st = LoadTable(data_path, what, &table);
+  if (!st.ok()) return Fail("validate", st);
+  if (x_col.empty()) x_col = fit.x_name.empty() ? "rank" : fit.x_name;
+  if (y_col.empty()) y_col = fit.y_name;
+  FitData data;
+  st = FitDataFromTable(table, x_col, y_col, "", &data);
+  if (!st.ok()) return Fail("validate", st);
+
+  std::vector<double> predicted(data.y.size());
+  for (size_t i = 0; i < data.y.size(); ++i)
+    predicted[i] = fit.Predict(*model, &data.x[i]);
+  for (size_t i = 0; i < predicted.size(); ++i) {
+    if (!std::isfinite(predicted[i]))
+      return Fail("validate",
+                  Status::InvalidInput(data_path + ":" + std::to_string(i + 2) +
+                                       ": the law is not finite at " + x_col +
+                                       " = " + std::to_string(data.x[i])));
+  }
+  ValidationStatistics stats;
+  st = ComputeValidationStatistics(data.y, predicted, &stats);
+  if (!st.ok())
+    return Fail("validate",
+                Status::InvalidInput(data_path + ": " + st.message()));
+
+  CrossValidationSummary kfold, logo;
+  if (cv >= 2) {
+    CrossValidationOptions co;
+    co.num_folds = cv;
+    co.seed = seed;
+    st = KFoldCrossValidation(*model, data, co, &kfold);
+    if (!st.ok())
+      return Fail("validate",
+                  Status::InvalidInput(data_path + ": " + st.message()));
+  }
+  if (!cv_group.empty()) {
+    const int g = table.ColumnIndex(cv_group);
+    if (g < 0) {
+      std::vector<double> unused;
+      return Fail("validate", table.NumericColumn(cv_group, &unused));
+    }
+    std::vector<std::string> groups;
+    for (const auto& row : table.rows) groups.push_back(row[g]);
+    st = LeaveOneGroupOutCrossValidation(*model, data, groups, FitOptions(),
+                                         &logo);
+    if (!st.ok())
+      return Fail("validate",
+                  Status::InvalidInput(data_path + ": " + st.message()));
+  }
+
+  if (json) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(stats.ToJson());
+    if (cv >= 2) {
+      j["cross_validation"] =
+          nlohmann::ordered_json::parse(kfold.statistics.ToJson());
+      j["cross_validation"]["scheme"] = kfold.scheme;
+      j["cross_validation"]["failed_folds"] = kfold.num_failed_folds;
+    }
+    if (!cv_group.empty()) {
+      j["leave_one_group_out"] =
+          nlohmann::ordered_json::parse(logo.statistics.ToJson());
+      j["leave_one_group_out"]["groups"] = logo.num_folds;
+      j["leave_one_group_out"]["failed_folds"] = logo.num_failed_folds;
+    }
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "Law: " << fit.model << " from " << fit_path << " against "
+              << y_col << " in " << data_path << "\n"
+              << stats.Report();
+    if (cv >= 2) std::cout << "\n" << kfold.Report();
+    if (!cv_group.empty()) std::cout << "\n" << logo.Report();
+  }
+  return kExitOk;
+}
+
+}  // namespace cli
+}  // namespace plantkit

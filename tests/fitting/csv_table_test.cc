@@ -1,0 +1,84 @@
+#include "plantkit/data_formats/csv_table.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "common/test_util.h"
+
+namespace plantkit {
+namespace {
+
+TEST(CsvTableTest, CommaQuotesCrlfBom) {
+  MeasurementTable t;
+  ASSERT_TRUE(ParseCsvTable("\xEF\xBB\xBFrank, \"name, full\",len\r\n"
+                            "1,\"a \"\"b\"\"\", 2.5\r\n\r\n2,c,3\n",
+                            "t.csv", &t)
+                  .ok());
+  ASSERT_EQ(t.columns, (std::vector<std::string>{"rank", "name, full", "len"}));
+  ASSERT_EQ(t.num_rows(), 2);
+  EXPECT_EQ(t.rows[0][1], "a \"b\"");
+  EXPECT_EQ(t.rows[0][2], "2.5");
+  std::vector<double> len;
+  ASSERT_TRUE(t.NumericColumn("len", &len).ok());
+  EXPECT_EQ(len, (std::vector<double>{2.5, 3}));
+}
+
+TEST(CsvTableTest, SemicolonDetected) {
+  MeasurementTable t;
+  ASSERT_TRUE(ParseCsvTable("a;b\n1.5;2,5\n", "t.csv", &t).ok());
+  ASSERT_EQ(t.columns.size(), 2u);
+  EXPECT_EQ(t.rows[0][1], "2,5");  // kept as text, not a '.' number
+  std::vector<double> b;
+  const Status st = t.NumericColumn("b", &b);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("t.csv:2"), std::string::npos) << st.message();
+}
+
+TEST(CsvTableTest, ErrorsNameFileAndLine) {
+  MeasurementTable t;
+  Status st = ParseCsvTable("a,b\n1,2\n3\n", "m.csv", &t);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(st.message().find("m.csv:3"), std::string::npos) << st.message();
+  st = ParseCsvTable("a,b\n\"1,2\n", "m.csv", &t);
+  EXPECT_NE(st.message().find("m.csv:2: unterminated"), std::string::npos)
+      << st.message();
+  st = ParseCsvTable("", "e.csv", &t);
+  EXPECT_NE(st.message().find("empty"), std::string::npos);
+  st = ParseCsvTable("a,a\n1,2\n", "d.csv", &t);
+  EXPECT_NE(st.message().find("duplicate"), std::string::npos);
+  st = ParseCsvTable("a,b\n\"x\"y,2\n", "q.csv", &t);
+  EXPECT_FALSE(st.ok());
+}
+
+TEST(CsvTableTest, WriteReadRoundTrip) {
+  MeasurementTable t;
+  t.columns = {"rank", "note", "x"};
+  t.rows = {{"1", "plain", "1.5"},
+            {"2", "with, comma \"q\"", " padded "},
+            {"3", "line\nbreak", ""}};
+  const std::string dir = testing::TempDir("csv_table");
+  const std::string path = dir + "/t.csv";
+  ASSERT_TRUE(WriteCsvTable(path, t).ok());
+  MeasurementTable back;
+  ASSERT_TRUE(ReadCsvTable(path, &back).ok());
+  EXPECT_EQ(back.columns, t.columns);
+  EXPECT_EQ(back.rows, t.rows);
+  EXPECT_EQ(back.source, path);
+  EXPECT_FALSE(ReadCsvTable(dir + "/missing.csv", &back).ok());
+}
+
+TEST(CsvTableTest, ReadsTheFujiLeafTable) {
+  MeasurementTable t;
+  ASSERT_TRUE(
+      ReadCsvTable(
+          testing::DataPath("allometry/vmapplet_fuji_digitized/leaves.csv"), &t)
+          .ok());
+  EXPECT_EQ(t.num_rows(), 2563);
+  EXPECT_EQ(t.columns.size(), 18u);
+  EXPECT_EQ(t.columns[0], "#");
+  EXPECT_GE(t.ColumnIndex("L feuille(mm)"), 0);
+}
+
+}  // namespace
+}  // namespace plantkit
