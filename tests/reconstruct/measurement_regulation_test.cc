@@ -213,6 +213,43 @@ TEST(MeasurementRegulation, UndoReplaysExactly) {
   }
 }
 
+TEST(MeasurementRegulation, InsertionOnTheFirstInternodeOfABranch) {
+  // Trunk 0 -> 40 cm; a branch from the trunk node at 20 cm out to x = 30
+  // cm; then a second-order branch inserted half-way along the branch's first
+  // internode (x = 15 cm), which must split it.
+  MeasurementRegulation reg;
+  PressOutcome o;
+  for (const Eigen::Vector3d& p :
+       {Cm(0, 0, 0), Cm(0, 0, 20), Cm(0, 0, 40), Cm(0, 0, 40), Cm(0.5, 0, 20),
+        Cm(30, 0, 20), Cm(40, 0, 22), Cm(40, 0, 22), Cm(15, 1, 20)}) {
+    ASSERT_TRUE(reg.AddPoint(p, 0, &o).ok());
+  }
+  EXPECT_EQ(o.kind, PressKind::kInsertion);
+  EXPECT_EQ(o.bearing_axis, 1);
+  EXPECT_TRUE(o.splits_internode);
+  EXPECT_EQ(o.split_from, 1);  // the trunk node at 20 cm bears the branch
+  EXPECT_EQ(o.split_to, 3);    // the branch's first node
+  ASSERT_TRUE(reg.AddPoint(Cm(15, 10, 25), 0, &o).ok());
+  const PlantGraph& g = reg.graph();
+  std::string error;
+  ASSERT_TRUE(g.IsValid(&error)) << error;
+  ASSERT_EQ(g.size(), 7);
+  const std::vector<Axis> axes = g.Axes();
+  ASSERT_EQ(axes.size(), 3u);
+  // The branch now starts with the split node at (15, 0, 20) cm.
+  const int split = axes[1].nodes.front();
+  EXPECT_LE((g.node(split).position - Cm(15, 0, 20)).norm(), 1e-12);
+  EXPECT_EQ(g.node(split).edge, EdgeType::kBranch);
+  EXPECT_EQ(g.node(split).parent, 1);
+  EXPECT_EQ(axes[1].nodes.size(), 3u);
+  EXPECT_EQ(axes[2].base_node, split);
+  EXPECT_EQ(axes[2].order, 2);
+  EXPECT_NEAR(g.TotalLength(),
+              0.40 + 0.30 + (Cm(40, 0, 22) - Cm(30, 0, 20)).norm() +
+                  (Cm(15, 10, 25) - Cm(15, 0, 20)).norm(),
+              1e-12);
+}
+
 TEST(MeasurementRegulationOptions, IsValidNamesTheField) {
   MeasurementRegulationOptions o;
   std::string error;

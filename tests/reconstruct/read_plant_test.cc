@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/test_util.h"
+#include "plantkit/data_formats/mtg.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
 
@@ -36,6 +37,24 @@ TEST(ReadPlant, SamePlantFromDigitizerJsonAndPly) {
     }
   }
   EXPECT_EQ(summary.format, "ply_skeleton");
+}
+
+TEST(ReadPlant, MtgDispatch) {
+  PlantGraph from_txt;
+  ASSERT_TRUE(ReadPlant(testing::DataPath("digitizer/young_apple.txt"),
+                        ReadPlantOptions(), &from_txt)
+                  .ok());
+  const std::string path = testing::TempDir("read_plant_mtg") + "/p.mtg";
+  ASSERT_TRUE(WriteMtg(path, from_txt).ok());
+  PlantGraph g;
+  ReadPlantSummary summary;
+  Status s = ReadPlant(path, ReadPlantOptions(), &g, &summary);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EXPECT_EQ(summary.format, "mtg");
+  EXPECT_EQ(summary.mtg.nodes, 20);
+  EXPECT_EQ(g.size(), 20);
+  EXPECT_EQ(g.Axes().size(), 5u);
+  EXPECT_NEAR(g.TotalLength(), from_txt.TotalLength(), 1e-5);
 }
 
 TEST(ReadPlant, UnknownExtensionNamesTheFile) {
