@@ -191,7 +191,8 @@ int RunDemo(int argc, char** argv) {
   }
   written.push_back(
       {out("branches.glb"), "branch mesh (open in Blender or a browser)"});
-  written.push_back({out("branches.obj"), "branch mesh (OBJ + MTL)"});
+  written.push_back({out("branches.obj"), "branch mesh (OBJ)"});
+  written.push_back({out("branches.mtl"), "materials of the OBJ"});
   std::cout << "  branch mesh: " << mesh_summary.num_meshed_axes << " axes, "
             << scene.num_vertices() << " vertices, " << scene.num_triangles()
             << " triangles\n\nWrote:\n";

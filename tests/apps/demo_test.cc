@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/test_util.h"
+#include "plantkit/data_formats/scene_io.h"
+#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/reconstruct/read_plant.h"
+
+namespace plantkit {
+namespace {
+
+using testing::DataPath;
+using testing::PlantkitExecutable;
+using testing::RunCommand;
+using testing::TempDir;
+using testing::ValidateGltf;
+
+// The main job end to end: every output exists, the GLB passes the Khronos
+// validator, and the skeleton files read back as the same plant as the bundled
+// MTG.
+TEST(Demo, WritesValidOutputsForTheBundledAppleTree) {
+  const std::string dir = TempDir("demo");
+  const testing::CommandResult run = RunCommand(
+      "'" + PlantkitExecutable() + "' demo -o '" + dir + "' < /dev/null");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+
+  for (const char* name : {"skeleton.json", "skeleton.ply", "skeleton.mtg",
+                           "internode_lengths.csv", "internode_fit.json",
+                           "internode_fit_report.html", "species.json",
+                           "branches.glb", "branches.obj", "branches.mtl"}) {
+    const std::string path = dir + "/" + name;
+    EXPECT_TRUE(std::filesystem::exists(path)) << path;
+    EXPECT_NE(run.output.find(name), std::string::npos)
+        << "demo does not say it wrote " << name;
+  }
+
+  const testing::CommandResult valid = ValidateGltf(dir + "/branches.glb");
+  EXPECT_EQ(valid.exit_code, 0) << valid.output;
+
+  PlantGraph original;
+  ASSERT_TRUE(
+      ReadPlant(DataPath("mtg/agraf.mtg"), ReadPlantOptions(), &original).ok());
+  for (const char* name : {"skeleton.json", "skeleton.ply", "skeleton.mtg"}) {
+    PlantGraph back;
+    const Status s = ReadPlant(dir + "/" + name, ReadPlantOptions(), &back);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    EXPECT_EQ(back.size(), original.size()) << name;
+    EXPECT_EQ(back.Axes().size(), original.Axes().size()) << name;
+    EXPECT_NEAR(back.TotalLength(), original.TotalLength(), 1e-3) << name;
+  }
+
+  // The species file carries the law fitted on this tree, not the seed's
+  // default.
+  SpeciesParameters species;
+  ASSERT_TRUE(ReadSpeciesParameters(dir + "/species.json", &species).ok());
+  ASSERT_EQ(species.laws.count("internode_length"), 1u);
+  const LawParameters& law = species.laws.at("internode_length");
+  EXPECT_EQ(law.model, "quadratic");
+  EXPECT_NE(law.Get("p3"),
+            DefaultAppleSpecies().laws.at("internode_length").Get("p3"));
+
+  Scene scene;
+  ASSERT_TRUE(ReadScene(dir + "/branches.glb", &scene).ok());
+  EXPECT_GT(scene.num_triangles(), 0);
+  // One scene node per axis that has at least one internode of non-zero length.
+  size_t meshable = 0;
+  for (const Axis& axis : original.Axes()) {
+    Eigen::Vector3d previous = axis.base_node >= 0
+                                   ? original.node(axis.base_node).position
+                                   : original.node(axis.nodes.front()).position;
+    bool has_length = false;
+    for (int k : axis.nodes) {
+      has_length |= (original.node(k).position - previous).norm() > 0.0;
+      previous = original.node(k).position;
+    }
+    meshable += has_length ? 1 : 0;
+  }
+  EXPECT_EQ(scene.nodes.size(), meshable);
+}
+
+TEST(Demo, MissingInputIsBadInputWithNoOutput) {
+  const std::string dir = TempDir("demo_bad");
+  const testing::CommandResult run =
+      RunCommand("'" + PlantkitExecutable() + "' demo --input '" + dir +
+                 "/missing.mtg' -o '" + dir + "/out' < /dev/null");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("missing.mtg"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/branches.glb"));
+}
+
+}  // namespace
+}  // namespace plantkit
