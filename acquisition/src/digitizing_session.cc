@@ -561,11 +561,22 @@ Status DigitizingSession::Run(const std::atomic<bool>* stop,
       } else {
         if (r.station == 2) {
           latest_reference = r;
+          if (pending_stylus) {
+            // The reference record of the same frame follows the stylus one.
+            s = HandlePress(*pending_stylus, &r);
+            if (!s.ok()) return s;
+            pending_stylus.reset();
+          }
         } else if (r.station == 1) {
           const bool down = r.stylus.value_or(0) == 1;
           if (down && !stylus_was_down) {
-            s = HandlePress(r, latest_reference ? &*latest_reference : nullptr);
-            if (!s.ok()) return s;
+            if (options_.use_reference) {
+              pending_stylus = r;
+              pending_since = Seconds();
+            } else {
+              s = HandlePress(r, nullptr);
+              if (!s.ok()) return s;
+            }
           }
           stylus_was_down = down;
         }

@@ -174,9 +174,19 @@ int RunAcquire(int argc, char** argv) {
   } else {
     sink = std::make_unique<RegulationSink>(reg);
   }
+  // Fail before creating the session file: bad input leaves no output.
+  if (!resume && access(output.c_str(), F_OK) == 0) {
+    return Fail(
+        "acquire",
+        Status::InvalidInput(output + ": session file exists; use --resume to "
+                                      "continue it or choose another -o"));
+  }
+  std::unique_ptr<ByteTransport> transport;
+  Status s = OpenTransport(device, &transport);
+  if (!s.ok()) return Fail("acquire", s);
   SessionJournal journal;
   JournalContents contents;
-  Status s = journal.Open(output, resume, &contents);
+  s = journal.Open(output, resume, &contents);
   if (!s.ok()) return Fail("acquire", s);
   for (const std::string& w : contents.warnings) {
     std::cerr << "plantkit acquire: warning: " << w << "\n";
@@ -205,10 +215,6 @@ int RunAcquire(int argc, char** argv) {
               << fit.num_points << " marks, residual RMS " << fit.rms_m * 1000.0
               << " mm (max " << fit.max_m * 1000.0 << " mm)\n";
   }
-
-  std::unique_ptr<ByteTransport> transport;
-  s = OpenTransport(device, &transport);
-  if (!s.ok()) return Fail("acquire", s);
 
   auto on_event = [](const SessionEvent& e) {
     char xyz[96];
