@@ -344,6 +344,64 @@ double FitSummary::Predict(const Model& model, const double* x) const {
   return model.Evaluate(x, parameters.data(), nullptr);
 }
 
+namespace internal {
+
+bool CollapseRepeatedX(const FitData& data,
+                       int num_inputs,
+                       FitData* out,
+                       double* within_ss) {
+  const size_t n = data.y.size();
+  if (num_inputs != 1 || n < 8) return false;
+  double lo = data.x[0], hi = data.x[0];
+  for (size_t i = 0; i < n; ++i) {
+    const double v = data.x[i];
+    if (v != std::floor(v)) return false;  // only integer x (ranks)
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  const double range = hi - lo;
+  if (!(range < 65536.0) || range + 1 > 0.5 * n) return false;
+  const int m = static_cast<int>(range) + 1;
+  std::vector<double> sw(m, 0.0), swy(m, 0.0);
+  const bool weighted = !data.weights.empty();
+  for (size_t i = 0; i < n; ++i) {
+    const int g = static_cast<int>(data.x[i] - lo);
+    const double w = weighted ? data.weights[i] : 1.0;
+    sw[g] += w;
+    swy[g] += w * data.y[i];
+  }
+  std::vector<double> mean(m, 0.0);
+  int groups = 0;
+  for (int g = 0; g < m; ++g) {
+    if (sw[g] > 0.0) {
+      mean[g] = swy[g] / sw[g];
+      ++groups;
+    }
+  }
+  if (2 * static_cast<size_t>(groups) > n) return false;
+  double within = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const double e = data.y[i] - mean[static_cast<int>(data.x[i] - lo)];
+    within += (weighted ? data.weights[i] : 1.0) * e * e;
+  }
+  out->x.clear();
+  out->y.clear();
+  out->weights.clear();
+  out->x_name = data.x_name;
+  out->y_name = data.y_name;
+  for (int g = 0; g < m; ++g) {
+    if (sw[g] > 0.0) {
+      out->x.push_back(lo + g);
+      out->y.push_back(mean[g]);
+      out->weights.push_back(sw[g]);
+    }
+  }
+  *within_ss = within;
+  return true;
+}
+
+}  // namespace internal
+
 Status FitCurve(const Model& model,
                 const FitData& data,
                 const FitOptions& options,
@@ -411,11 +469,20 @@ Status FitCurve(const Model& model,
   s.confidence_level = options.confidence_level;
   s.loss = options.loss;
 
+  // Repeated x (ranks are small integers) collapse exactly into their
+  // weighted means for plain least squares: sum w (y - f)^2 = sum_g W_g
+  // (ybar_g - f(x_g))^2 + sum w (y - ybar_g)^2, so the solver sees a few
+  // dozen points whatever n is. Not with a robust loss (it acts per point).
+  FitData collapsed;
+  double within_ss = 0.0;
+  const bool use_collapsed =
+      options.loss == LossType::kNone &&
+      internal::CollapseRepeatedX(data, d, &collapsed, &within_ss);
+  const FitData& wd = use_collapsed ? collapsed : data;
+  const int nw = static_cast<int>(wd.y.size());
   std::vector<double> start = options.initial_parameters;
   if (start.empty()) {
-    std::vector<double> x1;
-    const std::vector<double>* xs = &data.x;
-    if (!model.InitialGuess(*xs, data.y, &start, &error))
+    if (!model.InitialGuess(wd.x, wd.y, &start, &error))
       return Status::InvalidInput("model '" + model.Name() +
                                   "': no starting values: " + error);
   } else if (start.size() != static_cast<size_t>(p)) {
@@ -433,28 +500,28 @@ Status FitCurve(const Model& model,
   s.initial_parameters = start;
 
   std::vector<double> sqrt_w;
-  if (!data.weights.empty()) {
-    sqrt_w.resize(n);
-    for (int i = 0; i < n; ++i) sqrt_w[i] = std::sqrt(data.weights[i]);
+  if (!wd.weights.empty()) {
+    sqrt_w.resize(nw);
+    for (int i = 0; i < nw; ++i) sqrt_w[i] = std::sqrt(wd.weights[i]);
   }
   auto residuals_at = [&](const std::vector<double>& params,
                           std::vector<double>* r, Eigen::MatrixXd* jac) {
-    r->resize(n);
+    r->resize(nw);
     std::vector<double> j_rowmajor;
-    if (jac) j_rowmajor.resize(static_cast<size_t>(n) * p);
-    model.EvaluateMany(n, data.x.data(), params.data(), r->data(),
+    if (jac) j_rowmajor.resize(static_cast<size_t>(nw) * p);
+    model.EvaluateMany(nw, wd.x.data(), params.data(), r->data(),
                        jac ? j_rowmajor.data() : nullptr);
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < nw; ++i) {
       const double w = sqrt_w.empty() ? 1.0 : sqrt_w[i];
-      (*r)[i] = w * (data.y[i] - (*r)[i]);
+      (*r)[i] = w * (wd.y[i] - (*r)[i]);
     }
     if (jac) {
       *jac =
           Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                   Eigen::RowMajor>>(j_rowmajor.data(), n, p);
+                                   Eigen::RowMajor>>(j_rowmajor.data(), nw, p);
       if (!sqrt_w.empty())
         *jac =
-            Eigen::Map<const Eigen::VectorXd>(sqrt_w.data(), n).asDiagonal() *
+            Eigen::Map<const Eigen::VectorXd>(sqrt_w.data(), nw).asDiagonal() *
             *jac;
     }
   };
@@ -463,8 +530,8 @@ Status FitCurve(const Model& model,
   double loss_scale = options.loss_scale;
   if (options.loss != LossType::kNone && !(loss_scale > 0.0)) {
     residuals_at(start, &r, nullptr);
-    std::vector<double> a(n);
-    for (int i = 0; i < n; ++i) a[i] = std::abs(r[i]);
+    std::vector<double> a(nw);
+    for (int i = 0; i < nw; ++i) a[i] = std::abs(r[i]);
     loss_scale = 1.345 * 1.4826 * Median(a);
     if (!(loss_scale > 0.0) || !std::isfinite(loss_scale)) loss_scale = 1.0;
   }
@@ -475,11 +542,11 @@ Status FitCurve(const Model& model,
   problem_options.enable_fast_removal = false;
   ceres::Problem problem(problem_options);
   if (options.loss == LossType::kNone) {
-    problem.AddResidualBlock(new BatchCost(model, data, 0, n, sqrt_w), nullptr,
+    problem.AddResidualBlock(new BatchCost(model, wd, 0, nw, sqrt_w), nullptr,
                              params.data());
   } else {
     // A robust loss acts on each residual, so each point is its own block.
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < nw; ++i) {
       ceres::LossFunction* loss = nullptr;
       switch (options.loss) {
         case LossType::kHuber:
@@ -494,7 +561,7 @@ Status FitCurve(const Model& model,
         case LossType::kNone:
           break;
       }
-      problem.AddResidualBlock(new BatchCost(model, data, i, 1, sqrt_w), loss,
+      problem.AddResidualBlock(new BatchCost(model, wd, i, 1, sqrt_w), loss,
                                params.data());
     }
   }
@@ -536,24 +603,28 @@ Status FitCurve(const Model& model,
   // Statistics at the solution from our own evaluation (no loss applied).
   Eigen::MatrixXd jac;
   residuals_at(params, &r, &jac);
-  double rss = 0.0;
+  double rss = within_ss;  // 0 unless repeated x were collapsed
   for (double v : r) rss += v * v;
   s.rss = rss;
   if (!std::isfinite(rss)) s.converged = false;
   const double s2 = rss / s.dof;
   s.residual_std_error = std::sqrt(s2);
+  // SST about the weighted mean; with collapsed ranks it follows exactly
+  // from the group means: SST = within + sum_g W_g (ybar_g - ybar)^2.
   double sum_log_w = 0.0, wsum = 0.0, wy = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double w = data.weights.empty() ? 1.0 : data.weights[i];
-    sum_log_w += std::log(w);
+  for (int i = 0; i < nw; ++i) {
+    const double w = wd.weights.empty() ? 1.0 : wd.weights[i];
     wsum += w;
-    wy += w * data.y[i];
+    wy += w * wd.y[i];
+  }
+  if (!data.weights.empty()) {
+    for (int i = 0; i < n; ++i) sum_log_w += std::log(data.weights[i]);
   }
   const double ybar = wy / wsum;
-  double sst = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double w = data.weights.empty() ? 1.0 : data.weights[i];
-    sst += w * (data.y[i] - ybar) * (data.y[i] - ybar);
+  double sst = within_ss;
+  for (int i = 0; i < nw; ++i) {
+    const double w = wd.weights.empty() ? 1.0 : wd.weights[i];
+    sst += w * (wd.y[i] - ybar) * (wd.y[i] - ybar);
   }
   s.r2 = sst > 0.0 ? 1.0 - rss / sst : kNaN;
   s.log_likelihood =
@@ -569,7 +640,7 @@ Status FitCurve(const Model& model,
   if (options.loss != LossType::kNone) {
     // Robust fit: rows weighted by rho'(s) as in IRLS; an approximation.
     double wrss = 0.0;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < nw; ++i) {
       const double sq = r[i] * r[i];
       double rho[3];
       const double a2 = loss_scale * loss_scale;
@@ -608,9 +679,9 @@ Status FitCurve(const Model& model,
   // 1e-10 of the data has no influence (BoxBOD start 1 ends with
   // exp(-b2 x) ~ 0); column scaling alone would hide it.
   double y_norm = 0.0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < nw; ++i) {
     const double w = sqrt_w.empty() ? 1.0 : sqrt_w[i];
-    y_norm += w * w * data.y[i] * data.y[i];
+    y_norm += w * w * wd.y[i] * wd.y[i];
   }
   y_norm = std::sqrt(y_norm);
   for (int k = 0; k < p; ++k) {
@@ -689,8 +760,8 @@ Status FitCurve(const Model& model,
     // The automatic scale came from residuals at the start, inflated by the
     // very outliers the loss is for; re-estimate it at the robust solution
     // and solve once more from there.
-    std::vector<double> a(n);
-    for (int i = 0; i < n; ++i) a[i] = std::abs(r[i]);
+    std::vector<double> a(nw);
+    for (int i = 0; i < nw; ++i) a[i] = std::abs(r[i]);
     const double scale = 1.345 * 1.4826 * Median(a);
     if (scale > 0.0 && std::isfinite(scale)) {
       FitOptions again = options;

@@ -187,13 +187,13 @@ class ExpDecayModel : public Model {
     const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
     const double range = *hi - *lo;
     // A subsample keeps the search cheap on large tables.
-    const int stride = std::max(1, n / 2000);
+    const int stride = std::max(1, n / 500);
     std::vector<int> rows;
     for (int i = 0; i < n; i += stride) rows.push_back(i);
     const int m = static_cast<int>(rows.size());
     double best_rss = std::numeric_limits<double>::infinity();
     Eigen::Vector3d best(0, 0, 0);
-    const int kGrid = 80;
+    const int kGrid = 60;
     for (int k = 0; k < kGrid; ++k) {
       // a1 from range/200 to 20 range, both signs (a growth law is a
       // negative decay length).
