@@ -1,17 +1,174 @@
+// plantkit info FILE [--json]: what a plant file (skeleton) or a mesh file
+// holds. Plants: nodes, axes, maximum branch order, total length; meshes:
+// vertices, triangles. A .ply is a skeleton when its header has an `edge`
+// element and no faces, a mesh when it has faces.
+#include <cstdio>
+#include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_util.h"
 #include "commands.h"
+#include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/plant_graph.h"
+#include "plantkit/data_formats/scene.h"
+#include "plantkit/data_formats/scene_io.h"
+#include "plantkit/reconstruct/read_plant.h"
 
 namespace plantkit {
 namespace cli {
+namespace {
 
-// Placeholder until the subcommand lands; says so instead of pretending.
+constexpr char kCommand[] = "info";
+
+enum class FileKind { kPlant, kMesh };
+
+// Which reader a file needs. For .ply the header decides.
+Status Classify(const std::string& path, FileKind* kind) {
+  const std::string ext = FileExtension(path);
+  if (ext == "glb" || ext == "gltf" || ext == "obj") {
+    *kind = FileKind::kMesh;
+    return Status::Ok();
+  }
+  if (ext == "txt" || ext == "mtg" || ext == "json") {
+    *kind = FileKind::kPlant;
+    return Status::Ok();
+  }
+  if (ext != "ply") {
+    return Status::InvalidInput(path + ": unknown file type '." + ext +
+                                "' (plants: " + ReadPlantExtensions() +
+                                "; meshes: .glb, .gltf, .obj, .ply)");
+  }
+  std::vector<PlyElementInfo> elements;
+  Status status = ReadPlyHeader(path, &elements);
+  if (!status.ok()) return status;
+  std::int64_t faces = 0;
+  bool has_edges = false;
+  for (const PlyElementInfo& e : elements) {
+    if (e.name == "face") faces += e.count;
+    if (e.name == "edge") has_edges = true;
+  }
+  if (faces > 0) {
+    *kind = FileKind::kMesh;
+  } else if (has_edges) {
+    *kind = FileKind::kPlant;
+  } else {
+    return Status::InvalidInput(
+        path +
+        ": PLY has neither faces (mesh) nor an edge element (skeleton); a "
+        "point cloud?");
+  }
+  return Status::Ok();
+}
+
+// Aligned "key  value" lines.
+void PrintTable(const std::vector<std::pair<std::string, std::string>>& rows) {
+  size_t width = 0;
+  for (const auto& row : rows) width = std::max(width, row.first.size());
+  for (const auto& row : rows) {
+    std::cout << std::left << std::setw(static_cast<int>(width) + 2)
+              << row.first << row.second << "\n";
+  }
+}
+
+std::string Fixed(double value, int digits) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s << std::fixed << std::setprecision(digits) << value;
+  return s.str();
+}
+
+int InfoPlant(const std::string& path, bool json) {
+  PlantGraph graph;
+  ReadPlantSummary summary;
+  Status status = ReadPlant(path, ReadPlantOptions(), &graph, &summary);
+  if (!status.ok()) return Fail(kCommand, status);
+  const int nodes = graph.size();
+  const int axes = graph.empty() ? 0 : static_cast<int>(graph.Axes().size());
+  const int max_order = graph.empty() ? 0 : graph.MaxBranchOrder();
+  const double length = graph.TotalLength();
+  if (json) {
+    nlohmann::json out;
+    out["file"] = path;
+    out["kind"] = "plant";
+    out["format"] = summary.format;
+    out["nodes"] = nodes;
+    out["axes"] = axes;
+    out["max_order"] = max_order;
+    out["total_length_m"] = length;
+    std::cout << out.dump() << "\n";
+  } else {
+    PrintTable({{"file", path},
+                {"kind", "plant (" + summary.format + ")"},
+                {"nodes", std::to_string(nodes)},
+                {"axes", std::to_string(axes)},
+                {"max_order", std::to_string(max_order)},
+                {"total_length_m", Fixed(length, 4)}});
+  }
+  return kExitOk;
+}
+
+int InfoMesh(const std::string& path, bool json) {
+  Scene scene;
+  Status status = ReadScene(path, &scene);
+  if (!status.ok()) return Fail(kCommand, status);
+  const TriangleMesh merged = scene.Merged();
+  Eigen::Vector3f lo, hi;
+  merged.Bounds(&lo, &hi);
+  const std::string format = FileExtension(path);
+  if (json) {
+    nlohmann::json out;
+    out["file"] = path;
+    out["kind"] = "mesh";
+    out["format"] = format;
+    out["vertices"] = scene.num_vertices();
+    out["triangles"] = scene.num_triangles();
+    out["scene_nodes"] = scene.nodes.size();
+    out["materials"] = scene.materials.size();
+    out["bounds_min_m"] = {lo.x(), lo.y(), lo.z()};
+    out["bounds_max_m"] = {hi.x(), hi.y(), hi.z()};
+    std::cout << out.dump() << "\n";
+  } else {
+    const auto xyz = [](const Eigen::Vector3f& v) {
+      return Fixed(v.x(), 4) + " " + Fixed(v.y(), 4) + " " + Fixed(v.z(), 4);
+    };
+    PrintTable({{"file", path},
+                {"kind", "mesh (" + format + ")"},
+                {"vertices", std::to_string(scene.num_vertices())},
+                {"triangles", std::to_string(scene.num_triangles())},
+                {"scene_nodes", std::to_string(scene.nodes.size())},
+                {"materials", std::to_string(scene.materials.size())},
+                {"bounds_min_m", xyz(lo)},
+                {"bounds_max_m", xyz(hi)}});
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
 int RunInfo(int argc, char** argv) {
-  (void)argc;
-  (void)argv;
-  std::cerr << "plantkit info: not implemented yet\n";
-  return kExitFailure;
+  CLI::App app(
+      "Summarize a plant file (" + ReadPlantExtensions() +
+          ": nodes, axes, maximum branch order, total length) or a mesh file "
+          "(.glb, .gltf, .obj, .ply with faces: vertices, triangles). A .ply "
+          "with an edge element and no faces is a skeleton.",
+      kCommand);
+  std::string input;
+  bool json = false;
+  app.add_option("FILE", input, "plant or mesh file")->required();
+  app.add_flag("--json", json, "print one JSON object to stdout");
+  int exit_code = kExitOk;
+  if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
+
+  FileKind kind;
+  Status status = Classify(input, &kind);
+  if (!status.ok()) return Fail(kCommand, status);
+  return kind == FileKind::kPlant ? InfoPlant(input, json)
+                                  : InfoMesh(input, json);
 }
 
 }  // namespace cli
