@@ -1,20 +1,831 @@
 #include "plantkit/reconstruct/plant_from_mtg.h"
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "plantkit/data_formats/branch_type.h"
+
 namespace plantkit {
 
+const char* ToString(MtgInterpolation interpolation) {
+  return interpolation == MtgInterpolation::kAxisIndexes ? "axis_indexes"
+                                                         : "homogeneous";
+}
+
+bool FromString(const std::string& name, MtgInterpolation* interpolation) {
+  if (name == "axis_indexes") {
+    *interpolation = MtgInterpolation::kAxisIndexes;
+  } else if (name == "homogeneous") {
+    *interpolation = MtgInterpolation::kHomogeneous;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* ToString(MtgPlacement placement) {
+  switch (placement) {
+    case MtgPlacement::kRoot:
+      return "root";
+    case MtgPlacement::kMeasured:
+      return "measured";
+    case MtgPlacement::kInterpolated:
+      return "interpolated";
+    case MtgPlacement::kExtrapolated:
+      return "extrapolated";
+    case MtgPlacement::kBranchBase:
+      return "branch_base";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// [m] per unit; 0 for an unknown unit name.
+double MetresPerUnit(const std::string& unit) {
+  if (unit == "m") return 1.0;
+  if (unit == "cm") return 0.01;
+  if (unit == "mm") return 0.001;
+  if (unit == "0.1mm") return 0.0001;
+  return 0.0;
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return s;
+}
+
+bool IsWordChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+}
+
+// Units named in the file's comments: "length_unit=mm", "units: cm",
+// "diameter_unit = mm", "diameter unit: 0.1mm". Returns the line of the
+// comment, 0 if none.
+int UnitFromComments(const MtgDocument& doc, bool diameter, std::string* unit) {
+  for (const auto& comment : doc.comments) {
+    const std::string text = Lower(comment.second);
+    for (size_t p = text.find("unit"); p != std::string::npos;
+         p = text.find("unit", p + 1)) {
+      // The word holding "unit" and the word before it say which unit.
+      size_t b = p;
+      while (b > 0 && IsWordChar(text[b - 1])) --b;
+      std::string prefix = text.substr(b, p - b);
+      if (prefix.empty()) {
+        size_t e = b;
+        while (e > 0 && text[e - 1] == ' ') --e;
+        size_t w = e;
+        while (w > 0 && IsWordChar(text[w - 1])) --w;
+        prefix = text.substr(w, e - w);
+      }
+      while (!prefix.empty() && prefix.back() == '_') prefix.pop_back();
+      const bool is_diameter = prefix == "diameter" || prefix == "diam";
+      if (is_diameter != diameter) continue;
+      if (!is_diameter && !prefix.empty() && prefix != "length") {
+        continue;
+      }
+      size_t i = p + 4;
+      if (i < text.size() && text[i] == 's') ++i;
+      while (i < text.size() && text[i] == ' ') ++i;
+      if (i >= text.size() || (text[i] != ':' && text[i] != '=')) continue;
+      ++i;
+      while (i < text.size() && text[i] == ' ') ++i;
+      size_t j = i;
+      while (j < text.size() && (IsWordChar(text[j]) || text[j] == '.')) ++j;
+      const std::string value = text.substr(i, j - i);
+      if (value == "mm" || value == "cm" || value == "m" ||
+          (diameter && value == "0.1mm")) {
+        *unit = value;
+        return comment.first;
+      }
+    }
+  }
+  return 0;
+}
+
+// "diameter_feature=Diameter", as our writer puts it in a comment.
+std::string DiameterFeatureFromComments(const MtgDocument& doc) {
+  static const std::string kKey = "diameter_feature";
+  for (const auto& comment : doc.comments) {
+    const std::string& text = comment.second;
+    const size_t p = text.find(kKey);
+    if (p == std::string::npos) continue;
+    size_t i = p + kKey.size();
+    while (i < text.size() && text[i] == ' ') ++i;
+    if (i >= text.size() || text[i] != '=') continue;
+    ++i;
+    while (i < text.size() && text[i] == ' ') ++i;
+    size_t j = i;
+    while (j < text.size() && IsWordChar(text[j])) ++j;
+    if (j > i) return text.substr(i, j - i);
+  }
+  return "";
+}
+
+bool ParseNumber(const std::string& text, double* value) {
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (b != e && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, *value);
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(*value);
+}
+
+}  // namespace
+
+bool PlantFromMtgOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (scale < -1 || scale == 0) {
+    return fail("scale = " + std::to_string(scale) +
+                " (must be -1 for the finest scale with coordinates, or >= 1)");
+  }
+  if (length_unit != "auto" && MetresPerUnit(length_unit) == 0.0) {
+    return fail("length_unit = '" + length_unit +
+                "' (must be auto, mm, cm or m)");
+  }
+  if (length_unit == "0.1mm") {
+    return fail("length_unit = '0.1mm' (must be auto, mm, cm or m)");
+  }
+  if (diameter_unit != "auto" && MetresPerUnit(diameter_unit) == 0.0) {
+    return fail("diameter_unit = '" + diameter_unit +
+                "' (must be auto, 0.1mm, mm, cm or m)");
+  }
+  if (plant_index < -1) {
+    return fail("plant_index = " + std::to_string(plant_index) +
+                " (must be -1 or a plant's index)");
+  }
+  for (const std::string& c : classes) {
+    if (c.empty()) return fail("classes contains an empty symbol");
+  }
+  return true;
+}
+
+std::string PlantFromMtgSummary::BriefReport() const {
+  std::ostringstream out;
+  out << plant_label << " scale " << scale << ": " << nodes << " nodes ("
+      << with_coordinates << " measured, " << interpolated << " interpolated, "
+      << extrapolated << " extrapolated";
+  if (from_branch_base > 0) out << ", " << from_branch_base << " branch_base";
+  if (collapsed > 0) out << ", " << collapsed << " collapsed";
+  out << "), " << axes << " axes, " << unplaced << " vertices left out";
+  for (const auto& kv : unplaced_reasons) {
+    out << " [" << kv.first << ": " << kv.second << "]";
+  }
+  out << "; XX YY ZZ in " << length_unit << " (" << length_unit_source << ")";
+  if (!diameter_feature.empty()) {
+    out << ", " << diameter_feature << " in " << diameter_unit;
+  }
+  out << "; root at " << root_origin;
+  return out.str();
+}
+
+namespace {
+
+class Builder {
+ public:
+  Builder(const MtgDocument& doc,
+          const PlantFromMtgOptions& options,
+          PlantFromMtgSummary* summary)
+      : doc_(doc), options_(options), summary_(summary) {}
+
+  Status Build(PlantGraph* graph);
+
+ private:
+  Status Error(int line, const std::string& message) const {
+    return Status::InvalidInput(
+        FileLineMessage(doc_.source_name, line, message));
+  }
+  Status ResolveUnits();
+  Status ReadPoint(int v, bool* known, Eigen::Vector3d* p);
+  Status ReadDiameter(int v, bool* known, double* radius);
+  // Increment of index from the previous vertex on the axis (-1: axis base).
+  double Increment(int prev, int v) const;
+  void InferFathers();
+  int ChainTip(int complex) const;
+  void PlaceAxis(const std::vector<int>& axis,
+                 const Eigen::Vector3d& base,
+                 double base_radius);
+
+  const MtgDocument& doc_;
+  const PlantFromMtgOptions& options_;
+  PlantFromMtgSummary* summary_;
+
+  int plant_ = -1;
+  int scale_ = 0;
+  double length_factor_ = 0.001;  // [m] per file unit
+  double diameter_factor_ = 0.0;  // [m] per file unit of the diameter
+  bool diameter_is_radius_ = false;
+
+  // Per document vertex.
+  std::vector<char> selected_;  // of the plant, at the scale, of the classes
+  std::vector<int> father_;     // -1: a component of the plant with no father
+  std::vector<MtgEdge> edge_;
+  std::vector<char> placed_;
+  std::vector<Eigen::Vector3d> position_;
+  std::vector<double> radius_;
+  std::vector<MtgPlacement> how_;
+  std::vector<int> successor_;      // first '<' child among the selected
+  std::vector<char> collapsed_;     // put at its base (keep_unplaced_axes)
+  std::map<int, int> chain_start_;  // complex -> its first component
+  std::map<int, Eigen::Vector3d> branch_base_;  // see kBranchBase
+
+  Eigen::Vector3d root_position_ = Eigen::Vector3d::Zero();
+  double root_radius_ = 0.0;
+};
+
+Status Builder::ResolveUnits() {
+  if (options_.length_unit != "auto") {
+    summary_->length_unit = options_.length_unit;
+    summary_->length_unit_source = "option";
+  } else {
+    std::string unit;
+    const int line = UnitFromComments(doc_, false, &unit);
+    if (line > 0) {
+      summary_->length_unit = unit;
+      summary_->length_unit_source = "comment line " + std::to_string(line);
+    } else {
+      summary_->length_unit = "mm";
+      summary_->length_unit_source = "default (digitized MTG files are in mm)";
+    }
+  }
+  length_factor_ = MetresPerUnit(summary_->length_unit);
+
+  // The diameter feature.
+  const MtgFeature* feature = nullptr;
+  if (!options_.diameter_feature.empty()) {
+    feature = doc_.FindFeature(options_.diameter_feature);
+    if (!feature) {
+      return Status::InvalidInput(doc_.source_name + ": diameter feature '" +
+                                  options_.diameter_feature +
+                                  "' is not declared in FEATURES:");
+    }
+  } else {
+    // Our writer names its diameter column in a comment.
+    const std::string named = DiameterFeatureFromComments(doc_);
+    if (!named.empty()) feature = doc_.FindFeature(named);
+  }
+  if (!feature) {
+    for (const char* name : {"TopDia", "TopDiameter", "Diameter", "diameter",
+                             "topdiameter", "TopDiam", "Diam"}) {
+      feature = doc_.FindFeature(name);
+      if (feature) break;
+    }
+    if (!feature) {
+      for (const char* name : {"radius", "Radius"}) {
+        feature = doc_.FindFeature(name);
+        if (feature) {
+          diameter_is_radius_ = true;
+          break;
+        }
+      }
+    }
+  }
+  if (!feature) return Status::Ok();
+  summary_->diameter_feature = feature->name;
+  if (options_.diameter_unit != "auto") {
+    summary_->diameter_unit = options_.diameter_unit;
+  } else {
+    std::string unit;
+    if (UnitFromComments(doc_, true, &unit) > 0) {
+      summary_->diameter_unit = unit;
+    } else if (feature->type == "INT") {
+      // agraf.drf and walnut.drf: DiameterUnit = 10, diameters in tenths of
+      // the length unit.
+      static const char* const kTenth[][2] = {
+          {"mm", "0.1mm"}, {"cm", "mm"}, {"m", "cm"}};
+      summary_->diameter_unit = summary_->length_unit;
+      for (const auto& pair : kTenth) {
+        if (summary_->length_unit == pair[0]) summary_->diameter_unit = pair[1];
+      }
+    } else {
+      summary_->diameter_unit = summary_->length_unit;
+    }
+  }
+  diameter_factor_ = MetresPerUnit(summary_->diameter_unit);
+  return Status::Ok();
+}
+
+Status Builder::ReadPoint(int v, bool* known, Eigen::Vector3d* p) {
+  const MtgVertex& vertex = doc_.vertices[v];
+  static const char* const kNames[3] = {"XX", "YY", "ZZ"};
+  int present = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto it = vertex.features.find(kNames[i]);
+    if (it == vertex.features.end()) continue;
+    double value = 0.0;
+    if (!ParseNumber(it->second, &value)) {
+      return Error(vertex.line, std::string(kNames[i]) + " of " + vertex.label +
+                                    " is not a number: '" + it->second + "'");
+    }
+    (*p)[i] = value * length_factor_;
+    ++present;
+  }
+  *known = present == 3;
+  if (present > 0 && present < 3 && summary_) {
+    summary_->warnings.push_back(doc_.source_name + ":" +
+                                 std::to_string(vertex.line) + ": " +
+                                 vertex.label +
+                                 " has only some of XX YY ZZ; treated as "
+                                 "without coordinates");
+  }
+  return Status::Ok();
+}
+
+Status Builder::ReadDiameter(int v, bool* known, double* radius) {
+  *known = false;
+  if (summary_->diameter_feature.empty()) return Status::Ok();
+  const MtgVertex& vertex = doc_.vertices[v];
+  const auto it = vertex.features.find(summary_->diameter_feature);
+  if (it == vertex.features.end()) return Status::Ok();
+  double value = 0.0;
+  if (!ParseNumber(it->second, &value)) {
+    return Error(vertex.line, summary_->diameter_feature + " of " +
+                                  vertex.label + " is not a number: '" +
+                                  it->second + "'");
+  }
+  if (value <= 0.0) return Status::Ok();  // 0 or negative: not measured
+  *radius = value * diameter_factor_ * (diameter_is_radius_ ? 1.0 : 0.5);
+  *known = true;
+  return Status::Ok();
+}
+
+double Builder::Increment(int prev, int v) const {
+  if (options_.interpolation == MtgInterpolation::kHomogeneous) return 1.0;
+  const int index = doc_.vertices[v].index;
+  if (index < 0) return 1.0;
+  const int prev_index = prev >= 0 ? doc_.vertices[prev].index : 0;
+  // AMAPmod UseAxisIndexes: the index increment; on a decrease (a new growth
+  // unit) it counts from 0.
+  if (prev_index >= 0 && index > prev_index) return index - prev_index;
+  return std::max(1, index);
+}
+
+// The tip of the '<' chain of a complex's components at the scale: where a
+// component of its successor (or branch) is borne when the file leaves that
+// edge implicit ("U1<U2" then "U2/E1").
+int Builder::ChainTip(int complex) const {
+  const auto it = chain_start_.find(complex);
+  if (it == chain_start_.end()) return -1;
+  int tip = it->second;
+  while (successor_[tip] >= 0) tip = successor_[tip];
+  return tip;
+}
+
+void Builder::InferFathers() {
+  const int n = static_cast<int>(doc_.vertices.size());
+  // First component (at the scale) of every complex: the first selected
+  // vertex under it whose father is not under it.
+  for (int v = 0; v < n; ++v) {
+    if (!selected_[v]) continue;
+    const int p = father_[v];
+    for (int a = doc_.vertices[v].complex; a >= 0;
+         a = doc_.vertices[a].complex) {
+      if (p >= 0 && doc_.ComplexAtScale(p, doc_.vertices[a].scale) == a) {
+        continue;
+      }
+      chain_start_.emplace(a, v);
+    }
+  }
+  for (int v = 0; v < n; ++v) {
+    if (!selected_[v] || father_[v] >= 0) continue;
+    for (int c = doc_.vertices[v].complex; c >= 0 && c != plant_;
+         c = doc_.vertices[c].complex) {
+      const int pc = doc_.vertices[c].parent;
+      if (pc < 0) continue;
+      const int tip = ChainTip(pc);
+      if (tip >= 0 && tip < v) {
+        father_[v] = tip;
+        edge_[v] = doc_.vertices[c].edge;
+        ++summary_->parents_inferred;
+      }
+      break;
+    }
+  }
+}
+
+void Builder::PlaceAxis(const std::vector<int>& axis,
+                        const Eigen::Vector3d& base,
+                        double base_radius) {
+  const int n = static_cast<int>(axis.size());
+  std::vector<double> inc(n), cum(n);
+  for (int i = 0; i < n; ++i) {
+    inc[i] = Increment(i > 0 ? axis[i - 1] : -1, axis[i]);
+    cum[i] = inc[i] + (i > 0 ? cum[i - 1] : 0.0);
+  }
+  std::vector<char> known(n, 0), known_r(n, 0);
+  std::vector<Eigen::Vector3d> p(n, Eigen::Vector3d::Zero());
+  std::vector<double> r(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    bool k = false;
+    ReadPoint(axis[i], &k, &p[i]);  // errors were reported in Build
+    known[i] = k;
+
+    bool kr = false;
+    ReadDiameter(axis[i], &kr, &r[i]);
+    known_r[i] = kr;
+  }
+  // An axis without a point of its own may still be placed by the insertion
+  // points of the units it bears (kBranchBase); an axis with points ignores
+  // them, as PlantFrame does.
+  if (std::find(known.begin(), known.end(), 1) == known.end()) {
+    for (int i = 0; i < n; ++i) {
+      const auto hint = branch_base_.find(axis[i]);
+      if (hint != branch_base_.end()) {
+        known[i] = 2;
+        p[i] = hint->second;
+      }
+    }
+  }
+  // Positions: interpolate from the base (or the previous known top) to each
+  // known top, weighted by the index increments; extrapolate after the last.
+  int last = -1;  // index of the previous known point, -1 = base
+  bool any = false;
+  for (int i = 0; i < n; ++i) {
+    if (!known[i]) continue;
+    any = true;
+    const Eigen::Vector3d from = last >= 0 ? p[last] : base;
+    const double c0 = last >= 0 ? cum[last] : 0.0;
+    for (int j = last + 1; j < i; ++j) {
+      const double t = (cum[j] - c0) / (cum[i] - c0);
+      p[j] = from + t * (p[i] - from);
+      how_[axis[j]] = MtgPlacement::kInterpolated;
+    }
+    how_[axis[i]] =
+        known[i] == 1 ? MtgPlacement::kMeasured : MtgPlacement::kBranchBase;
+    last = i;
+  }
+  if (!any) {
+    if (!options_.keep_unplaced_axes) return;
+    for (int i = 0; i < n; ++i) {
+      p[i] = base;
+      how_[axis[i]] = MtgPlacement::kExtrapolated;
+      collapsed_[axis[i]] = 1;
+    }
+  } else if (last + 1 < n) {
+    const Eigen::Vector3d prev = last > 0 ? p[last - 1] : base;
+    const Eigen::Vector3d step = (p[last] - prev) / inc[last];
+    for (int j = last + 1; j < n; ++j) {
+      p[j] = p[j - 1] + step * inc[j];
+      how_[axis[j]] = MtgPlacement::kExtrapolated;
+    }
+  }
+  // Radii: linear in the increments between known diameters, from the
+  // bearer's radius at the base; constant after the last known one.
+  int last_r = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!known_r[i]) continue;
+    const double from = last_r >= 0 ? r[last_r] : base_radius;
+    const double c0 = last_r >= 0 ? cum[last_r] : 0.0;
+    for (int j = last_r + 1; j < i; ++j) {
+      r[j] = from > 0.0 ? from + (cum[j] - c0) / (cum[i] - c0) * (r[i] - from)
+                        : r[i];
+    }
+    last_r = i;
+  }
+  for (int j = last_r + 1; j < n; ++j) {
+    r[j] = last_r >= 0 ? r[last_r] : 0.0;
+  }
+  for (int i = 0; i < n; ++i) {
+    placed_[axis[i]] = 1;
+    position_[axis[i]] = p[i];
+    radius_[axis[i]] = r[i];
+  }
+}
+
+Status Builder::Build(PlantGraph* graph) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  summary_->vertices = n;
+  // The plant.
+  for (int v = 0; v < n; ++v) {
+    const MtgVertex& vertex = doc_.vertices[v];
+    if (vertex.scale != 1) continue;
+    ++summary_->plants;
+    if (plant_ < 0 &&
+        (options_.plant_index < 0 || vertex.index == options_.plant_index)) {
+      plant_ = v;
+    }
+  }
+  if (plant_ < 0) {
+    return Status::InvalidInput(
+        doc_.source_name + ": " +
+        (options_.plant_index < 0
+             ? std::string("no plant (no entity of scale 1)")
+             : "no plant with index " + std::to_string(options_.plant_index)));
+  }
+  summary_->plant_label = doc_.vertices[plant_].label;
+  Status status = ResolveUnits();
+  if (!status.ok()) return status;
+
+  // The scale: the finest one of the plant that carries coordinates.
+  std::vector<char> in_plant(n, 0);
+  int finest = 0, finest_xyz = 0;
+  for (int v = 0; v < n; ++v) {
+    if (doc_.ComplexAtScale(v, 1) != plant_) continue;
+    in_plant[v] = 1;
+    const MtgVertex& vertex = doc_.vertices[v];
+    finest = std::max(finest, vertex.scale);
+    bool known = false;
+    Eigen::Vector3d p;
+    status = ReadPoint(v, &known, &p);
+    if (!status.ok()) return status;
+    if (known) finest_xyz = std::max(finest_xyz, vertex.scale);
+  }
+  scale_ = options_.scale > 0 ? options_.scale
+                              : (finest_xyz > 0 ? finest_xyz : finest);
+  summary_->scale = scale_;
+
+  selected_.assign(n, 0);
+  father_.assign(n, -1);
+  edge_.assign(n, MtgEdge::kNone);
+  for (int v = 0; v < n; ++v) {
+    const MtgVertex& vertex = doc_.vertices[v];
+    if (!in_plant[v] || vertex.scale != scale_) continue;
+    ++summary_->vertices_at_scale;
+    if (!options_.classes.empty() &&
+        std::find(options_.classes.begin(), options_.classes.end(),
+                  vertex.symbol) == options_.classes.end()) {
+      ++summary_->unplaced;
+      ++summary_->unplaced_reasons["class not selected"];
+      continue;
+    }
+    if (vertex.parent >= 0 && !selected_[vertex.parent]) {
+      ++summary_->unplaced;
+      ++summary_->unplaced_reasons["borne by a vertex left out"];
+      continue;
+    }
+    selected_[v] = 1;
+    father_[v] = vertex.parent;
+    edge_[v] = vertex.edge;
+  }
+  if (summary_->vertices_at_scale == 0) {
+    return Status::InvalidInput(
+        doc_.source_name + ": plant " + summary_->plant_label +
+        " has no entity at scale " + std::to_string(scale_));
+  }
+  // Successor chains among the selected, then fathers the file leaves
+  // implicit.
+  successor_.assign(n, -1);
+  for (int v = 0; v < n; ++v) {
+    if (selected_[v] && father_[v] >= 0 && edge_[v] == MtgEdge::kSuccessor &&
+        successor_[father_[v]] < 0) {
+      successor_[father_[v]] = v;
+    }
+  }
+  InferFathers();
+  successor_.assign(n, -1);
+  for (int v = 0; v < n; ++v) {
+    if (!selected_[v] || father_[v] < 0) continue;
+    if (edge_[v] == MtgEdge::kSuccessor) {
+      if (successor_[father_[v]] < 0) {
+        successor_[father_[v]] = v;
+      } else {
+        // A second '<' child: keep it as a branch.
+        edge_[v] = MtgEdge::kBranch;
+        summary_->warnings.push_back(
+            doc_.source_name + ":" + std::to_string(doc_.vertices[v].line) +
+            ": " + doc_.vertices[v].label + " is a second '<' successor of " +
+            doc_.vertices[father_[v]].label + "; read as a branch '+'");
+      }
+    } else if (edge_[v] != MtgEdge::kBranch) {
+      edge_[v] = MtgEdge::kBranch;
+    }
+  }
+
+  // Tops known from the insertion point of a unit borne there (kBranchBase).
+  for (int w = 0; w < n; ++w) {
+    if (!selected_[w] || father_[w] < 0) continue;
+    for (int a = doc_.vertices[w].complex; a >= 0 && a != plant_;
+         a = doc_.vertices[a].complex) {
+      const auto it = chain_start_.find(a);
+      if (it == chain_start_.end() || it->second != w) break;
+      bool known = false;
+      Eigen::Vector3d p;
+      status = ReadPoint(a, &known, &p);
+      if (!status.ok()) return status;
+      if (known) {
+        branch_base_.emplace(father_[w], p);
+        break;
+      }
+    }
+  }
+
+  // Check every coordinate and diameter once (errors name the line).
+  for (int v = 0; v < n; ++v) {
+    if (!selected_[v]) continue;
+    bool known = false;
+    Eigen::Vector3d p;
+    status = ReadPoint(v, &known, &p);
+    if (!status.ok()) return status;
+    double r = 0.0;
+    status = ReadDiameter(v, &known, &r);
+    if (!status.ok()) return status;
+  }
+
+  // The trunk: the first component of the plant without a father. The root
+  // (its base) takes the coordinates of the nearest complex that has them.
+  int trunk = -1;
+  for (int v = 0; v < n && trunk < 0; ++v) {
+    if (selected_[v] && father_[v] < 0) trunk = v;
+  }
+  if (trunk < 0) {
+    return Status::InvalidInput(
+        doc_.source_name + ": plant " + summary_->plant_label +
+        " has no first component at scale " + std::to_string(scale_));
+  }
+  summary_->root_origin = "origin (0,0,0): no complex of " +
+                          doc_.vertices[trunk].label + " has XX YY ZZ";
+  for (int c = doc_.vertices[trunk].complex; c >= 0;
+       c = doc_.vertices[c].complex) {
+    bool known = false;
+    Eigen::Vector3d p;
+    status = ReadPoint(c, &known, &p);
+    if (!status.ok()) return status;
+    if (!known) continue;
+    root_position_ = p;
+    summary_->root_origin = "XX YY ZZ of " + doc_.vertices[c].label +
+                            " (line " + std::to_string(doc_.vertices[c].line) +
+                            ")";
+    bool known_r = false;
+    double r = 0.0;
+    status = ReadDiameter(c, &known_r, &r);
+    if (!status.ok()) return status;
+    if (known_r) root_radius_ = r;
+    break;
+  }
+  {
+    // A BottomDiameter on the trunk's first component (or its complexes, as
+    // PlantFrame propagates it) is the root's diameter.
+    for (int c = trunk; c >= 0; c = doc_.vertices[c].complex) {
+      const auto it = doc_.vertices[c].features.find("BottomDiameter");
+      double value = 0.0;
+      if (it != doc_.vertices[c].features.end() &&
+          ParseNumber(it->second, &value) && value > 0.0 &&
+          diameter_factor_ > 0.0) {
+        root_radius_ = 0.5 * value * diameter_factor_;
+        break;
+      }
+    }
+  }
+
+  // Place axis by axis, in file order of their first vertex: a bearer's axis
+  // starts before anything it bears.
+  placed_.assign(n, 0);
+  position_.assign(n, Eigen::Vector3d::Zero());
+  radius_.assign(n, 0.0);
+  how_.assign(n, MtgPlacement::kMeasured);
+  collapsed_.assign(n, 0);
+  for (int v = 0; v < n; ++v) {
+    if (!selected_[v]) continue;
+    const bool starts_axis = father_[v] < 0 || edge_[v] == MtgEdge::kBranch;
+    if (!starts_axis) continue;
+    std::vector<int> axis;
+    for (int k = v; k >= 0; k = successor_[k]) axis.push_back(k);
+    if (father_[v] >= 0 && !placed_[father_[v]]) {
+      summary_->unplaced += static_cast<int>(axis.size());
+      summary_->unplaced_reasons["borne by an axis left out"] +=
+          static_cast<int>(axis.size());
+      continue;
+    }
+    const Eigen::Vector3d base =
+        father_[v] >= 0 ? position_[father_[v]] : root_position_;
+    const double base_radius =
+        father_[v] >= 0 ? radius_[father_[v]] : root_radius_;
+    PlaceAxis(axis, base, base_radius);
+    if (!placed_[v]) {
+      summary_->unplaced += static_cast<int>(axis.size());
+      summary_->unplaced_reasons["axis without coordinates"] +=
+          static_cast<int>(axis.size());
+    }
+  }
+  if (root_radius_ <= 0.0 && placed_[trunk]) root_radius_ = radius_[trunk];
+
+  // The graph, in file order (fathers come first).
+  PlantGraph g;
+  g.AddRoot(root_position_, root_radius_, BranchType::kTrunk);
+  summary_->placement.assign(1, MtgPlacement::kRoot);
+  summary_->vertex_of_node.assign(1, -1);
+  std::vector<int> node_of(n, -1);
+  std::vector<int> order_of(n, 0);
+  std::vector<BranchType> type_of(n, BranchType::kTrunk);
+  const std::string& dia = summary_->diameter_feature;
+  for (int v = 0; v < n; ++v) {
+    if (!selected_[v] || !placed_[v]) continue;
+    const MtgVertex& vertex = doc_.vertices[v];
+    int parent = 0;
+    EdgeType edge = EdgeType::kBranch;
+    int order = 1;
+    if (v == trunk) {
+      edge = EdgeType::kSuccessor;
+      order = 0;
+    } else if (father_[v] >= 0) {
+      parent = node_of[father_[v]];
+      edge = edge_[v] == MtgEdge::kSuccessor ? EdgeType::kSuccessor
+                                             : EdgeType::kBranch;
+      order = order_of[father_[v]] + (edge == EdgeType::kBranch ? 1 : 0);
+    } else if (g.Successor(0) < 0) {
+      edge = EdgeType::kSuccessor;
+      order = 0;
+    }
+    BranchType type;
+    if (edge == EdgeType::kSuccessor && father_[v] >= 0) {
+      type = type_of[father_[v]];
+    } else {
+      type = DefaultBranchTypeForOrder(order);
+      // A branch type feature on any vertex of the axis wins.
+      for (int k = v; k >= 0; k = successor_[k]) {
+        const auto& f = doc_.vertices[k].features;
+        auto it = f.find("BranchType");
+        if (it == f.end()) it = f.find("branch_type");
+        if (it == f.end()) continue;
+        BranchType parsed;
+        int code = 0;
+        const auto r = std::from_chars(
+            it->second.data(), it->second.data() + it->second.size(), code);
+        if (FromString(it->second, &parsed)) {
+          type = parsed;
+        } else if (r.ec == std::errc() &&
+                   r.ptr == it->second.data() + it->second.size() &&
+                   code >= 0 && code <= 100000) {
+          type = static_cast<BranchType>(code);
+        } else {
+          summary_->warnings.push_back(
+              doc_.source_name + ":" + std::to_string(doc_.vertices[k].line) +
+              ": unknown branch type '" + it->second + "'");
+        }
+        break;
+      }
+    }
+    const int id = g.AddNode(parent, edge, position_[v], radius_[v], type);
+    node_of[v] = id;
+    order_of[v] = order;
+    type_of[v] = type;
+    PlantNode& node = g.mutable_node(id);
+    node.label = vertex.label;
+    for (const auto& kv : vertex.features) {
+      if (kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ" ||
+          kv.first == dia || kv.first == "BranchType" ||
+          kv.first == "branch_type") {
+        continue;
+      }
+      node.features[kv.first] = kv.second;
+    }
+    summary_->placement.push_back(how_[v]);
+    summary_->vertex_of_node.push_back(v);
+    switch (how_[v]) {
+      case MtgPlacement::kMeasured:
+        ++summary_->with_coordinates;
+        break;
+      case MtgPlacement::kInterpolated:
+        ++summary_->interpolated;
+        break;
+      case MtgPlacement::kExtrapolated:
+        ++(collapsed_[v] ? summary_->collapsed : summary_->extrapolated);
+        break;
+      case MtgPlacement::kBranchBase:
+        ++summary_->from_branch_base;
+        break;
+      case MtgPlacement::kRoot:
+        break;
+    }
+  }
+  summary_->nodes = g.size();
+  summary_->axes = static_cast<int>(g.Axes().size());
+  *graph = std::move(g);
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status PlantGraphFromMtg(const MtgDocument& document,
-                         const PlantFromMtgOptions&,
-                         PlantGraph*,
-                         PlantFromMtgSummary*) {
-  return Status::Internal(document.source_name +
-                          ": MTG reconstruction not implemented yet");
+                         const PlantFromMtgOptions& options,
+                         PlantGraph* graph,
+                         PlantFromMtgSummary* summary) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    return Status::InvalidInput("PlantFromMtgOptions: " + why);
+  }
+  PlantFromMtgSummary local;
+  PlantFromMtgSummary* s = summary ? summary : &local;
+  *s = PlantFromMtgSummary();
+  Builder builder(document, options, s);
+  return builder.Build(graph);
 }
 
 Status ReadPlantGraphFromMtgFile(const std::string& path,
-                                 const PlantFromMtgOptions&,
-                                 PlantGraph*,
-                                 PlantFromMtgSummary*) {
-  return Status::Internal(path + ": MTG reconstruction not implemented yet");
+                                 const PlantFromMtgOptions& options,
+                                 PlantGraph* graph,
+                                 PlantFromMtgSummary* summary) {
+  MtgDocument document;
+  Status status = ReadMtg(path, &document);
+  if (!status.ok()) return status;
+  return PlantGraphFromMtg(document, options, graph, summary);
 }
 
 }  // namespace plantkit

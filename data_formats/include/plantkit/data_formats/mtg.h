@@ -111,7 +111,7 @@ Status ParseMtg(const std::string& text,
                 const std::string& source_name,
                 MtgDocument* document);
 
-/// Reads and parses a file; errors name the file (its base name as given).
+/// Reads and parses a file; errors name the file as `path` gives it.
 Status ReadMtg(const std::string& path, MtgDocument* document);
 
 /// How WriteMtg lays out the file.

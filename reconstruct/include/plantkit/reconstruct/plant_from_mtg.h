@@ -50,9 +50,15 @@ enum class MtgPlacement {
   kMeasured,      ///< the vertex's own XX YY ZZ
   kInterpolated,  ///< between two known tops on its axis (or base and top)
   kExtrapolated,  ///< after the last known top of its axis, by the last step
+  /// On an axis without any XX YY ZZ of its own, a vertex bearing a coarser
+  /// unit that has them (the unit's first component's father): digitized
+  /// files write a unit's insertion point on the unit ("+B96/E1+D96" with XX
+  /// on D96, agraf line 701), which is the top of its bearer. Used only to
+  /// place axes that would otherwise be left out.
+  kBranchBase,
 };
 
-/// "root", "measured", "interpolated", "extrapolated".
+/// "root", "measured", "interpolated", "extrapolated", "branch_base".
 const char* ToString(MtgPlacement placement);
 
 struct PlantFromMtgOptions {
@@ -99,6 +105,7 @@ struct PlantFromMtgSummary {
   int scale = 0;              ///< the scale used
   int vertices_at_scale = 0;  ///< vertices of the plant at that scale
   int with_coordinates = 0;   ///< of those, with XX YY ZZ (kMeasured)
+  int from_branch_base = 0;   ///< placed at a borne unit's point (kBranchBase)
   int interpolated = 0;       ///< nodes placed by interpolation
   int extrapolated = 0;       ///< nodes placed by extrapolation
   int collapsed = 0;          ///< nodes put at their base (keep_unplaced)

@@ -1,0 +1,325 @@
+// MTG FORM-A writer for a PlantGraph, laid out as OpenAlea's write_mtg does:
+// one entity per line, an axis in one column with '^<' continuations, a
+// branch of order k in column k.
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/mtg.h"
+
+namespace plantkit {
+namespace {
+
+// Features this writer owns; a node feature of the same name is not written.
+const char* const kOwnFeatures[] = {
+    "XX",          "YY",         "ZZ",
+    "Diameter",    "BranchType", "BottomDiameter",
+    "branch_type", "TopDia",     "TopDiameter"};
+
+bool IsOwnFeature(const std::string& name) {
+  for (const char* f : kOwnFeatures) {
+    if (name == f) return true;
+  }
+  return false;
+}
+
+double UnitsPerMetre(const std::string& unit) {
+  if (unit == "m") return 1.0;
+  if (unit == "cm") return 100.0;
+  if (unit == "mm") return 1000.0;
+  return 0.0;
+}
+
+bool IsAlpha(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'))) return false;
+  }
+  return true;
+}
+
+// A character that would break the TAB/line/comment structure.
+bool IsBadChar(char c) {
+  return c == '\t' || c == '\n' || c == '\r' || c == '#';
+}
+
+std::string Sanitize(const std::string& s) {
+  std::string out = s;
+  for (char& c : out) {
+    if (IsBadChar(c)) c = '_';
+  }
+  return out;
+}
+
+std::string FormatNumber(double value, int precision) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", precision, value);
+  std::string s = buffer;
+  if (s.find('.') != std::string::npos) {
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+  }
+  if (s == "-0") s = "0";
+  return s;
+}
+
+bool IsInt(const std::string& s) {
+  size_t i = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
+  if (i >= s.size() || s.size() > 18) return false;
+  for (; i < s.size(); ++i) {
+    if (s[i] < '0' || s[i] > '9') return false;
+  }
+  return true;
+}
+
+bool IsReal(const std::string& s) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() &&
+         s.find_first_of("nNiI") == std::string::npos;
+}
+
+// Symbol and index of a label such as "E12"; false if it is not one.
+bool SplitLabel(const std::string& label, std::string* symbol, int* index) {
+  size_t i = 0;
+  while (i < label.size() && ((label[i] >= 'a' && label[i] <= 'z') ||
+                              (label[i] >= 'A' && label[i] <= 'Z'))) {
+    ++i;
+  }
+  if (i == 0 || i == label.size() || label.size() - i > 9) return false;
+  for (size_t j = i; j < label.size(); ++j) {
+    if (label[j] < '0' || label[j] > '9') return false;
+  }
+  *symbol = label.substr(0, i);
+  *index = std::stoi(label.substr(i));
+  return true;
+}
+
+Status CheckWritable(const PlantGraph& graph, const MtgWriteOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    return Status::InvalidInput("MtgWriteOptions: " + why);
+  }
+  if (graph.empty()) return Status::InvalidInput("the plant graph is empty");
+  if (!graph.IsValid(&why)) {
+    return Status::InvalidInput("invalid plant graph: " + why);
+  }
+  if (!options.write_node_features) return Status::Ok();
+  for (int i = 0; i < graph.size(); ++i) {
+    for (const auto& kv : graph.node(i).features) {
+      const std::string& name = kv.first;
+      bool ok = !name.empty() && name[0] != '^' && name[0] != '*';
+      for (char c : name) ok = ok && !IsBadChar(c) && c != ' ';
+      if (!ok) {
+        return Status::InvalidInput("node " + std::to_string(i) +
+                                    ": feature name '" + Sanitize(name) +
+                                    "' cannot be written to MTG");
+      }
+      for (char c : kv.second) {
+        if (IsBadChar(c)) {
+          return Status::InvalidInput(
+              "node " + std::to_string(i) + ": feature " + name + " value '" +
+              Sanitize(kv.second) +
+              "' holds a TAB, line break or '#', which MTG cannot hold");
+        }
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+bool MtgWriteOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (UnitsPerMetre(length_unit) == 0.0) {
+    return fail("length_unit = '" + length_unit + "' (must be mm, cm or m)");
+  }
+  if (precision < 0 || precision > 12) {
+    return fail("precision = " + std::to_string(precision) +
+                " (must be in [0, 12])");
+  }
+  if (!IsAlpha(plant_symbol)) {
+    return fail("plant_symbol = '" + plant_symbol + "' (letters only)");
+  }
+  if (!IsAlpha(node_symbol) || node_symbol == plant_symbol) {
+    return fail("node_symbol = '" + node_symbol +
+                "' (letters only, different from plant_symbol)");
+  }
+  return true;
+}
+
+std::string MtgToString(const PlantGraph& graph,
+                        const MtgWriteOptions& options) {
+  const double scale = UnitsPerMetre(options.length_unit) > 0.0
+                           ? UnitsPerMetre(options.length_unit)
+                           : 1000.0;
+  const int precision = std::clamp(options.precision, 0, 12);
+  const int n = graph.size();
+  const std::vector<int> orders = graph.BranchOrders();
+  const std::vector<Axis> axes = graph.Axes();
+  const std::vector<int> axis_of = graph.AxisOfNodes();
+
+  // Entity labels: keep "E12"-like labels, otherwise number along the axis.
+  std::vector<std::string> symbol(n);
+  std::vector<int> index(n, 0);
+  std::vector<std::string> classes;
+  for (const Axis& axis : axes) {
+    int position = 0;
+    for (int k : axis.nodes) {
+      if (k == 0) continue;
+      ++position;
+      std::string s;
+      int idx = 0;
+      if (SplitLabel(graph.node(k).label, &s, &idx) &&
+          s != options.plant_symbol) {
+        symbol[k] = s;
+        index[k] = idx;
+      } else {
+        symbol[k] = options.node_symbol;
+        index[k] = position;
+      }
+      if (std::find(classes.begin(), classes.end(), symbol[k]) ==
+          classes.end()) {
+        classes.push_back(symbol[k]);
+      }
+    }
+  }
+  if (classes.empty()) classes.push_back(options.node_symbol);
+
+  // Node features: union of names, typed INT/REAL/STRING by their values.
+  std::map<std::string, std::string> node_feature_type;
+  if (options.write_node_features) {
+    for (int i = 0; i < n; ++i) {
+      for (const auto& kv : graph.node(i).features) {
+        const std::string name = Sanitize(kv.first);
+        if (IsOwnFeature(name) || name.empty()) continue;
+        std::string type = IsInt(kv.second)    ? "INT"
+                           : IsReal(kv.second) ? "REAL"
+                                               : "STRING";
+        auto it = node_feature_type.find(name);
+        if (it == node_feature_type.end()) {
+          node_feature_type[name] = type;
+        } else if (it->second != type) {
+          it->second =
+              (it->second != "STRING" && type != "STRING") ? "REAL" : "STRING";
+        }
+      }
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> features = {
+      {"XX", "REAL"},
+      {"YY", "REAL"},
+      {"ZZ", "REAL"},
+      {"Diameter", "REAL"},
+      {"BottomDiameter", "REAL"},
+      {"BranchType", "STRING"}};
+  for (const auto& kv : node_feature_type) features.push_back(kv);
+
+  std::ostringstream out;
+  out << "# plantkit MTG export: length_unit=" << options.length_unit
+      << " diameter_unit=" << options.length_unit
+      << " diameter_feature=Diameter\n"
+      << "# XX YY ZZ = top of each internode (PlantFrame); the plant's XX YY "
+         "ZZ and BottomDiameter = base of the trunk\n"
+      << "CODE:\tFORM-A\n\n"
+      << "CLASSES:\n"
+      << "SYMBOL\tSCALE\tDECOMPOSITION\tINDEXATION\tDEFINITION\n"
+      << "$\t0\tFREE\tFREE\tIMPLICIT\n"
+      << options.plant_symbol << "\t1\tCONNECTED\tFREE\tEXPLICIT\n";
+  for (const std::string& c : classes) {
+    out << c << "\t2\tNONE\tFREE\tEXPLICIT\n";
+  }
+  std::string all;
+  for (const std::string& c : classes) all += (all.empty() ? "" : ",") + c;
+  out << "\nDESCRIPTION:\nLEFT\tRIGHT\tRELTYPE\tMAX\n";
+  for (const std::string& c : classes) {
+    out << c << "\t" << all << "\t<\t1\n" << c << "\t" << all << "\t+\t?\n";
+  }
+  out << "\nFEATURES:\nNAME\tTYPE\n";
+  for (const auto& f : features) out << f.first << "\t" << f.second << "\n";
+
+  const int max_order =
+      orders.empty() ? 0 : *std::max_element(orders.begin(), orders.end());
+  const int columns = max_order + 1;
+  out << "\nMTG:\nENTITY-CODE";
+  for (int c = 1; c < columns; ++c) out << "\t";
+  for (const auto& f : features) out << "\t" << f.first;
+  out << "\n";
+
+  auto write_line = [&](int column, const std::string& code, int node) {
+    for (int c = 0; c < column; ++c) out << "\t";
+    out << code;
+    for (int c = column + 1; c < columns; ++c) out << "\t";
+    const PlantNode& nd = graph.node(node);
+    out << "\t" << FormatNumber(nd.position.x() * scale, precision) << "\t"
+        << FormatNumber(nd.position.y() * scale, precision) << "\t"
+        << FormatNumber(nd.position.z() * scale, precision);
+    const std::string diameter =
+        nd.radius > 0.0 ? FormatNumber(2.0 * nd.radius * scale, precision) : "";
+    // The root's diameter is the plant's BottomDiameter.
+    out << "\t" << (node == 0 ? "" : diameter) << "\t"
+        << (node == 0 ? diameter : "") << "\t";
+    const bool axis_start =
+        node != 0 && (nd.parent == 0 || nd.edge == EdgeType::kBranch);
+    if (axis_start) out << ToString(nd.branch_type);
+    for (const auto& kv : node_feature_type) {
+      out << "\t";
+      const auto it = nd.features.find(kv.first);
+      if (it != nd.features.end()) out << Sanitize(it->second);
+    }
+    out << "\n";
+  };
+
+  write_line(0, "/" + options.plant_symbol + "1", 0);
+  // Depth first: a node's line, then the whole of each branch it bears, then
+  // its successor (a '^<' line in the same column).
+  struct Item {
+    int node;
+    int column;
+    std::string prefix;
+  };
+  std::vector<Item> stack;
+  const std::vector<int> root_children = graph.Children(0);
+  for (auto it = root_children.rbegin(); it != root_children.rend(); ++it) {
+    stack.push_back({*it, 0, "^/"});
+  }
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    const int k = item.node;
+    write_line(item.column, item.prefix + symbol[k] + std::to_string(index[k]),
+               k);
+    const int successor = graph.Successor(k);
+    if (successor >= 0) stack.push_back({successor, item.column, "^<"});
+    const std::vector<int> children = graph.Children(k);
+    for (auto it = children.rbegin(); it != children.rend(); ++it) {
+      if (*it == successor) continue;
+      stack.push_back({*it, item.column + 1, "+"});
+    }
+  }
+  (void)axis_of;
+  return out.str();
+}
+
+Status WriteMtg(const std::string& path,
+                const PlantGraph& graph,
+                const MtgWriteOptions& options) {
+  Status status = CheckWritable(graph, options);
+  if (!status.ok()) return Status::InvalidInput(path + ": " + status.message());
+  const std::string text = MtgToString(graph, options);
+  return WriteFileAtomically(path, [&](std::ostream& out) {
+    out << text;
+    return Status::Ok();
+  });
+}
+
+}  // namespace plantkit
