@@ -192,9 +192,11 @@ std::string CsvTableToString(const MeasurementTable& table) {
                              s.back() == ' ' || s.back() == '\t');
     for (char c : s) {
       if (c == ',' || c == '"' || c == ';' || c == '\n' || c == '\r' ||
-          c == '\t')
+          c == '\t' || c == '\0')
         need = true;
     }
+    // A leading BOM would be stripped on reading.
+    if (s.compare(0, 3, "\xEF\xBB\xBF") == 0) need = true;
     if (!need) return s;
     std::string q = "\"";
     for (char c : s) {
