@@ -190,7 +190,9 @@ std::string FitReportHtml(const Model& model,
   const std::string yu =
       options.y_unit.empty() ? "" : " [" + options.y_unit + "]";
   const std::string xlabel =
-      data.x_name + (options.x_unit.empty() ? "" : " [" + options.x_unit + "]");
+      data.x_name + (options.x_unit.empty() || options.x_unit == data.x_name
+                         ? ""
+                         : " [" + options.x_unit + "]");
   const std::string ylabel = data.y_name + yu;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
     << "<meta name=\"viewport\" content=\"width=device-width,initial-scale=1\">"
