@@ -91,6 +91,11 @@ Status FillCloud(const std::vector<std::vector<double>>& rows,
   for (const auto& r : rows) {
     cloud->positions.emplace_back(r[m.x] * metres, r[m.y] * metres,
                                   r[m.z] * metres);
+    if (!cloud->positions.back().allFinite()) {
+      return Status::InvalidInput(source + ": point " +
+                                  std::to_string(cloud->positions.size() - 1) +
+                                  " has a non-finite coordinate");
+    }
     if (has_n) cloud->normals.emplace_back(r[m.n[0]], r[m.n[1]], r[m.n[2]]);
     if (has_c) {
       const float s = colors_are_bytes ? 1.0f / 255.0f : 1.0f;

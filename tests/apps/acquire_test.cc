@@ -265,6 +265,15 @@ void DigitizeWholePlant(const std::string& name,
   EXPECT_LT(e.max_m * 1e3, max_err_mm);
   EXPECT_GT(e.rms_m * 1e3, 0.2);  // the error model is on: not a copy
 
+  // The CLI reads the session file directly.
+  const auto rec_cli =
+      testing::RunCommand(testing::PlantkitExecutable() + " reconstruct '" +
+                          r.session + "' -o '" + r.dir + "/plant.mtg'");
+  EXPECT_EQ(rec_cli.exit_code, 0) << rec_cli.output;
+  const auto info_cli = testing::RunCommand(testing::PlantkitExecutable() +
+                                            " info '" + r.session + "'");
+  EXPECT_EQ(info_cli.exit_code, 0) << info_cli.output;
+
   // The reconstructed skeleton matches the script's skeleton node by node.
   PlantGraph from_session, from_script;
   ASSERT_TRUE(ReadPlantGraphFromDigitizerFile(
