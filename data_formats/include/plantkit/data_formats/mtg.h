@@ -106,7 +106,11 @@ struct MtgDocument {
 /// (every entity of the range gets the features), '*' dated lines, '(Alias)'
 /// restarts, several scales, multi-letter classes, cross-scale edges, CRLF,
 /// Latin-1 bytes and trailing TABs. Never crashes on any input; returns
-/// InvalidInput on malformed text.
+/// InvalidInput on malformed text. Stricter than OpenAlea, which only warns:
+/// feature names in the ENTITY-CODE line must be declared, INT/REAL cells
+/// must be numbers, a code line holds one code. FORM-B files are read with
+/// the FORM-A rules. Ranges are limited to 100,000 entities, a file to
+/// 1,000,000.
 Status ParseMtg(const std::string& text,
                 const std::string& source_name,
                 MtgDocument* document);

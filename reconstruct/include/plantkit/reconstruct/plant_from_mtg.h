@@ -33,8 +33,9 @@ namespace plantkit {
 enum class MtgInterpolation {
   /// Weighted by index increments (AMAPmod LengthAlgo UseAxisIndexes): for
   /// U3<U8<U14<U15 with U3, U15 known, U8 gets 5/12 of the distance. On an
-  /// index decrease the increment counts from 0. Equal to kHomogeneous on
-  /// `E6<<E10` ranges.
+  /// index decrease the increment counts from 0 (also for the first vertex
+  /// of an axis, measured from its base). Equal to kHomogeneous on `E6<<E10`
+  /// ranges.
   kAxisIndexes,
   /// Equal steps (OpenAlea's compute_missing_points).
   kHomogeneous,
