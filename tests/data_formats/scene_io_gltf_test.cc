@@ -340,3 +340,42 @@ TEST(SceneIoGltf, ReadErrorsNameTheFile) {
 
 }  // namespace
 }  // namespace plantkit
+
+namespace plantkit {
+namespace {
+
+// A .gltf with its buffer in a separate .bin (as other tools write them) and
+// a node translation: the reader resolves the .bin beside the file and
+// applies the transform in the glTF frame.
+TEST(SceneIoGltf, ReadsExternalBinAndNodeTransforms) {
+  const std::string dir = TempDir("scene_io_gltf_external_bin");
+  const Scene scene = ThreeNodeScene();
+  ASSERT_TRUE(WriteScene(dir + "/tree.glb", scene).ok());
+  nlohmann::json json;
+  std::string bin;
+  SplitGlb(ReadBytes(dir + "/tree.glb"), &json, &bin);
+  json["buffers"][0]["uri"] = "tree data.bin";
+  json["nodes"][1]["translation"] = {1.0, 2.0, 3.0};
+  {
+    std::ofstream(dir + "/tree data.bin", std::ios::binary) << bin;
+    std::ofstream(dir + "/tree.gltf") << json.dump();
+  }
+  ExpectValid(dir + "/tree.gltf");
+  Scene back;
+  const Status status = ReadScene(dir + "/tree.gltf", &back);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(back.nodes.size(), 3u);
+  testing::ExpectSameMesh(scene.nodes[0].mesh, back.nodes[0].mesh);
+  // glTF translation (1, 2, 3) is plantkit (1, -3, 2).
+  const TriangleMesh& leaf = back.nodes[1].mesh;
+  ASSERT_EQ(leaf.num_vertices(), scene.nodes[1].mesh.num_vertices());
+  for (int i = 0; i < leaf.num_vertices(); ++i) {
+    EXPECT_LE((leaf.positions[i] - scene.nodes[1].mesh.positions[i] -
+               Eigen::Vector3f(1, -3, 2))
+                  .norm(),
+              1e-5f);
+  }
+}
+
+}  // namespace
+}  // namespace plantkit
