@@ -106,7 +106,7 @@ void Comparison(bool with_scipy) {
   struct Row {
     std::string model;
     int n;
-    double ours, scipy = -1;
+    double ours, scipy = -1, scipy_fd = -1;
     std::vector<double> p, p_scipy;
   };
   std::vector<Row> rows;
@@ -133,13 +133,15 @@ void Comparison(bool with_scipy) {
         std::string model;
         int n;
         double t;
-        in >> model >> n >> t;
+        double t_fd;
+        in >> model >> n >> t >> t_fd;
         std::vector<double> p;
         double v;
         while (in >> v) p.push_back(v);
         for (Row& r : rows)
           if (r.model == model && r.n == n) {
             r.scipy = t;
+            r.scipy_fd = t_fd;
             r.p_scipy = p;
           }
       }
@@ -149,8 +151,9 @@ void Comparison(bool with_scipy) {
   std::system(("rm -rf '" + std::string(dir) + "'").c_str());
   std::cout << "nproc " << sysconf(_SC_NPROCESSORS_ONLN) << "\n";
   std::cout << std::left << std::setw(11) << "law" << std::right << std::setw(9)
-            << "n" << std::setw(14) << "plantkit ms" << std::setw(12)
-            << "scipy ms" << std::setw(10) << "ratio" << std::setw(14)
+            << "n" << std::setw(14) << "plantkit ms" << std::setw(16)
+            << "scipy(jac) ms" << std::setw(10) << "ratio" << std::setw(14)
+            << "scipy(fd) ms" << std::setw(10) << "ratio" << std::setw(14)
             << "ms / 1e4 pts" << std::setw(16) << "max |dp| rel"
             << "\n";
   for (const Row& r : rows) {
@@ -160,9 +163,13 @@ void Comparison(bool with_scipy) {
                     std::abs(r.p[k] - r.p_scipy[k]) / std::abs(r.p_scipy[k]));
     std::cout << std::left << std::setw(11) << r.model << std::right
               << std::setw(9) << r.n << std::fixed << std::setprecision(4)
-              << std::setw(14) << r.ours * 1e3 << std::setw(12)
+              << std::setw(14) << r.ours * 1e3 << std::setw(16)
               << (r.scipy > 0 ? r.scipy * 1e3 : NAN) << std::setprecision(1)
               << std::setw(10) << (r.scipy > 0 ? r.scipy / r.ours : NAN)
+              << std::setprecision(4) << std::setw(14)
+              << (r.scipy_fd > 0 ? r.scipy_fd * 1e3 : NAN)
+              << std::setprecision(1) << std::setw(10)
+              << (r.scipy_fd > 0 ? r.scipy_fd / r.ours : NAN)
               << std::setprecision(4) << std::setw(14)
               << r.ours * 1e3 * 1e4 / r.n << std::scientific
               << std::setprecision(1) << std::setw(16)

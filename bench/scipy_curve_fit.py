@@ -3,10 +3,10 @@
 
 Usage: /usr/bin/python3 bench/scipy_curve_fit.py DIR
 DIR holds quadratic_<n>.csv and exp-decay_<n>.csv (header "x,y"). Prints one
-line per file: "<model> <n> <seconds per fit> <p...>". Uses Debian's
-python3-scipy (curve_fit, method 'lm' = MINPACK, analytic Jacobian given
-for a fair comparison) with the same starting values rule as plantkit's
-built-in laws is not reproduced: SciPy gets the plain p0 below.
+line per file: "<model> <n> <s per fit, analytic jac> <s per fit, default
+finite differences> <p...>". Uses Debian's python3-scipy (curve_fit, method
+'lm' = MINPACK). SciPy gets the plain p0 below (curve_fit has no automatic
+starting values).
 """
 import glob
 import os
@@ -55,7 +55,12 @@ def main():
             t = time.perf_counter()
             p, cov = curve_fit(f, x, y, p0=p0, jac=jac)
             times.append(time.perf_counter() - t)
-        print(model, len(x), float(np.median(times)), *p)
+        times_fd = []
+        for _ in range(reps):
+            t = time.perf_counter()
+            curve_fit(f, x, y, p0=p0)
+            times_fd.append(time.perf_counter() - t)
+        print(model, len(x), float(np.median(times)), float(np.median(times_fd)), *p)
 
 
 if __name__ == "__main__":
