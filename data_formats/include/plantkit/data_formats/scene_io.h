@@ -22,7 +22,10 @@
 //   node `extras` (three.js `userData`) and scene metadata as scene `extras`.
 //   .obj   `o` per node, `v`/`vt`/`vn`, `usemtl`; materials go to a `.mtl`
 //          beside it (same stem) with Kd/d and the PBR extension Pr/Pm.
-//          Metadata is not kept.
+//          Metadata is not kept; whitespace in material names becomes '_';
+//          nodes without a material use an MTL material named "default"
+//          (read back as a material of that name). The reader numbers each
+//          node's vertices in the order of their `v` lines.
 //   .ply   one merged mesh (node names, materials and metadata are not kept).
 //
 // Scenes with no triangle at all are refused (kInvalidInput) by every writer:
