@@ -203,6 +203,12 @@ int RunMesh(int argc, char** argv) {
   status = BuildBranchMesh(plant, species, options, &scene, &summary);
   if (progress_bar) std::fprintf(stderr, "\r");
   if (!status.ok()) return Fail(kCommand, About(input, status));
+  if (summary.num_triangles == 0) {
+    return Fail(kCommand,
+                Status::InvalidInput(input + ": no internode to mesh (" +
+                                     std::to_string(plant.size()) +
+                                     " node(s), all axes without length)"));
+  }
   scene.metadata["generator"] = "plantkit mesh";
   scene.metadata["source"] = input;
   scene.metadata["species"] = species.name;

@@ -161,6 +161,31 @@ TEST(MeshCommandTest, WritesEveryMeshFormat) {
   }
 }
 
+TEST(MeshCommandTest, RadiiKeepOrRecomputeWithThePipeModel) {
+  const std::string dir = TempDir("mesh_radii");
+  PlantGraph g;
+  g.AddRoot({0, 0, 0}, 0.05);  // measured
+  const int a = g.AddNode(0, EdgeType::kSuccessor, {0, 0, 0.3});
+  g.AddNode(a, EdgeType::kSuccessor, {0, 0, 0.6});
+  g.AddNode(a, EdgeType::kBranch, {0.2, 0, 0.45}, 0.0, BranchType::kShoot);
+  const std::string input = dir + "/plant.json";
+  ASSERT_TRUE(WritePlantGraphJson(input, g).ok());
+  const std::string out = dir + "/plant.glb";
+  CommandResult r = Mesh("'" + input + "' -o '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(JsonLine(r.output)["radii_from_pipe_model"], 3);
+  EXPECT_EQ(JsonLine(r.output)["radii"], "keep");
+  r = Mesh("'" + input + "' -o '" + out + "' --radii pipe --taper 0.01 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(JsonLine(r.output)["radii_from_pipe_model"], 4);
+  EXPECT_EQ(JsonLine(r.output)["taper"], 0.01);
+  EXPECT_EQ(ValidateGltf(out).exit_code, 0);
+  r = Mesh("'" + input + "' -o '" + dir + "/x.glb' --taper -1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("taper"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/x.glb"));
+}
+
 TEST(MeshCommandTest, BadInputIsOneLineExit2AndNoOutput) {
   const std::string dir = TempDir("mesh_bad");
   const std::string good = DataPath("digitizer/young_apple.txt");
@@ -168,8 +193,13 @@ TEST(MeshCommandTest, BadInputIsOneLineExit2AndNoOutput) {
   WriteText(broken, "{\"format\": \"plantkit.plant_graph\", \"nodes\": [");
   const std::string bad_species = dir + "/bad_species.json";
   WriteText(bad_species, R"({"meshing": {"horizon_division": 2}})");
+  PlantGraph lone;
+  lone.AddRoot({0, 0, 0}, 0.01);
+  const std::string lone_path = dir + "/lone.json";
+  ASSERT_TRUE(WritePlantGraphJson(lone_path, lone).ok());
   const std::string out = dir + "/out.glb";
   const std::string cases[] = {
+      "'" + lone_path + "' -o '" + out + "'",
       "'" + dir + "/missing.txt' -o '" + out + "'",
       "'" + broken + "' -o '" + out + "'",
       "'" + good + "' -o '" + dir + "/out.stl'",

@@ -29,9 +29,10 @@ bool FromString(const std::string& name, TipPosture* tip);
 struct BranchMeshOptions {
   BranchPosture posture = BranchPosture::kBend;
   /// Cross-sections per internode: each internode is cut into this many
-  /// portions along the curve (>= 1).
+  /// portions along the curve, in [1, 1000].
   int vertical_division = 4;
-  /// Points per cross-section circle (>= 3).
+  /// Points per cross-section circle, in [3, 1000]. Each ring has one more
+  /// vertex (the seam is duplicated so u runs from 0 to 1).
   int horizon_division = 12;
   /// Node bulge in [0, 1]: at every node inside an axis (not its base, not
   /// its tip) the radius is r * (1 + convex_ratio * b(d)) with the raised
@@ -87,7 +88,7 @@ struct BranchMeshSummary {
   long long num_vertices = 0;
   long long num_triangles = 0;
   bool cancelled = false;  ///< the progress callback asked to stop
-  double seconds = 0.0;    ///< wall time of the meshing
+  double seconds = 0.0;    ///< [s] wall time of the meshing
   std::string BriefReport() const;
 };
 
