@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -113,7 +114,7 @@ double BetaContinuedFraction(double a, double b, double x) {
     d = 1.0 / d;
     const double del = d * c;
     h *= del;
-    if (std::abs(del - 1.0) < 1e-16) break;
+    if (std::abs(del - 1.0) < 1e-15) break;
   }
   return h;
 }
@@ -275,6 +276,10 @@ bool FitOptions::IsValid(std::string* error) const {
 
 double StudentTQuantile(double level, int dof) {
   if (!(level > 0.0 && level < 1.0) || dof < 1) return kNaN;
+  // Every fit asks for the same few quantiles.
+  thread_local double cached_level = -1.0, cached_value = 0.0;
+  thread_local int cached_dof = -1;
+  if (level == cached_level && dof == cached_dof) return cached_value;
   // P(|T| <= t) = 1 - I_{dof / (dof + t^2)}(dof / 2, 1 / 2); bisection on t.
   auto coverage = [&](double t) {
     return 1.0 - IncompleteBeta(0.5 * dof, 0.5, dof / (dof + t * t));
@@ -285,7 +290,10 @@ double StudentTQuantile(double level, int dof) {
     const double mid = 0.5 * (lo + hi);
     (coverage(mid) < level ? lo : hi) = mid;
   }
-  return 0.5 * (lo + hi);
+  cached_level = level;
+  cached_dof = dof;
+  cached_value = 0.5 * (lo + hi);
+  return cached_value;
 }
 
 FitData SelectRows(const FitData& data,
@@ -353,37 +361,37 @@ bool CollapseRepeatedX(const FitData& data,
   const size_t n = data.y.size();
   if (num_inputs != 1 || n < 8) return false;
   double lo = data.x[0], hi = data.x[0];
+  bool integral = true;
   for (size_t i = 0; i < n; ++i) {
     const double v = data.x[i];
-    if (v != std::floor(v)) return false;  // only integer x (ranks)
+    // Truncation instead of std::floor, which is a libm call on baseline
+    // x86-64; ranks are far below 2^31.
+    integral &= std::abs(v) < 1e9 &&
+                static_cast<double>(static_cast<std::int64_t>(v)) == v;
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
+  if (!integral) return false;
   const double range = hi - lo;
   if (!(range < 65536.0) || range + 1 > 0.5 * n) return false;
   const int m = static_cast<int>(range) + 1;
-  std::vector<double> sw(m, 0.0), swy(m, 0.0);
+  // One pass with per-group shifts c_g (the group's first y) keeps the
+  // within-group sum of squares free of cancellation.
+  std::vector<double> sw(m, 0.0), sd(m, 0.0), sdd(m, 0.0), shift(m, 0.0);
   const bool weighted = !data.weights.empty();
   for (size_t i = 0; i < n; ++i) {
     const int g = static_cast<int>(data.x[i] - lo);
     const double w = weighted ? data.weights[i] : 1.0;
+    if (sw[g] == 0.0) shift[g] = data.y[i];
+    const double e = data.y[i] - shift[g];
     sw[g] += w;
-    swy[g] += w * data.y[i];
+    sd[g] += w * e;
+    sdd[g] += w * e * e;
   }
-  std::vector<double> mean(m, 0.0);
   int groups = 0;
-  for (int g = 0; g < m; ++g) {
-    if (sw[g] > 0.0) {
-      mean[g] = swy[g] / sw[g];
-      ++groups;
-    }
-  }
+  for (int g = 0; g < m; ++g) groups += sw[g] > 0.0;
   if (2 * static_cast<size_t>(groups) > n) return false;
   double within = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    const double e = data.y[i] - mean[static_cast<int>(data.x[i] - lo)];
-    within += (weighted ? data.weights[i] : 1.0) * e * e;
-  }
   out->x.clear();
   out->y.clear();
   out->weights.clear();
@@ -391,8 +399,10 @@ bool CollapseRepeatedX(const FitData& data,
   out->y_name = data.y_name;
   for (int g = 0; g < m; ++g) {
     if (sw[g] > 0.0) {
+      const double d = sd[g] / sw[g];
+      within += std::max(0.0, sdd[g] - d * sd[g]);
       out->x.push_back(lo + g);
-      out->y.push_back(mean[g]);
+      out->y.push_back(shift[g] + d);
       out->weights.push_back(sw[g]);
     }
   }
