@@ -436,7 +436,12 @@ Status FitCurve(const Model& model,
         " parameters and needs at least " + std::to_string(p + 1) +
         " observations, got " + std::to_string(n));
   }
-  for (int i = 0; i < n; ++i) {
+  // v * 0 is NaN exactly for NaN and +-inf: one vectorizable pass, and the
+  // row-by-row search only when something is wrong.
+  double probe = 0.0;
+  for (double v : data.x) probe += v * 0.0;
+  for (double v : data.y) probe += v * 0.0;
+  for (int i = 0; i < n && probe != 0.0; ++i) {
     for (int k = 0; k < d; ++k) {
       if (!std::isfinite(data.x[static_cast<size_t>(i) * d + k]))
         return Status::InvalidInput("observation " + std::to_string(i + 1) +
