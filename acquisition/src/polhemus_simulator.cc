@@ -165,12 +165,16 @@ Eigen::Vector3d PolhemusSimulator::Bias(const Eigen::Vector3d& s) const {
 
 Eigen::Vector3d PolhemusSimulator::TrueSourcePosition(
     const Eigen::Vector3d& plant_m) const {
-  Eigen::Vector3d zup = plant_m + options_.plant_origin_m;
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(options_.plant_yaw_deg * kPi / 180.0,
+                        Eigen::Vector3d::UnitZ())
+          .toRotationMatrix();
+  Eigen::Vector3d zup = yaw * plant_m + options_.plant_origin_m;
   if (bumped_) {
     const Eigen::Matrix3d r =
         Eigen::AngleAxisd(4.0 * kPi / 180.0, Eigen::Vector3d::UnitZ())
             .toRotationMatrix();
-    zup = r * plant_m + options_.plant_origin_m +
+    zup = yaw * r * plant_m + options_.plant_origin_m +
           Eigen::Vector3d(0.01, -0.02, 0.0);
   }
   return ZFlip() * zup;
@@ -192,6 +196,11 @@ std::string PolhemusSimulator::Record(int station,
               .toRotationMatrix();
       orientation = ZFlip() * rm * ZFlip();
     }
+    const Eigen::Matrix3d yaw =
+        Eigen::AngleAxisd(options_.plant_yaw_deg * kPi / 180.0,
+                          Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+    orientation = ZFlip() * yaw * ZFlip() * orientation;
   }
   Eigen::Vector3d s = TrueSourcePosition(plant_point);
   // Repeatable orientation bias at this location, plus a little jitter.

@@ -52,6 +52,9 @@ int RunSimulatePolhemus(int argc, char** argv) {
   app.add_option(
       "--origin", origin,
       "[m] x,y,z of the plant origin in the transmitter frame, Z up");
+  app.add_option(
+      "--yaw-deg", o.plant_yaw_deg,
+      "[deg] plant rotation about the vertical (a moved transmitter)");
   app.add_option("--bias-rms-mm", bias_mm, "[mm] RMS of the repeatable bias");
   app.add_option("--jitter-per-m", o.jitter_per_m,
                  "[m/m] jitter standard deviation per metre of range");

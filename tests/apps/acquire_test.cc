@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -183,6 +184,10 @@ RunDirs MakeRun(const std::string& name) {
   return r;
 }
 
+bool Has(const std::vector<std::string>& args, const std::string& flag) {
+  return std::find(args.begin(), args.end(), flag) != args.end();
+}
+
 std::vector<std::string> SimArgs(const RunDirs& r,
                                  std::vector<std::string> extra) {
   std::vector<std::string> a = {testing::PlantkitExecutable(),
@@ -190,12 +195,11 @@ std::vector<std::string> SimArgs(const RunDirs& r,
                                 Script(),
                                 "--link",
                                 r.tty,
-                                "--origin",
-                                "0.4,0,-0.6",
                                 "--timeout",
                                 "40",
                                 "--summary-json",
                                 r.dir + "/sim.json"};
+  if (!Has(extra, "--origin")) a.insert(a.end(), {"--origin", "0.4,0,-0.6"});
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -206,10 +210,9 @@ std::vector<std::string> AcqArgs(const RunDirs& r,
                                 "acquire",
                                 "--device",
                                 "serial:" + r.tty,
-                                "-o",
-                                r.session,
                                 "--origin",
                                 "0.4,0,-0.6"};
+  if (!Has(extra, "-o")) a.insert(a.end(), {"-o", r.session});
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -284,10 +287,6 @@ void DigitizeWholePlant(const std::string& name,
                   .ok());
   ASSERT_EQ(from_session.size(), from_script.size());
   ASSERT_EQ(from_session.Axes().size(), from_script.Axes().size());
-  for (size_t i = 0; i < got.size(); ++i) {
-    std::printf("  press %2zu error %.2f mm\n", i + 1,
-                (got[i] - script[i]).norm() * 1e3);
-  }
   for (int i = 0; i < from_script.size(); ++i) {
     EXPECT_EQ(from_session.node(i).parent, from_script.node(i).parent) << i;
     EXPECT_LT(
@@ -460,6 +459,70 @@ TEST(AcquireEndToEndTest, SigkillKeepsEveryConfirmedPoint) {
   for (size_t i = 0; i < confirmed.size(); ++i)
     EXPECT_EQ(journal[i], confirmed[i]);
   sim.Wait(10.0);
+}
+
+// A large plant: half digitized, transmitter moved (shifted and turned 20
+// degrees), reference marks before and after, the rest digitized with
+// --relocate. Every point lands in the original plant frame.
+TEST(AcquireEndToEndTest, TransmitterRelocationKeepsThePlantFrame) {
+  const RunDirs r = MakeRun("relocation");
+  const std::vector<Eigen::Vector3d> script = ScriptPoints();
+  const std::string marks = r.dir + "/marks_script.txt";
+  std::ofstream(marks)
+      << "# units: m\n0.3 0 0\n0 0.3 0\n-0.2 -0.2 0.1\n0.1 0.1 0.5\n";
+  const std::vector<std::string> moved = {"--origin", "0.55,0.1,-0.5",
+                                          "--yaw-deg", "20"};
+  auto digitize = [&](const std::string& script_path,
+                      std::vector<std::string> sim_extra,
+                      std::vector<std::string> acq_extra, int expect,
+                      const std::string& tag) {
+    std::vector<std::string> sa = SimArgs(r, sim_extra);
+    sa[2] = script_path;
+    Child sim(sa, r.dir + "/sim_" + tag + ".log");
+    if (!WaitForFile(r.tty, 10.0)) return false;
+    Child acq(AcqArgs(r, acq_extra), r.dir + "/acq_" + tag + ".log");
+    const bool ok = acq.ReadUntil(
+        [&](const std::string& out) {
+          return CountLines(out, "accepted ") >= expect;
+        },
+        30.0);
+    acq.Signal(SIGINT);
+    acq.Wait(10.0);
+    sim.Wait(10.0);
+    return ok;
+  };
+  ASSERT_TRUE(digitize(Script(), {"--stations", "1", "--hangup-after", "14"},
+                       {}, 14, "part1"));
+  ASSERT_TRUE(digitize(marks, {"--stations", "1"},
+                       {"--marks", "-o", r.dir + "/before.txt"}, 4, "before"));
+  std::vector<std::string> after_sim = {"--stations", "1"};
+  after_sim.insert(after_sim.end(), moved.begin(), moved.end());
+  ASSERT_TRUE(digitize(marks, after_sim,
+                       {"--marks", "-o", r.dir + "/after.txt"}, 4, "after"));
+  std::vector<std::string> part2 = after_sim;
+  part2.insert(part2.end(), {"--first-press", "14"});
+  ASSERT_TRUE(digitize(
+      Script(), part2,
+      {"--resume", "--relocate", r.dir + "/before.txt," + r.dir + "/after.txt"},
+      static_cast<int>(script.size()) - 14, "part2"));
+  DigitizerRecording rec;
+  ASSERT_TRUE(ReadDigitizerText(r.session, &rec).ok());
+  ASSERT_EQ(rec.points.size(), script.size());
+  std::vector<Eigen::Vector3d> got;
+  for (const auto& p : rec.points) got.push_back(p.position);
+  const ErrorStats e = CompareToScript(got, script);
+  std::printf("[relocation] error vs script: RMS %.2f mm, max %.2f mm\n",
+              e.rms_m * 1e3, e.max_m * 1e3);
+  EXPECT_LT(e.rms_m * 1e3, 5.0);
+  EXPECT_LT(e.max_m * 1e3, 10.0);
+  // The move matters: the same marks read decimetres apart in the two
+  // transmitter placements.
+  DigitizerRecording before, after;
+  ASSERT_TRUE(ReadDigitizerText(r.dir + "/before.txt", &before).ok());
+  ASSERT_TRUE(ReadDigitizerText(r.dir + "/after.txt", &after).ok());
+  ASSERT_EQ(before.points.size(), 4u);
+  ASSERT_EQ(after.points.size(), 4u);
+  EXPECT_GT((before.points[3].position - after.points[3].position).norm(), 0.1);
 }
 
 TEST(AcquireCliTest, BadDeviceAndExistingSession) {

@@ -39,6 +39,9 @@ struct PolhemusSimulatorOptions {
   /// [m] where the plant frame origin lies in the transmitter frame turned Z
   /// up (x forward, y left, z up). The script's points are in the plant frame.
   Eigen::Vector3d plant_origin_m = Eigen::Vector3d(0.4, 0.0, -0.6);
+  /// [deg] rotation of the plant about the vertical in that frame (a moved
+  /// transmitter sees the plant turned).
+  double plant_yaw_deg = 0.0;
   /// Number of sensors (1: stylus only, 2: stylus + reference on station 2).
   int stations = 2;
   /// [m] plant frame position of the reference sensor fixed to the pot.
