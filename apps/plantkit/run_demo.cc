@@ -14,18 +14,13 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/csv_table.h"
-#include "plantkit/data_formats/measurement_table.h"
 #include "plantkit/data_formats/mtg.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
 #include "plantkit/data_formats/scene_io.h"
 #include "plantkit/data_formats/species_parameters.h"
-#include "plantkit/fitting/curve_fit.h"
-#include "plantkit/fitting/fit_report.h"
-#include "plantkit/fitting/model.h"
-#include "plantkit/fitting/plant_measurements.h"
+#include "plantkit/fitting/plant_law_fit.h"
 #include "plantkit/modeling/branch_mesh.h"
 #include "plantkit/reconstruct/read_plant.h"
 
@@ -116,58 +111,32 @@ int RunDemo(int argc, char** argv) {
 
   // 2. Internode lengths by rank from the axis top, and the seed's law fitted
   // to them.
-  MeasurementTable internodes;
-  PlantMeasurementOptions measure;
-  if (!(s = MeasureInternodeLengths(plant, measure, &internodes)).ok())
+  PlantLawFitOptions fit_options;
+  fit_options.what = "internode-length";
+  fit_options.report_path = out("internode_fit_report.html");
+  fit_options.fit_json_path = out("internode_fit.json");
+  PlantLawFitSummary fitted;
+  if (!(s = FitPlantLaw(plant, fit_options, &fitted)).ok())
     return Fail("demo", s);
-  if (!(s = WriteCsvTable(out("internode_lengths.csv"), internodes)).ok())
-    return Fail("demo", s);
-  written.push_back({out("internode_lengths.csv"), "internode length by rank"});
-
-  const std::string y_column = "internode_length_" + measure.length_unit_name;
-  FitData data;
-  data.x_name = "rank";
-  data.y_name = y_column;
-  if (!(s = internodes.NumericColumn("rank", &data.x)).ok() ||
-      !(s = internodes.NumericColumn(y_column, &data.y)).ok())
-    return Fail("demo", s);
-  std::unique_ptr<Model> law = CreateModel("quadratic");
-  FitSummary fit;
-  if (!(s = FitCurve(*law, data, FitOptions(), &fit)).ok())
-    return Fail("demo", s);
+  const FitSummary& fit = fitted.fit;
   if (!fit.converged) {
     return Fail("demo", Status::Internal("internode law did not converge: " +
                                          fit.message));
   }
-  s = WriteFileAtomically(out("internode_fit.json"), [&](std::ostream& os) {
-    os << fit.ToJson() << "\n";
-    return Status::Ok();
-  });
-  if (!s.ok()) return Fail("demo", s);
-  written.push_back({out("internode_fit.json"), "fitted internode law"});
-  FitReportOptions report;
-  report.title = "Internode length by rank, apple 'Braeburn' (agraf.mtg)";
-  report.data_source = input;
-  report.y_unit = measure.length_unit_name;
-  if (!(s = WriteFitReport(out("internode_fit_report.html"), *law, data, fit,
-                           {}, report))
-           .ok())
+  if (!(s = WriteCsvTable(out("internode_lengths.csv"), fitted.table)).ok())
     return Fail("demo", s);
+  written.push_back({out("internode_lengths.csv"), "internode length by rank"});
+  written.push_back({out("internode_fit.json"), "fitted internode law"});
   written.push_back({out("internode_fit_report.html"), "fit report"});
-  std::cout << "  internode law (" << fit.n
-            << " internodes): y[cm] = " << std::setprecision(4)
-            << fit.parameters[0] << " x^2 + " << fit.parameters[1] << " x + "
-            << fit.parameters[2] << ", R^2 = " << std::setprecision(3) << fit.r2
-            << "\n";
+  std::cout << "  internode law (" << fit.n << " internodes): y["
+            << fitted.law.y_unit << "] = " << std::defaultfloat
+            << std::setprecision(4) << fit.parameters[0] << " x^2 + "
+            << fit.parameters[1] << " x + " << fit.parameters[2]
+            << ", R^2 = " << std::setprecision(3) << fit.r2 << "\n";
 
   SpeciesParameters species = DefaultAppleSpecies();
   species.name = "Malus domestica 'Braeburn' (fitted on agraf.mtg)";
-  LawParameters& fitted = species.laws["internode_length"];
-  fitted.model = "quadratic";
-  fitted.names = fit.parameter_names;
-  fitted.values = fit.parameters;
-  fitted.x_unit = "rank";
-  fitted.y_unit = measure.length_unit_name;
+  species.laws[fitted.role] = fitted.law;
   if (!(s = WriteSpeciesParameters(out("species.json"), species)).ok())
     return Fail("demo", s);
   written.push_back({out("species.json"), "species file with the fitted law"});
