@@ -1,16 +1,15 @@
 #include "plantkit/data_formats/ply_skeleton.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "ply_reader_internal.h"
 
 namespace plantkit {
 namespace {
@@ -36,259 +35,9 @@ std::string FormatDouble(double v) {
   return buf;
 }
 
-// ---- reading ---------------------------------------------------------------
-
-enum class ScalarType {
-  kInt8,
-  kUint8,
-  kInt16,
-  kUint16,
-  kInt32,
-  kUint32,
-  kFloat32,
-  kFloat64
-};
-
-bool ParseScalarType(const std::string& name, ScalarType* type) {
-  static const struct {
-    const char* name;
-    ScalarType type;
-  } kTypes[] = {
-      {"char", ScalarType::kInt8},      {"int8", ScalarType::kInt8},
-      {"uchar", ScalarType::kUint8},    {"uint8", ScalarType::kUint8},
-      {"short", ScalarType::kInt16},    {"int16", ScalarType::kInt16},
-      {"ushort", ScalarType::kUint16},  {"uint16", ScalarType::kUint16},
-      {"int", ScalarType::kInt32},      {"int32", ScalarType::kInt32},
-      {"uint", ScalarType::kUint32},    {"uint32", ScalarType::kUint32},
-      {"float", ScalarType::kFloat32},  {"float32", ScalarType::kFloat32},
-      {"double", ScalarType::kFloat64}, {"float64", ScalarType::kFloat64}};
-  for (const auto& t : kTypes) {
-    if (name == t.name) {
-      *type = t.type;
-      return true;
-    }
-  }
-  return false;
-}
-
-size_t SizeOf(ScalarType t) {
-  switch (t) {
-    case ScalarType::kInt8:
-    case ScalarType::kUint8:
-      return 1;
-    case ScalarType::kInt16:
-    case ScalarType::kUint16:
-      return 2;
-    case ScalarType::kInt32:
-    case ScalarType::kUint32:
-    case ScalarType::kFloat32:
-      return 4;
-    case ScalarType::kFloat64:
-      return 8;
-  }
-  return 1;
-}
-
-bool IsIntegral(ScalarType t) {
-  return t != ScalarType::kFloat32 && t != ScalarType::kFloat64;
-}
-
-struct Property {
-  std::string name;
-  bool is_list = false;
-  ScalarType count_type = ScalarType::kUint8;
-  ScalarType type = ScalarType::kFloat64;
-};
-
-struct Element {
-  std::string name;
-  int64_t count = 0;
-  std::vector<Property> properties;
-  int header_line = 0;
-  int Find(const std::string& property) const {
-    for (size_t i = 0; i < properties.size(); ++i) {
-      if (properties[i].name == property) return static_cast<int>(i);
-    }
-    return -1;
-  }
-};
-
-// One element instance: scalars as double, lists as vectors.
-struct Row {
-  std::vector<double> scalars;             // one per property (lists: count)
-  std::vector<std::vector<double>> lists;  // one per property (empty if scalar)
-};
-
-enum class Format { kAscii, kBinaryLittle, kBinaryBig };
-
-class DataReader {
- public:
-  DataReader(const std::string& data,
-             size_t pos,
-             int line,
-             Format format,
-             const std::string& source)
-      : data_(data), pos_(pos), line_(line), format_(format), source_(source) {}
-
-  Status ReadRow(const Element& element, Row* row) {
-    row->scalars.assign(element.properties.size(), 0.0);
-    row->lists.assign(element.properties.size(), {});
-    if (format_ == Format::kAscii) return ReadAsciiRow(element, row);
-    for (size_t p = 0; p < element.properties.size(); ++p) {
-      const Property& prop = element.properties[p];
-      if (prop.is_list) {
-        double count;
-        Status s = ReadBinary(prop.count_type, element, &count);
-        if (!s.ok()) return s;
-        if (!(count >= 0) || count > 1e6) {
-          return Status::InvalidInput(source_ + ": element " + element.name +
-                                      ": bad list length");
-        }
-        row->scalars[p] = count;
-        row->lists[p].resize(static_cast<size_t>(count));
-        for (double& v : row->lists[p]) {
-          s = ReadBinary(prop.type, element, &v);
-          if (!s.ok()) return s;
-        }
-      } else {
-        Status s = ReadBinary(prop.type, element, &row->scalars[p]);
-        if (!s.ok()) return s;
-      }
-    }
-    return Status::Ok();
-  }
-
-  size_t remaining() const { return data_.size() - pos_; }
-
- private:
-  Status ReadBinary(ScalarType type, const Element& element, double* value) {
-    const size_t n = SizeOf(type);
-    if (pos_ + n > data_.size()) {
-      return Status::InvalidInput(source_ + ": file ends inside element '" +
-                                  element.name + "'");
-    }
-    unsigned char bytes[8];
-    std::memcpy(bytes, data_.data() + pos_, n);
-    pos_ += n;
-    const bool file_little = format_ == Format::kBinaryLittle;
-    if (file_little != HostIsLittleEndian()) std::reverse(bytes, bytes + n);
-    switch (type) {
-      case ScalarType::kInt8: {
-        int8_t v;
-        std::memcpy(&v, bytes, 1);
-        *value = v;
-        break;
-      }
-      case ScalarType::kUint8:
-        *value = bytes[0];
-        break;
-      case ScalarType::kInt16: {
-        int16_t v;
-        std::memcpy(&v, bytes, 2);
-        *value = v;
-        break;
-      }
-      case ScalarType::kUint16: {
-        uint16_t v;
-        std::memcpy(&v, bytes, 2);
-        *value = v;
-        break;
-      }
-      case ScalarType::kInt32: {
-        int32_t v;
-        std::memcpy(&v, bytes, 4);
-        *value = v;
-        break;
-      }
-      case ScalarType::kUint32: {
-        uint32_t v;
-        std::memcpy(&v, bytes, 4);
-        *value = v;
-        break;
-      }
-      case ScalarType::kFloat32: {
-        float v;
-        std::memcpy(&v, bytes, 4);
-        *value = v;
-        break;
-      }
-      case ScalarType::kFloat64: {
-        double v;
-        std::memcpy(&v, bytes, 8);
-        *value = v;
-        break;
-      }
-    }
-    return Status::Ok();
-  }
-
-  Status ReadAsciiRow(const Element& element, Row* row) {
-    // One element instance per non-empty line.
-    std::vector<std::string> tokens;
-    while (tokens.empty()) {
-      if (pos_ >= data_.size()) {
-        return Status::InvalidInput(source_ + ": file ends inside element '" +
-                                    element.name + "'");
-      }
-      size_t end = data_.find('\n', pos_);
-      if (end == std::string::npos) end = data_.size();
-      const std::string line = data_.substr(pos_, end - pos_);
-      pos_ = end + 1;
-      ++line_;
-      std::istringstream in(line);
-      std::string t;
-      while (in >> t) tokens.push_back(t);
-    }
-    size_t k = 0;
-    auto next = [&](double* v) -> Status {
-      if (k >= tokens.size()) {
-        return Status::InvalidInput(FileLineMessage(
-            source_, line_,
-            "too few values for element '" + element.name + "'"));
-      }
-      const std::string& t = tokens[k++];
-      const char* first = t.data();
-      const char* last = t.data() + t.size();
-      if (first < last && *first == '+') ++first;
-      const auto r = std::from_chars(first, last, *v);
-      if (r.ec != std::errc() || r.ptr != last || first == last) {
-        return Status::InvalidInput(FileLineMessage(
-            source_, line_, "not a number: '" + t.substr(0, 32) + "'"));
-      }
-      return Status::Ok();
-    };
-    for (size_t p = 0; p < element.properties.size(); ++p) {
-      const Property& prop = element.properties[p];
-      Status s = next(&row->scalars[p]);
-      if (!s.ok()) return s;
-      if (prop.is_list) {
-        const double count = row->scalars[p];
-        if (!(count >= 0) || count > 1e6 || count != std::floor(count)) {
-          return Status::InvalidInput(
-              FileLineMessage(source_, line_, "bad list length"));
-        }
-        row->lists[p].resize(static_cast<size_t>(count));
-        for (double& v : row->lists[p]) {
-          s = next(&v);
-          if (!s.ok()) return s;
-        }
-      }
-    }
-    if (k != tokens.size()) {
-      return Status::InvalidInput(
-          FileLineMessage(source_, line_,
-                          "expected " + std::to_string(k) + " values, got " +
-                              std::to_string(tokens.size())));
-    }
-    return Status::Ok();
-  }
-
-  const std::string& data_;
-  size_t pos_;
-  int line_;
-  Format format_;
-  const std::string& source_;
-};
+using internal::PlyElement;
+using internal::PlyElementData;
+using internal::PlyHeader;
 
 bool IsValidBranchTypeValue(double v) {
   if (v != std::floor(v)) return false;
@@ -375,93 +124,22 @@ Status ParsePlySkeleton(const std::string& contents,
                         const std::string& source_name,
                         PlantGraph* graph) {
   // ---- header
-  size_t pos = 0;
-  int line = 0;
-  Format format = Format::kAscii;
-  bool have_format = false;
-  std::vector<Element> elements;
-  bool ended = false;
-  while (pos < contents.size()) {
-    size_t end = contents.find('\n', pos);
-    if (end == std::string::npos) end = contents.size();
-    std::string text = contents.substr(pos, end - pos);
-    pos = end + 1;
-    ++line;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    std::istringstream in(text);
-    std::vector<std::string> tokens;
-    std::string t;
-    while (in >> t) tokens.push_back(t);
-    auto bad = [&](const std::string& why) {
-      return Status::InvalidInput(FileLineMessage(source_name, line, why));
-    };
-    if (line == 1) {
-      if (tokens.size() != 1 || tokens[0] != "ply")
-        return bad("not a PLY file (no 'ply' line)");
-      continue;
-    }
-    if (tokens.empty()) continue;
-    const std::string& key = tokens[0];
-    if (key == "comment" || key == "obj_info") continue;
-    if (key == "format") {
-      if (tokens.size() != 3) return bad("bad format line");
-      if (tokens[1] == "ascii") {
-        format = Format::kAscii;
-      } else if (tokens[1] == "binary_little_endian") {
-        format = Format::kBinaryLittle;
-      } else if (tokens[1] == "binary_big_endian") {
-        format = Format::kBinaryBig;
-      } else {
-        return bad("unknown PLY format '" + tokens[1].substr(0, 32) + "'");
-      }
-      have_format = true;
-    } else if (key == "element") {
-      if (tokens.size() != 3) return bad("bad element line");
-      Element e;
-      e.name = tokens[1];
-      e.header_line = line;
-      const auto r = std::from_chars(
-          tokens[2].data(), tokens[2].data() + tokens[2].size(), e.count);
-      if (r.ec != std::errc() || r.ptr != tokens[2].data() + tokens[2].size() ||
-          e.count < 0 || e.count > std::numeric_limits<int>::max()) {
-        return bad("bad element count '" + tokens[2].substr(0, 32) + "'");
-      }
-      elements.push_back(e);
-    } else if (key == "property") {
-      if (elements.empty()) return bad("property before any element");
-      Property p;
-      if (tokens.size() == 5 && tokens[1] == "list") {
-        p.is_list = true;
-        if (!ParseScalarType(tokens[2], &p.count_type) ||
-            !IsIntegral(p.count_type) || !ParseScalarType(tokens[3], &p.type)) {
-          return bad("bad list property types");
-        }
-        p.name = tokens[4];
-      } else if (tokens.size() == 3) {
-        if (!ParseScalarType(tokens[1], &p.type)) {
-          return bad("unknown property type '" + tokens[1].substr(0, 32) + "'");
-        }
-        p.name = tokens[2];
-      } else {
-        return bad("bad property line");
-      }
-      elements.back().properties.push_back(p);
-    } else if (key == "end_header") {
-      ended = true;
-      break;
-    } else {
-      return bad("unknown header keyword '" + key.substr(0, 32) + "'");
+  PlyHeader header;
+  Status header_status =
+      internal::ParsePlyHeader(contents, source_name, &header);
+  if (!header_status.ok()) return header_status;
+  const std::vector<PlyElement>& elements = header.elements;
+  for (const PlyElement& e : elements) {
+    if (e.count > std::numeric_limits<int>::max()) {
+      return Status::InvalidInput(FileLineMessage(
+          source_name, e.header_line,
+          "bad element count '" + std::to_string(e.count) + "'"));
     }
   }
-  if (!ended)
-    return Status::InvalidInput(source_name + ": PLY header has no end_header");
-  if (!have_format)
-    return Status::InvalidInput(source_name +
-                                ": PLY header has no format line");
 
-  const Element* vertex = nullptr;
-  const Element* edge = nullptr;
-  for (const Element& e : elements) {
+  const PlyElement* vertex = nullptr;
+  const PlyElement* edge = nullptr;
+  for (const PlyElement& e : elements) {
     if (e.name == "vertex" && !vertex) vertex = &e;
     if (e.name == "edge" && !edge) edge = &e;
   }
@@ -488,20 +166,6 @@ Status ParsePlySkeleton(const std::string& contents,
           "element edge needs vertex1 and vertex2, or a list vertex_indices"));
     }
   }
-  if (format != Format::kAscii) {
-    // Cheap guard against absurd counts before allocating.
-    for (const Element& e : elements) {
-      size_t min_size = 0;
-      for (const Property& p : e.properties)
-        min_size += SizeOf(p.is_list ? p.count_type : p.type);
-      if (min_size > 0 && static_cast<uint64_t>(e.count) >
-                              (contents.size() - pos) / min_size + 1) {
-        return Status::InvalidInput(source_name + ": element '" + e.name +
-                                    "' count larger than the file");
-      }
-    }
-  }
-
   // ---- data
   const int n = static_cast<int>(vertex->count);
   std::vector<Eigen::Vector3d> positions;
@@ -509,21 +173,24 @@ Status ParsePlySkeleton(const std::string& contents,
   std::vector<double> types;
   std::vector<std::pair<int, int>> edges;
   std::vector<int> edge_types;
-  DataReader reader(contents, pos, line, format, source_name);
-  Row row;
-  for (const Element& e : elements) {
+  internal::PlyBodyDecoder decoder(contents, header, source_name);
+  PlyElementData data;
+  for (const PlyElement& e : elements) {
+    const bool keep = &e == vertex || &e == edge;
+    Status s = decoder.Decode(e, keep ? &data : nullptr);
+    if (!s.ok()) return s;
+    if (!keep) continue;
+    const auto& c = data.columns;
     for (int64_t r = 0; r < e.count; ++r) {
-      Status s = reader.ReadRow(e, &row);
-      if (!s.ok()) return s;
       if (&e == vertex) {
-        Eigen::Vector3d p(row.scalars[ix], row.scalars[iy], row.scalars[iz]);
+        Eigen::Vector3d p(c[ix][r], c[iy][r], c[iz][r]);
         if (!p.allFinite()) {
           return Status::InvalidInput(source_name + ": vertex " +
                                       std::to_string(r) +
                                       " has a non-finite position");
         }
         positions.push_back(p);
-        const double radius = iradius >= 0 ? row.scalars[iradius] : 0.0;
+        const double radius = iradius >= 0 ? c[iradius][r] : 0.0;
         if (!std::isfinite(radius) || radius < 0) {
           return Status::InvalidInput(source_name + ": vertex " +
                                       std::to_string(r) + " has radius " +
@@ -531,7 +198,7 @@ Status ParsePlySkeleton(const std::string& contents,
         }
         radii.push_back(radius);
         if (itype >= 0) {
-          const double t = row.scalars[itype];
+          const double t = c[itype][r];
           if (!IsValidBranchTypeValue(t)) {
             return Status::InvalidInput(
                 source_name + ": vertex " + std::to_string(r) +
@@ -542,16 +209,17 @@ Status ParsePlySkeleton(const std::string& contents,
       } else if (&e == edge) {
         double a, b;
         if (iv1 >= 0 && iv2 >= 0) {
-          a = row.scalars[iv1];
-          b = row.scalars[iv2];
+          a = c[iv1][r];
+          b = c[iv2][r];
         } else {
-          if (row.lists[ilist].size() != 2) {
+          const int64_t begin = data.list_offsets[ilist][r];
+          if (data.list_offsets[ilist][r + 1] - begin != 2) {
             return Status::InvalidInput(source_name + ": edge " +
                                         std::to_string(r) +
                                         " does not have 2 vertices");
           }
-          a = row.lists[ilist][0];
-          b = row.lists[ilist][1];
+          a = data.list_values[ilist][begin];
+          b = data.list_values[ilist][begin + 1];
         }
         if (!(a >= 0 && a < n && b >= 0 && b < n) || a != std::floor(a) ||
             b != std::floor(b) || a == b) {
@@ -563,7 +231,7 @@ Status ParsePlySkeleton(const std::string& contents,
         edges.emplace_back(static_cast<int>(a), static_cast<int>(b));
         int et = -1;
         if (iedge_type >= 0) {
-          const double v = row.scalars[iedge_type];
+          const double v = c[iedge_type][r];
           if (v != 0 && v != 1) {
             return Status::InvalidInput(source_name + ": edge " +
                                         std::to_string(r) + " has edge_type " +

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "ply_reader_internal.h"
 
 namespace plantkit {
 namespace {
@@ -215,112 +216,6 @@ Status ParseXyzCloud(const std::string& text,
 
 namespace {
 
-enum class ScalarType { kI8, kU8, kI16, kU16, kI32, kU32, kF32, kF64, kBad };
-
-ScalarType PlyType(const std::string& t) {
-  if (t == "char" || t == "int8") return ScalarType::kI8;
-  if (t == "uchar" || t == "uint8") return ScalarType::kU8;
-  if (t == "short" || t == "int16") return ScalarType::kI16;
-  if (t == "ushort" || t == "uint16") return ScalarType::kU16;
-  if (t == "int" || t == "int32") return ScalarType::kI32;
-  if (t == "uint" || t == "uint32") return ScalarType::kU32;
-  if (t == "float" || t == "float32") return ScalarType::kF32;
-  if (t == "double" || t == "float64") return ScalarType::kF64;
-  return ScalarType::kBad;
-}
-
-int TypeSize(ScalarType t) {
-  switch (t) {
-    case ScalarType::kI8:
-    case ScalarType::kU8:
-      return 1;
-    case ScalarType::kI16:
-    case ScalarType::kU16:
-      return 2;
-    case ScalarType::kI32:
-    case ScalarType::kU32:
-    case ScalarType::kF32:
-      return 4;
-    case ScalarType::kF64:
-      return 8;
-    default:
-      return 0;
-  }
-}
-
-// Reads one binary value; false past the end.
-bool ReadBinary(const std::string& b,
-                size_t* pos,
-                ScalarType t,
-                bool big_endian,
-                double* v) {
-  const int n = TypeSize(t);
-  if (n == 0 || *pos + n > b.size()) return false;
-  unsigned char raw[8];
-  std::memcpy(raw, b.data() + *pos, n);
-  if (big_endian) std::reverse(raw, raw + n);  // the host is little-endian
-  *pos += n;
-  switch (t) {
-    case ScalarType::kI8: {
-      int8_t x;
-      std::memcpy(&x, raw, 1);
-      *v = x;
-      break;
-    }
-    case ScalarType::kU8:
-      *v = raw[0];
-      break;
-    case ScalarType::kI16: {
-      int16_t x;
-      std::memcpy(&x, raw, 2);
-      *v = x;
-      break;
-    }
-    case ScalarType::kU16: {
-      uint16_t x;
-      std::memcpy(&x, raw, 2);
-      *v = x;
-      break;
-    }
-    case ScalarType::kI32: {
-      int32_t x;
-      std::memcpy(&x, raw, 4);
-      *v = x;
-      break;
-    }
-    case ScalarType::kU32: {
-      uint32_t x;
-      std::memcpy(&x, raw, 4);
-      *v = x;
-      break;
-    }
-    case ScalarType::kF32: {
-      float x;
-      std::memcpy(&x, raw, 4);
-      *v = x;
-      break;
-    }
-    case ScalarType::kF64:
-      std::memcpy(v, raw, 8);
-      break;
-    default:
-      return false;
-  }
-  return true;
-}
-
-struct PlyProperty {
-  std::string name;
-  ScalarType type = ScalarType::kBad;
-  bool is_list = false;
-  ScalarType count_type = ScalarType::kBad;
-};
-struct PlyElement {
-  std::string name;
-  int64_t count = 0;
-  std::vector<PlyProperty> properties;
-};
-
 // Reads the header lines up to end_header; *data_start is the first data byte.
 Status ReadHeaderLines(const std::string& bytes,
                        const std::string& end_marker,
@@ -352,92 +247,36 @@ Status ParsePlyCloud(const std::string& bytes,
                      PointCloud* cloud) {
   std::string error;
   if (!options.IsValid(&error)) return Status::InvalidInput(error);
-  if (bytes.compare(0, 3, "ply") != 0) {
-    return Status::InvalidInput(
-        FileLineMessage(source, 1, "not a PLY file (no 'ply' magic)"));
-  }
-  std::vector<std::string> lines;
-  size_t data = 0;
-  Status s = ReadHeaderLines(bytes, "end_header", source, &lines, &data);
+  internal::PlyHeader header;
+  Status s = internal::ParsePlyHeader(bytes, source, &header);
   if (!s.ok()) return s;
-  std::string format;
-  std::vector<PlyElement> elements;
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const auto t = Tokens(lines[i], " \t");
-    const int line = static_cast<int>(i) + 1;
-    if (t.empty() || t[0] == "comment" || t[0] == "obj_info" ||
-        t[0] == "end_header")
-      continue;
-    if (t[0] == "format" && t.size() >= 2) {
-      format = t[1];
-    } else if (t[0] == "element" && t.size() == 3) {
-      PlyElement e;
-      e.name = t[1];
-      double count;
-      if (!ParseDouble(t[2], &count) || count < 0 ||
-          count != std::floor(count) ||
-          count > static_cast<double>(options.max_points)) {
-        return Status::InvalidInput(
-            FileLineMessage(source, line, "bad element count '" + t[2] + "'"));
-      }
-      e.count = static_cast<int64_t>(count);
-      elements.push_back(e);
-    } else if (t[0] == "property" && !elements.empty()) {
-      PlyProperty p;
-      if (t.size() == 5 && t[1] == "list") {
-        p.is_list = true;
-        p.count_type = PlyType(t[2]);
-        p.type = PlyType(t[3]);
-        p.name = t[4];
-        if (p.count_type == ScalarType::kBad || p.type == ScalarType::kBad) {
-          return Status::InvalidInput(
-              FileLineMessage(source, line, "unknown list type"));
-        }
-      } else if (t.size() == 3) {
-        p.type = PlyType(t[1]);
-        p.name = t[2];
-        if (p.type == ScalarType::kBad) {
-          return Status::InvalidInput(
-              FileLineMessage(source, line, "unknown type '" + t[1] + "'"));
-        }
-      } else {
-        return Status::InvalidInput(
-            FileLineMessage(source, line, "bad property line"));
-      }
-      elements.back().properties.push_back(p);
-    } else {
+  for (const internal::PlyElement& e : header.elements) {
+    if (e.count > options.max_points) {
       return Status::InvalidInput(FileLineMessage(
-          source, line, "unexpected header line '" + lines[i] + "'"));
+          source, e.header_line,
+          "bad element count '" + std::to_string(e.count) + "'"));
     }
   }
-  const bool ascii = format == "ascii";
-  const bool big = format == "binary_big_endian";
-  if (!ascii && !big && format != "binary_little_endian") {
-    return Status::InvalidInput(source + ": unknown PLY format '" + format +
-                                "'");
-  }
-  std::vector<std::string> ascii_tokens;
-  size_t token = 0;
-  if (ascii) ascii_tokens = Tokens(bytes.substr(data), " \t\r\n");
-  auto next = [&](ScalarType t, double* v) {
-    if (ascii) {
-      if (token >= ascii_tokens.size()) return false;
-      return ParseDouble(ascii_tokens[token++], v);
-    }
-    return ReadBinary(bytes, &data, t, big, v);
-  };
+  internal::PlyBodyDecoder decoder(bytes, header, source);
+  internal::PlyElementData data;
   bool found = false;
-  for (const PlyElement& e : elements) {
+  for (const internal::PlyElement& e : header.elements) {
     const bool vertex = e.name == "vertex";
+    s = decoder.Decode(e, vertex ? &data : nullptr);
+    if (!s.ok()) return s;
+    if (!vertex) continue;
     ColumnMap m;
-    std::vector<int> scalar_cols;
     for (size_t i = 0; i < e.properties.size(); ++i) {
       if (!e.properties[i].is_list)
         AssignColumn(&m, static_cast<int>(i), e.properties[i].name);
     }
+    if (m.x < 0 || m.y < 0 || m.z < 0) {
+      return Status::InvalidInput(source + ": no x, y and z columns");
+    }
     bool colors_are_bytes = true;
     for (int k = 0; k < 3; ++k) {
-      if (m.c[k] >= 0 && e.properties[m.c[k]].type != ScalarType::kU8)
+      if (m.c[k] >= 0 &&
+          e.properties[m.c[k]].type != internal::PlyScalarType::kUint8)
         colors_are_bytes = false;
     }
     // "alpha" and other properties become scalars; drop alpha.
@@ -446,44 +285,16 @@ Status ParsePlyCloud(const std::string& bytes,
                                      return Lower(c.second) == "alpha";
                                    }),
                     m.scalars.end());
-    std::vector<std::vector<double>> rows;
-    if (vertex)
-      rows.reserve(static_cast<size_t>(std::min<int64_t>(e.count, 1 << 20)));
-    for (int64_t r = 0; r < e.count; ++r) {
-      std::vector<double> row(e.properties.size(), 0.0);
-      for (size_t i = 0; i < e.properties.size(); ++i) {
-        const PlyProperty& p = e.properties[i];
-        double v = 0;
-        if (p.is_list) {
-          double n;
-          if (!next(p.count_type, &n) || n < 0 || n > 1e6) {
-            return Status::InvalidInput(source + ": element '" + e.name + "' " +
-                                        std::to_string(r) + ": bad list");
-          }
-          for (int k = 0; k < static_cast<int>(n); ++k) {
-            if (!next(p.type, &v)) {
-              return Status::InvalidInput(
-                  source + ": data ends inside element '" + e.name + "'");
-            }
-          }
-          continue;
-        }
-        if (!next(p.type, &v)) {
-          return Status::InvalidInput(source + ": data ends inside element '" +
-                                      e.name + "' " + std::to_string(r) +
-                                      " (announced " + std::to_string(e.count) +
-                                      ")");
-        }
-        row[i] = v;
-      }
-      if (vertex) rows.push_back(std::move(row));
+    std::vector<std::vector<double>> rows(
+        static_cast<size_t>(e.count),
+        std::vector<double>(e.properties.size(), 0.0));
+    for (size_t i = 0; i < e.properties.size(); ++i) {
+      for (size_t r = 0; r < rows.size(); ++r) rows[r][i] = data.columns[i][r];
     }
-    if (vertex) {
-      found = true;
-      s = FillCloud(rows, m, MetresPerUnit(options.unit), colors_are_bytes,
-                    source, cloud);
-      if (!s.ok()) return s;
-    }
+    found = true;
+    s = FillCloud(rows, m, MetresPerUnit(options.unit), colors_are_bytes,
+                  source, cloud);
+    if (!s.ok()) return s;
   }
   if (!found) return Status::InvalidInput(source + ": no 'vertex' element");
   return Status::Ok();
@@ -559,20 +370,33 @@ Status ParsePcdCloud(const std::string& bytes,
     return Status::InvalidInput(source + ": bad POINTS/WIDTH/HEIGHT");
   }
   // One column per field element; rgb fields are unpacked to three.
-  std::vector<ScalarType> field_type(fields.size());
+  using internal::PlyScalarType;
+  std::vector<PlyScalarType> field_type(fields.size());
   for (size_t f = 0; f < fields.size(); ++f) {
     const std::string& t = types[f];
     const int z = sizes[f];
-    ScalarType st = ScalarType::kBad;
-    if (t == "F" && z == 4) st = ScalarType::kF32;
-    if (t == "F" && z == 8) st = ScalarType::kF64;
-    if (t == "I" && z == 1) st = ScalarType::kI8;
-    if (t == "I" && z == 2) st = ScalarType::kI16;
-    if (t == "I" && z == 4) st = ScalarType::kI32;
-    if (t == "U" && z == 1) st = ScalarType::kU8;
-    if (t == "U" && z == 2) st = ScalarType::kU16;
-    if (t == "U" && z == 4) st = ScalarType::kU32;
-    if (st == ScalarType::kBad || counts[f] < 1 || counts[f] > 1024) {
+    bool known = true;
+    PlyScalarType st = PlyScalarType::kFloat32;
+    if (t == "F" && z == 4) {
+      st = PlyScalarType::kFloat32;
+    } else if (t == "F" && z == 8) {
+      st = PlyScalarType::kFloat64;
+    } else if (t == "I" && z == 1) {
+      st = PlyScalarType::kInt8;
+    } else if (t == "I" && z == 2) {
+      st = PlyScalarType::kInt16;
+    } else if (t == "I" && z == 4) {
+      st = PlyScalarType::kInt32;
+    } else if (t == "U" && z == 1) {
+      st = PlyScalarType::kUint8;
+    } else if (t == "U" && z == 2) {
+      st = PlyScalarType::kUint16;
+    } else if (t == "U" && z == 4) {
+      st = PlyScalarType::kUint32;
+    } else {
+      known = false;
+    }
+    if (!known || counts[f] < 1 || counts[f] > 1024) {
       return Status::InvalidInput(source + ": field '" + fields[f] +
                                   "' has unsupported TYPE " + t + " SIZE " +
                                   std::to_string(z));
@@ -637,7 +461,7 @@ Status ParsePcdCloud(const std::string& bytes,
             v = std::nan("");
           }
           if (rgb_column[f] >= 0) {
-            if (field_type[f] == ScalarType::kF32) {
+            if (field_type[f] == PlyScalarType::kFloat32) {
               float fv = static_cast<float>(v);
               std::memcpy(&packed, &fv, 4);
             } else {
@@ -652,10 +476,17 @@ Status ParsePcdCloud(const std::string& bytes,
             }
             std::memcpy(&packed, bytes.data() + pos, 4);
             pos += 4;
-          } else if (!ReadBinary(bytes, &pos, field_type[f], false, &v)) {
-            return Status::InvalidInput(
-                source + ": binary data ends at point " + std::to_string(p) +
-                " of " + std::to_string(points));
+          } else {
+            const size_t size = internal::PlySizeOf(field_type[f]);
+            if (bytes.size() - pos < size) {
+              return Status::InvalidInput(
+                  source + ": binary data ends at point " + std::to_string(p) +
+                  " of " + std::to_string(points));
+            }
+            v = internal::DecodePlyBinaryValue(
+                reinterpret_cast<const unsigned char*>(bytes.data()) + pos,
+                field_type[f], /*big_endian=*/false);
+            pos += size;
           }
         }
         if (rgb_column[f] >= 0) {
