@@ -120,6 +120,9 @@ Status ParsePlantGraphJson(const std::string& text,
     return Status::InvalidInput(FileLineMessage(
         source_name, LineOfByte(text, e.byte > 0 ? e.byte - 1 : 0),
         "JSON syntax error"));
+  } catch (const json::exception& e) {
+    // e.g. out_of_range.406: a number too large for a double ("1e999").
+    return Status::InvalidInput(source_name + ": not valid JSON: " + e.what());
   }
   auto bad = [&](const std::string& field, const std::string& why) {
     return Status::InvalidInput(source_name + ": " + field + ": " + why);

@@ -82,7 +82,7 @@ Status ParseSpeciesParameters(const std::string& json_text,
   json doc;
   try {
     doc = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     return Status::InvalidInput(source + ": not valid JSON: " + e.what());
   }
   if (!doc.is_object()) return Bad(source, "/", "must be a JSON object");

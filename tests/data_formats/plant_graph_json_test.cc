@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_util.h"
+#include "plantkit/data_formats/species_parameters.h"
 
 namespace plantkit {
 namespace {
@@ -112,6 +113,19 @@ TEST(PlantGraphJson, ErrorsNameFieldOrLine) {
     EXPECT_EQ(s.code(), StatusCode::kInvalidInput) << c.text;
     EXPECT_EQ(s.message(), c.message) << c.text;
   }
+}
+
+// Found by the fuzzer: a number that overflows a double made the JSON library
+// throw.
+TEST(PlantGraphJson, NumberOverflowIsInvalidInput) {
+  PlantGraph graph;
+  const Status s = ParsePlantGraphJson("66e666e6", "big.json", &graph);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidInput) << s.ToString();
+  EXPECT_NE(s.message().find("big.json"), std::string::npos) << s.message();
+  SpeciesParameters species;
+  const Status t =
+      ParseSpeciesParameters("{\"name\": 1e999}", "s.json", &species);
+  EXPECT_EQ(t.code(), StatusCode::kInvalidInput) << t.ToString();
 }
 
 }  // namespace
