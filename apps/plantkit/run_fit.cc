@@ -174,13 +174,9 @@ int RunFit(int argc, char** argv) {
 
   GroupedFit fit;
   if (!group_col.empty()) {
-    const int g = table.ColumnIndex(group_col);
-    if (g < 0) {
-      std::vector<double> unused;
-      return Fail("fit", table.NumericColumn(group_col, &unused));
-    }
     std::vector<std::string> groups;
-    for (const auto& row : table.rows) groups.push_back(row[g]);
+    st = table.TextColumn(group_col, &groups);
+    if (!st.ok()) return Fail("fit", st);
     st = FitGroups(*model, data, groups, options, &fit);
   } else {
     st = FitCurve(*model, data, options, &fit.pooled);

@@ -143,13 +143,9 @@ int RunValidate(int argc, char** argv) {
                   Status::InvalidInput(data_path + ": " + st.message()));
   }
   if (!cv_group.empty()) {
-    const int g = table.ColumnIndex(cv_group);
-    if (g < 0) {
-      std::vector<double> unused;
-      return Fail("validate", table.NumericColumn(cv_group, &unused));
-    }
     std::vector<std::string> groups;
-    for (const auto& row : table.rows) groups.push_back(row[g]);
+    st = table.TextColumn(cv_group, &groups);
+    if (!st.ok()) return Fail("validate", st);
     st = LeaveOneGroupOutCrossValidation(*model, data, groups, FitOptions(),
                                          &logo);
     if (!st.ok())

@@ -14,17 +14,32 @@ int MeasurementTable::ColumnIndex(const std::string& name) const {
   return -1;
 }
 
+Status MeasurementTable::RequireColumn(const std::string& name) const {
+  if (ColumnIndex(name) >= 0) return Status::Ok();
+  std::string have;
+  for (const std::string& col : columns)
+    have += (have.empty() ? "" : ", ") + col;
+  return Status::NotFound((source.empty() ? std::string("table") : source) +
+                          ": no column '" + name + "' (columns: " + have + ")");
+}
+
+Status MeasurementTable::TextColumn(const std::string& name,
+                                    std::vector<std::string>* values) const {
+  Status s = RequireColumn(name);
+  if (!s.ok()) return s;
+  const int c = ColumnIndex(name);
+  values->clear();
+  values->reserve(rows.size());
+  for (const auto& row : rows) values->push_back(row.at(c));
+  return Status::Ok();
+}
+
 Status MeasurementTable::NumericColumn(const std::string& name,
                                        std::vector<double>* values) const {
   const std::string where = source.empty() ? std::string("table") : source;
+  Status s = RequireColumn(name);
+  if (!s.ok()) return s;
   const int c = ColumnIndex(name);
-  if (c < 0) {
-    std::string have;
-    for (const std::string& col : columns)
-      have += (have.empty() ? "" : ", ") + col;
-    return Status::NotFound(where + ": no column '" + name +
-                            "' (columns: " + have + ")");
-  }
   values->clear();
   values->reserve(rows.size());
   for (size_t r = 0; r < rows.size(); ++r) {

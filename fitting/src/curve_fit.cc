@@ -323,10 +323,8 @@ Status FitDataFromTable(const MeasurementTable& table,
   out.x_name = x;
   out.y_name = y;
   for (const std::string& c : {x, y}) {
-    if (table.ColumnIndex(c) < 0) {
-      std::vector<double> unused;
-      return table.NumericColumn(c, &unused);  // names the columns present
-    }
+    Status present = table.RequireColumn(c);
+    if (!present.ok()) return present;
   }
   if (table.rows.empty())
     return Status::InvalidInput(where + ": no data rows (only a header)");

@@ -23,6 +23,12 @@ struct MeasurementTable {
   /// line (header is line 1) and the column; empty cells and NaN are errors.
   Status NumericColumn(const std::string& name,
                        std::vector<double>* values) const;
+  /// A whole column as text (group columns: cultivar, plant, shoot). NotFound
+  /// names the source and the columns present.
+  Status TextColumn(const std::string& name,
+                    std::vector<std::string>* values) const;
+  /// Ok when the column exists, else the NotFound status naming the columns.
+  Status RequireColumn(const std::string& name) const;
 };
 
 }  // namespace plantkit
