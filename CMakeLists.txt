@@ -36,6 +36,13 @@ if(PLANTKIT_ENABLE_UBSAN)
   add_link_options(-fsanitize=undefined)
 endif()
 
+# A compiler cache, when the machine has one, makes rebuilds across work trees cheap.
+find_program(PLANTKIT_CCACHE ccache)
+if(PLANTKIT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${PLANTKIT_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${PLANTKIT_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(PlantkitMacros)
 include(GNUInstallDirs)
