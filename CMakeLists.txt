@@ -13,6 +13,9 @@ option(PLANTKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PLANTKI
 option(PLANTKIT_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(PLANTKIT_ENABLE_ASAN "Build with AddressSanitizer" OFF)
 option(PLANTKIT_ENABLE_UBSAN "Build with UndefinedBehaviorSanitizer" OFF)
+# Shared libraries keep each module's private dependencies (Ceres, PCL, libusb, tinygltf) out of
+# what a consumer must find: the installed config then needs only what public headers include.
+option(BUILD_SHARED_LIBS "Build the plantkit modules as shared libraries" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -57,11 +60,16 @@ pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters)
 find_package(Threads REQUIRED)
 
-add_subdirectory(data_formats)
-add_subdirectory(fitting)
-add_subdirectory(reconstruct)
-add_subdirectory(modeling)
-add_subdirectory(acquisition)
+# Installed programs find the installed modules next to them.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# Modules in layer order (cmake/PlantkitLayers.cmake); a module folder with a CMakeLists.txt is
+# picked up by being there.
+foreach(_module ${PLANTKIT_MODULES})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${_module}/CMakeLists.txt)
+    add_subdirectory(${_module})
+  endif()
+endforeach()
 add_subdirectory(apps)
 
 if(PLANTKIT_BUILD_TESTS)
@@ -76,6 +84,19 @@ endif()
 
 # Installed package config so another project can find_package(plantkit).
 include(CMakePackageConfigHelpers)
+if(BUILD_SHARED_LIBS)
+  set(PLANTKIT_CONFIG_LINK_DEPENDENCIES "")
+else()
+  # Static libraries carry their private dependencies as link-only requirements.
+  set(PLANTKIT_CONFIG_LINK_DEPENDENCIES [=[
+find_dependency(nlohmann_json 3)
+find_dependency(TinyGLTF)
+find_dependency(Ceres)
+find_dependency(Threads)
+find_dependency(PkgConfig)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+find_dependency(PCL 1.10 COMPONENTS common kdtree search filters)]=])
+endif()
 install(EXPORT plantkitTargets NAMESPACE plantkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/plantkit)
 configure_package_config_file(cmake/plantkitConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/plantkitConfig.cmake

@@ -17,7 +17,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j$(JOBS)
 
-demo: build
+# Only the command line and the libraries it links: no tests, no benchmarks.
+demo: configure
+	@cmake --build $(BUILD_DIR) -j$(JOBS) --target plantkit
 	@$(BUILD_DIR)/apps/plantkit demo -o out/demo
 
 test: build

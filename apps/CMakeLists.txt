@@ -1,7 +1,8 @@
 file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plantkit/*.cc)
 add_executable(plantkit ${_srcs})
 target_include_directories(plantkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plantkit)
-target_link_libraries(plantkit PRIVATE plantkit::data_formats plantkit::fitting
+target_link_libraries(plantkit PRIVATE plantkit::data_formats plantkit::geometry plantkit::fitting
+  plantkit::pipeline
   plantkit::reconstruct plantkit::modeling plantkit::acquisition CLI11::CLI11
   nlohmann_json::nlohmann_json)
 target_compile_definitions(plantkit PRIVATE

@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <deque>

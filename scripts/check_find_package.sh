@@ -9,5 +9,12 @@ rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" > /dev/null
 cmake -S "$src/examples/cmake-find-package" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
+# Public headers need only Eigen: the consumer must not have to find Ceres, PCL or libusb.
+for dep in Ceres PCL LIBUSB TinyGLTF; do
+  if grep -q "^${dep}_DIR:\|^${dep}_FOUND:\|^${dep}_INCLUDE" "$work/consumer/CMakeCache.txt"; then
+    echo "find_package(plantkit) made the consumer find $dep" >&2
+    exit 1
+  fi
+done
 cmake --build "$work/consumer" > "$work/build.log"
 "$work/consumer/count_axes" "$work/prefix/share/plantkit/agraf.mtg"

@@ -17,8 +17,8 @@
 #include "commands.h"
 #include "plantkit/acquisition/byte_transport.h"
 #include "plantkit/acquisition/digitizing_session.h"
-#include "plantkit/acquisition/rigid_transform.h"
 #include "plantkit/data_formats/digitizer_text.h"
+#include "plantkit/geometry/rigid_transform.h"
 #include "plantkit/reconstruct/measurement_regulation.h"
 
 namespace plantkit {
@@ -207,7 +207,11 @@ int RunAcquire(int argc, char** argv) {
     Eigen::Isometry3d move;
     RigidFitSummary fit;
     s = FitRigidTransform(from, to, &move, &fit);
-    if (!s.ok()) return Fail("acquire", s);
+    if (!s.ok()) {
+      return Fail("acquire",
+                  Status::InvalidInput("relocation marks '" + relocate +
+                                       "': " + s.message()));
+    }
     contents.transform = contents.transform * move;
     s = journal.AppendTransform(contents.transform);
     if (!s.ok()) return Fail("acquire", s);

@@ -12,9 +12,10 @@
 #endif
 
 #include "plantkit/data_formats/check.h"
-#include "plantkit/modeling/bspline_curve.h"
+#include "plantkit/geometry/bspline_curve.h"
+#include "plantkit/geometry/rotation_minimizing_frames.h"
+#include "plantkit/geometry/tube_sweep.h"
 #include "plantkit/modeling/pipe_model_radii.h"
-#include "plantkit/modeling/rotation_minimizing_frames.h"
 
 namespace plantkit {
 
@@ -161,13 +162,13 @@ long long BranchTubeTriangleCount(const BranchMeshOptions& options,
                                   bool base_cap) {
   PLANTKIT_CHECK(num_internodes >= 1)
       << "num_internodes = " << num_internodes << " (must be >= 1)";
-  const long long h = options.horizon_division;
-  const long long rings =
-      static_cast<long long>(num_internodes) * options.vertical_division + 1;
-  long long n = options.tip == TipPosture::kOblique ? 2 * h * (rings - 1) + h
-                                                    : 2 * h * (rings - 2) + h;
-  if (base_cap) n += h;
-  return n;
+  TubeSweepOptions sweep;
+  sweep.horizon_division = options.horizon_division;
+  sweep.base_cap = base_cap;
+  sweep.tip = options.tip == TipPosture::kOblique ? TubeTip::kObliqueCap
+                                                  : TubeTip::kApex;
+  return TubeTriangleCount(sweep,
+                           num_internodes * options.vertical_division + 1);
 }
 
 namespace {
@@ -175,34 +176,22 @@ namespace {
 constexpr double kBulgeHalfWidth = 0.25;  // internode fraction
 constexpr double kPi = 3.14159265358979323846;
 
-// One cross-section of a tube, in the plantkit frame.
-struct Ring {
-  Eigen::Vector3d center;
-  Eigen::Vector3d tangent;
-  Eigen::Vector3d normal;  // rotation minimizing; binormal = tangent x normal
-  double radius;           // [m]
-  double radius_slope;     // dr/ds, s the arc length
-  double arc;              // [m] arc length from the axis base
-};
-
-// Geometry of one axis before it is written: its rings and caps.
+// Geometry of one axis before it is written: its sweep and counts.
 struct AxisTube {
   int num_rings = 0;  // including the tip ring (the apex when cuspidal)
-  bool base_cap = false;
-  bool cuspidal = false;
-  double tip_tan = 0.0;  // tangent of the effective oblique cut angle
+  TubeSweepOptions sweep;
   long long num_vertices = 0;
   long long num_triangles = 0;
 };
 
 // Scratch reused across axes so the per-axis work does not allocate once warm.
+// The rings' v holds the arc length from the axis base [m] until the texture
+// scale of the axis is known.
 struct Workspace {
   std::vector<Eigen::Vector3d> points;
   std::vector<double> radii;
-  std::vector<Ring> rings;
+  std::vector<TubeSection> rings;
   BSplineCurve curve;
-  std::vector<float> cos_table;
-  std::vector<float> sin_table;
 };
 
 // Asks the kernel to back a large, not yet touched buffer with huge pages: the
@@ -261,7 +250,7 @@ AxisTube SampleAxis(const BranchMeshOptions& options,
     const int j_end = last_internode ? vd : vd - 1;
     for (int j = 0; j <= j_end; ++j) {
       const double s = static_cast<double>(j) / vd;
-      Ring& g = ws->rings[ring++];
+      TubeSection& g = ws->rings[ring++];
       Eigen::Vector3d d;
       curve.Evaluate(t0 + dt * s, &g.center, &d);
       const double speed = d.norm();
@@ -292,238 +281,33 @@ AxisTube SampleAxis(const BranchMeshOptions& options,
   // Frames and arc length.
   Eigen::Vector3d normal = AnyPerpendicular(ws->rings[0].tangent);
   ws->rings[0].normal = normal;
-  ws->rings[0].arc = 0.0;
+  ws->rings[0].v = 0.0;
   for (int i = 1; i < num_rings; ++i) {
-    Ring& a = ws->rings[i - 1];
-    Ring& b = ws->rings[i];
+    TubeSection& a = ws->rings[i - 1];
+    TubeSection& b = ws->rings[i];
     b.normal = DoubleReflectionStep(a.center, a.tangent, a.normal, b.center,
                                     b.tangent);
-    b.arc = a.arc + (b.center - a.center).norm();
+    b.v = a.v + (b.center - a.center).norm();
   }
 
   AxisTube tube;
   tube.num_rings = num_rings;
-  tube.base_cap = base_cap;
-  tube.cuspidal = cuspidal;
-  const long long h = options.horizon_division;
+  tube.sweep.horizon_division = options.horizon_division;
+  tube.sweep.base_cap = base_cap;
+  tube.sweep.texture_coordinates = options.texture_coordinates;
+  tube.sweep.tip = cuspidal ? TubeTip::kApex : TubeTip::kObliqueCap;
   if (!cuspidal) {
-    const Ring& tip = ws->rings[num_rings - 1];
+    const TubeSection& tip = ws->rings[num_rings - 1];
     const double spacing =
         (tip.center - ws->rings[num_rings - 2].center).norm();
     double tan_cut = std::tan(options.tip_cut_angle_deg * kPi / 180.0);
     if (tip.radius > 0.0)
       tan_cut = std::min(tan_cut, 0.5 * spacing / tip.radius);
-    tube.tip_tan = tan_cut;
-    tube.num_vertices = num_rings * (h + 1) + (1 + h);
-  } else {
-    tube.num_vertices = (num_rings - 1) * (h + 1) + h;
+    tube.sweep.tip_cut_tan = tan_cut;
   }
-  if (base_cap) tube.num_vertices += 1 + h;
-  tube.num_triangles = BranchTubeTriangleCount(options, m - 1, base_cap);
+  tube.num_vertices = TubeVertexCount(tube.sweep, num_rings);
+  tube.num_triangles = TubeTriangleCount(tube.sweep, num_rings);
   return tube;
-}
-
-// Output cursors into a mesh whose buffers are already sized.
-struct MeshWriter {
-  float* pos;
-  float* nrm;
-  float* uv;  // nullptr when no texture coordinates
-  std::uint32_t* idx;
-  std::uint32_t next_vertex;  // index of the next vertex written
-};
-
-inline void PutVertex(MeshWriter* w,
-                      float px,
-                      float py,
-                      float pz,
-                      float nx,
-                      float ny,
-                      float nz,
-                      float u,
-                      float v) {
-  w->pos[0] = px;
-  w->pos[1] = py;
-  w->pos[2] = pz;
-  w->pos += 3;
-  w->nrm[0] = nx;
-  w->nrm[1] = ny;
-  w->nrm[2] = nz;
-  w->nrm += 3;
-  if (w->uv) {
-    w->uv[0] = u;
-    w->uv[1] = v;
-    w->uv += 2;
-  }
-  ++w->next_vertex;
-}
-
-inline void PutTriangle(MeshWriter* w,
-                        std::uint32_t a,
-                        std::uint32_t b,
-                        std::uint32_t c) {
-  w->idx[0] = a;
-  w->idx[1] = b;
-  w->idx[2] = c;
-  w->idx += 3;
-}
-
-// Writes the tube sampled in ws->rings. v_scale maps arc length to v.
-void WriteTube(const AxisTube& tube,
-               const Workspace& ws,
-               int h,
-               double v_scale,
-               MeshWriter* w) {
-  const float* cs = ws.cos_table.data();
-  const float* sn = ws.sin_table.data();
-  const int side_rings = tube.cuspidal ? tube.num_rings - 1 : tube.num_rings;
-  const float inv_h = 1.0f / static_cast<float>(h);
-
-  // Base cap (trunk): centre then h rim vertices, normal -T, seen from below.
-  if (tube.base_cap) {
-    const Ring& g = ws.rings[0];
-    const Eigen::Vector3f c = g.center.cast<float>();
-    const Eigen::Vector3f t = g.tangent.cast<float>();
-    const Eigen::Vector3f n = g.normal.cast<float>();
-    const Eigen::Vector3f b = g.tangent.cross(g.normal).cast<float>();
-    const float r = static_cast<float>(g.radius);
-    const std::uint32_t center = w->next_vertex;
-    PutVertex(w, c.x(), c.y(), c.z(), -t.x(), -t.y(), -t.z(), 0.5f, 0.0f);
-    for (int j = 0; j < h; ++j) {
-      const Eigen::Vector3f d = cs[j] * n + sn[j] * b;
-      PutVertex(w, c.x() + r * d.x(), c.y() + r * d.y(), c.z() + r * d.z(),
-                -t.x(), -t.y(), -t.z(), j * inv_h, 0.0f);
-    }
-    for (int j = 0; j < h; ++j) {
-      const std::uint32_t a = center + 1 + j;
-      const std::uint32_t next = center + 1 + (j + 1) % h;
-      PutTriangle(w, center, next, a);
-    }
-  }
-
-  // Side rings: h + 1 vertices each (the seam is duplicated for u = 1).
-  const std::uint32_t first_ring = w->next_vertex;
-  const int last = tube.num_rings - 1;
-  for (int i = 0; i < side_rings; ++i) {
-    const Ring& g = ws.rings[i];
-    const float cx = static_cast<float>(g.center.x());
-    const float cy = static_cast<float>(g.center.y());
-    const float cz = static_cast<float>(g.center.z());
-    const Eigen::Vector3d bd = g.tangent.cross(g.normal);
-    const float nx = static_cast<float>(g.normal.x());
-    const float ny = static_cast<float>(g.normal.y());
-    const float nz = static_cast<float>(g.normal.z());
-    const float bx = static_cast<float>(bd.x());
-    const float by = static_cast<float>(bd.y());
-    const float bz = static_cast<float>(bd.z());
-    const float r = static_cast<float>(g.radius);
-    const float rp = static_cast<float>(g.radius_slope);
-    // Normal of the swept tube: (dir - r' T) / sqrt(1 + r'^2).
-    const float inv = 1.0f / std::sqrt(1.0f + rp * rp);
-    const float tx = static_cast<float>(g.tangent.x());
-    const float ty = static_cast<float>(g.tangent.y());
-    const float tz = static_cast<float>(g.tangent.z());
-    const float ntx = -rp * tx;
-    const float nty = -rp * ty;
-    const float ntz = -rp * tz;
-    // The oblique cut moves the tip ring's points along T by r tan cosθ.
-    const float cut = (i == last && !tube.cuspidal)
-                          ? static_cast<float>(tube.tip_tan) * r
-                          : 0.0f;
-    const float v = static_cast<float>(g.arc * v_scale);
-    float* pos = w->pos;
-    float* nrm = w->nrm;
-    for (int j = 0; j <= h; ++j) {
-      const float dx = cs[j] * nx + sn[j] * bx;
-      const float dy = cs[j] * ny + sn[j] * by;
-      const float dz = cs[j] * nz + sn[j] * bz;
-      const float ct = cut * cs[j];
-      pos[0] = cx + r * dx + ct * tx;
-      pos[1] = cy + r * dy + ct * ty;
-      pos[2] = cz + r * dz + ct * tz;
-      nrm[0] = (dx + ntx) * inv;
-      nrm[1] = (dy + nty) * inv;
-      nrm[2] = (dz + ntz) * inv;
-      pos += 3;
-      nrm += 3;
-    }
-    w->pos = pos;
-    w->nrm = nrm;
-    if (w->uv) {
-      float* uv = w->uv;
-      for (int j = 0; j <= h; ++j) {
-        uv[0] = j * inv_h;
-        uv[1] = v;
-        uv += 2;
-      }
-      w->uv = uv;
-    }
-    w->next_vertex += h + 1;
-  }
-  {
-    const std::uint32_t stride = h + 1;
-    std::uint32_t* idx = w->idx;
-    for (int i = 0; i + 1 < side_rings; ++i) {
-      const std::uint32_t row = first_ring + i * stride;
-      for (int j = 0; j < h; ++j) {
-        const std::uint32_t v00 = row + j;
-        const std::uint32_t v01 = v00 + 1;
-        const std::uint32_t v10 = v00 + stride;
-        const std::uint32_t v11 = v10 + 1;
-        idx[0] = v00;
-        idx[1] = v01;
-        idx[2] = v11;
-        idx[3] = v00;
-        idx[4] = v11;
-        idx[5] = v10;
-        idx += 6;
-      }
-    }
-    w->idx = idx;
-  }
-
-  const Ring& tip = ws.rings[last];
-  const float v_tip = static_cast<float>(tip.arc * v_scale);
-  if (tube.cuspidal) {
-    // Apex: one vertex per side face so each carries its face's cone normal.
-    const Ring& g = ws.rings[last - 1];
-    const Eigen::Vector3d bd = g.tangent.cross(g.normal);
-    const double rp = g.radius_slope;
-    const double inv = 1.0 / std::sqrt(1.0 + rp * rp);
-    const std::uint32_t ring = first_ring + (side_rings - 1) * (h + 1);
-    const std::uint32_t apex = w->next_vertex;
-    for (int j = 0; j < h; ++j) {
-      const double a = 2.0 * kPi * (j + 0.5) / h;
-      const Eigen::Vector3d n =
-          (std::cos(a) * g.normal + std::sin(a) * bd - rp * g.tangent) * inv;
-      PutVertex(w, static_cast<float>(tip.center.x()),
-                static_cast<float>(tip.center.y()),
-                static_cast<float>(tip.center.z()), static_cast<float>(n.x()),
-                static_cast<float>(n.y()), static_cast<float>(n.z()),
-                (j + 0.5f) * inv_h, v_tip);
-    }
-    for (int j = 0; j < h; ++j) {
-      PutTriangle(w, ring + j, ring + j + 1, apex + j);
-    }
-  } else {
-    // Oblique cap: plane through the tip centre with normal T - tan N.
-    const Eigen::Vector3d nd =
-        (tip.tangent - tube.tip_tan * tip.normal).normalized();
-    const Eigen::Vector3f n = nd.cast<float>();
-    const std::uint32_t center = w->next_vertex;
-    PutVertex(w, static_cast<float>(tip.center.x()),
-              static_cast<float>(tip.center.y()),
-              static_cast<float>(tip.center.z()), n.x(), n.y(), n.z(), 0.5f,
-              v_tip);
-    // Rim: copies of the tip ring's positions with the flat cap normal.
-    const float* rim = w->pos - 3 * (1 + (h + 1));  // start of the tip ring
-    for (int j = 0; j < h; ++j) {
-      PutVertex(w, rim[3 * j], rim[3 * j + 1], rim[3 * j + 2], n.x(), n.y(),
-                n.z(), j * inv_h, v_tip);
-    }
-    for (int j = 0; j < h; ++j) {
-      PutTriangle(w, center, center + 1 + j, center + 1 + (j + 1) % h);
-    }
-  }
 }
 
 // Collects the deduplicated points and radii of an axis into ws. Returns false
@@ -595,15 +379,7 @@ Status BuildBranchMesh(const PlantGraph& input,
   const int h = options.horizon_division;
 
   Workspace ws;
-  ws.cos_table.resize(h + 1);
-  ws.sin_table.resize(h + 1);
-  for (int j = 0; j <= h; ++j) {
-    const double a = 2.0 * kPi * j / h;
-    ws.cos_table[j] = static_cast<float>(std::cos(a));
-    ws.sin_table[j] = static_cast<float>(std::sin(a));
-  }
-  ws.cos_table[h] = ws.cos_table[0];  // exact seam
-  ws.sin_table[h] = ws.sin_table[0];
+  const TubeSweeper sweeper(h);
 
   // Materials and texture mapping per branch type.
   Scene out;
@@ -635,15 +411,14 @@ Status BuildBranchMesh(const PlantGraph& input,
     for (const Axis& axis : axes) {
       if (!GatherAxisPoints(*plant, axis, &ws)) continue;
       const int internodes = static_cast<int>(ws.points.size()) - 1;
-      const bool cap = axis.base_node < 0 && options.cap_trunk_base;
-      const long long h1 = h + 1;
-      const long long rings =
-          static_cast<long long>(internodes) * options.vertical_division + 1;
-      long long v = options.tip == TipPosture::kOblique ? rings * h1 + 1 + h
-                                                        : (rings - 1) * h1 + h;
-      if (cap) v += 1 + h;
-      nv += v;
-      nt += BranchTubeTriangleCount(options, internodes, cap);
+      TubeSweepOptions sweep;
+      sweep.horizon_division = h;
+      sweep.base_cap = axis.base_node < 0 && options.cap_trunk_base;
+      sweep.tip = options.tip == TipPosture::kOblique ? TubeTip::kObliqueCap
+                                                      : TubeTip::kApex;
+      const int rings = internodes * options.vertical_division + 1;
+      nv += TubeVertexCount(sweep, rings);
+      nt += TubeTriangleCount(sweep, rings);
     }
     if (nv >= (1LL << 32))
       return Status::InvalidInput(
@@ -655,15 +430,8 @@ Status BuildBranchMesh(const PlantGraph& input,
     if (options.texture_coordinates) ReserveWithHugePages(&m.uvs, nv);
     ReserveWithHugePages(&m.indices, 3 * nt);
   }
-  MeshWriter merged_writer{};
-  if (options.merged) {
-    TriangleMesh& m = merged_node.mesh;
-    merged_writer.pos = m.positions.empty() ? nullptr : m.positions[0].data();
-    merged_writer.nrm = m.normals.empty() ? nullptr : m.normals[0].data();
-    merged_writer.uv = m.uvs.empty() ? nullptr : m.uvs[0].data();
-    merged_writer.idx = m.indices.data();
-    merged_writer.next_vertex = 0;
-  }
+  std::size_t merged_vertices = 0;  // written so far
+  std::size_t merged_indices = 0;
 
   const int num_axes = static_cast<int>(axes.size());
   for (int a = 0; a < num_axes; ++a) {
@@ -686,13 +454,17 @@ Status BuildBranchMesh(const PlantGraph& input,
                                   " would exceed 2^32 vertices; use fewer "
                                   "divisions");
     const BranchTypeProperties props = properties(axis.branch_type);
-    const double total_arc = ws.rings[tube.num_rings - 1].arc;
+    const double total_arc = ws.rings[tube.num_rings - 1].v;
     double v_scale = 1.0 / props.texture_length;
     if (props.texture_mode == "repeat")
       v_scale = total_arc > 0.0 ? props.texture_repeat / total_arc : 0.0;
+    for (TubeSection& g : ws.rings) g.v *= v_scale;
 
     if (options.merged) {
-      WriteTube(tube, ws, h, v_scale, &merged_writer);
+      sweeper.Write(ws.rings, tube.sweep, &merged_node.mesh, merged_vertices,
+                    merged_indices);
+      merged_vertices += tube.num_vertices;
+      merged_indices += 3 * tube.num_triangles;
     } else {
       SceneNode node;
       node.name = "axis_" + std::to_string(a);
@@ -706,10 +478,7 @@ Status BuildBranchMesh(const PlantGraph& input,
       m.normals.resize(tube.num_vertices);
       if (options.texture_coordinates) m.uvs.resize(tube.num_vertices);
       m.indices.resize(3 * tube.num_triangles);
-      MeshWriter w{m.positions[0].data(), m.normals[0].data(),
-                   options.texture_coordinates ? m.uvs[0].data() : nullptr,
-                   m.indices.data(), 0};
-      WriteTube(tube, ws, h, v_scale, &w);
+      sweeper.Write(ws.rings, tube.sweep, &m, 0, 0);
       out.nodes.push_back(std::move(node));
     }
     ++sum.num_meshed_axes;

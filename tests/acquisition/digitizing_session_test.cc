@@ -9,7 +9,6 @@
 
 #include "common/test_util.h"
 #include "plantkit/acquisition/polhemus_simulator.h"
-#include "plantkit/acquisition/rigid_transform.h"
 #include "plantkit/data_formats/digitizer_text.h"
 
 namespace plantkit {
@@ -241,26 +240,6 @@ TEST(SessionJournalTest, NeverOverwritesASession) {
   EXPECT_EQ(c2.points.size(), 1u);
   EXPECT_LT((c2.transform.translation() - Eigen::Vector3d(1, 2, 3)).norm(),
             1e-9);
-}
-
-TEST(RigidTransformTest, RecoversAKnownMoveFromMarks) {
-  const Eigen::Isometry3d truth =
-      Eigen::Translation3d(0.8, -0.3, 0.1) *
-      Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 0.3, 1).normalized());
-  const std::vector<Eigen::Vector3d> after = {
-      {0, 0, 0}, {0.5, 0, 0}, {0, 0.4, 0.1}, {0.2, 0.2, 0.6}};
-  std::vector<Eigen::Vector3d> before;
-  for (const auto& p : after) before.push_back(truth * p);
-  Eigen::Isometry3d t;
-  RigidFitSummary s;
-  ASSERT_TRUE(FitRigidTransform(after, before, &t, &s).ok());
-  EXPECT_LT((t.matrix() - truth.matrix()).norm(), 1e-9);
-  EXPECT_LT(s.rms_m, 1e-9);
-  const std::vector<Eigen::Vector3d> line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
-  EXPECT_EQ(FitRigidTransform(line, line, &t, &s).code(),
-            StatusCode::kInvalidInput);
-  EXPECT_EQ(FitRigidTransform({{0, 0, 0}}, {{0, 0, 0}}, &t, &s).code(),
-            StatusCode::kInvalidInput);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -11,7 +12,7 @@
 
 #include "common/test_util.h"
 #include "plantkit/data_formats/scene_io.h"
-#include "plantkit/modeling/bspline_curve.h"
+#include "plantkit/geometry/bspline_curve.h"
 
 namespace plantkit {
 namespace {

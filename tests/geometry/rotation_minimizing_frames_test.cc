@@ -1,4 +1,4 @@
-#include "plantkit/modeling/rotation_minimizing_frames.h"
+#include "plantkit/geometry/rotation_minimizing_frames.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "plantkit/acquisition/rigid_transform.h"
+#include "plantkit/geometry/rigid_transform.h"
 
 #include <Eigen/SVD>
 #include <algorithm>
@@ -12,15 +12,14 @@ Status FitRigidTransform(const std::vector<Eigen::Vector3d>& from,
                          Eigen::Isometry3d* transform,
                          RigidFitSummary* summary) {
   if (from.size() != to.size()) {
-    return Status::InvalidInput("relocation: " + std::to_string(from.size()) +
-                                " marks before the move but " +
-                                std::to_string(to.size()) + " after");
+    return Status::InvalidInput("rigid fit: " + std::to_string(from.size()) +
+                                " points to move but " +
+                                std::to_string(to.size()) + " targets");
   }
   const int n = static_cast<int>(from.size());
   if (n < 3) {
-    return Status::InvalidInput(
-        "relocation: need at least 3 reference marks, got " +
-        std::to_string(n));
+    return Status::InvalidInput("rigid fit: need at least 3 point pairs, got " +
+                                std::to_string(n));
   }
   Eigen::Vector3d cf = Eigen::Vector3d::Zero(), ct = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
@@ -36,8 +35,8 @@ Status FitRigidTransform(const std::vector<Eigen::Vector3d>& from,
   const Eigen::Vector3d sv = svd.singularValues();
   if (sv[1] <= 1e-9 * std::max(1.0, sv[0])) {
     return Status::InvalidInput(
-        "relocation: the reference marks are collinear; use at least 3 marks "
-        "that span a triangle");
+        "rigid fit: the points are collinear; use at least 3 points that span "
+        "a triangle");
   }
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
   if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0)

@@ -1,0 +1,4 @@
+#include <vector>
+#include <Eigen/Core>
+#include <pcl/point_types.h>
+#include "plantkit/data_formats/status.h"

@@ -1,0 +1,2 @@
+#include "plantkit/modeling/branch_mesh.h"
+#include "plantkit/reconstruct/read_plant.h"

@@ -1,0 +1,2 @@
+#include "plantkit/modeling/branch_mesh.h"
+#include "plantkit/geometry/bspline_curve.h"
