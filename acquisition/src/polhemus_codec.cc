@@ -7,71 +7,51 @@
 #include <cstring>
 #include <utility>
 
+#include "plantkit/data_formats/enum_names.h"
+
 namespace plantkit {
 
+namespace {
+
+constexpr EnumName<PolhemusDialect> kDialectNames[] = {
+    {PolhemusDialect::kLiberty, "liberty"},
+    {PolhemusDialect::kLiberty, "patriot"},
+    {PolhemusDialect::kFastrak, "fastrak"}};
+constexpr EnumName<PolhemusFormat> kFormatNames[] = {
+    {PolhemusFormat::kAscii, "ascii"}, {PolhemusFormat::kBinary, "binary"}};
+constexpr EnumName<PolhemusUnits> kUnitNames[] = {
+    {PolhemusUnits::kInches, "in"},
+    {PolhemusUnits::kInches, "inches"},
+    {PolhemusUnits::kCentimetres, "cm"},
+    {PolhemusUnits::kCentimetres, "centimetres"}};
+constexpr EnumName<StylusMode> kStylusModeNames[] = {
+    {StylusMode::kMarker, "marker"}, {StylusMode::kPoint, "point"}};
+
+}  // namespace
+
 const char* ToString(PolhemusDialect dialect) {
-  switch (dialect) {
-    case PolhemusDialect::kLiberty:
-      return "liberty";
-    case PolhemusDialect::kFastrak:
-      return "fastrak";
-  }
-  return "unknown";
+  return NameOf(kDialectNames, dialect);
 }
 bool FromString(const std::string& text, PolhemusDialect* dialect) {
-  if (text == "liberty" || text == "patriot") {
-    *dialect = PolhemusDialect::kLiberty;
-  } else if (text == "fastrak") {
-    *dialect = PolhemusDialect::kFastrak;
-  } else {
-    return false;
-  }
-  return true;
+  return ValueOf(kDialectNames, text, dialect);
 }
-
 const char* ToString(PolhemusFormat format) {
-  return format == PolhemusFormat::kAscii ? "ascii" : "binary";
+  return NameOf(kFormatNames, format);
 }
 bool FromString(const std::string& text, PolhemusFormat* format) {
-  if (text == "ascii") {
-    *format = PolhemusFormat::kAscii;
-  } else if (text == "binary") {
-    *format = PolhemusFormat::kBinary;
-  } else {
-    return false;
-  }
-  return true;
+  return ValueOf(kFormatNames, text, format);
 }
-
-const char* ToString(PolhemusUnits units) {
-  return units == PolhemusUnits::kInches ? "in" : "cm";
-}
+const char* ToString(PolhemusUnits units) { return NameOf(kUnitNames, units); }
 bool FromString(const std::string& text, PolhemusUnits* units) {
-  if (text == "in" || text == "inches") {
-    *units = PolhemusUnits::kInches;
-  } else if (text == "cm" || text == "centimetres") {
-    *units = PolhemusUnits::kCentimetres;
-  } else {
-    return false;
-  }
-  return true;
+  return ValueOf(kUnitNames, text, units);
 }
 double MetresPerUnit(PolhemusUnits units) {
   return units == PolhemusUnits::kInches ? 0.0254 : 0.01;
 }
 
-const char* ToString(StylusMode mode) {
-  return mode == StylusMode::kMarker ? "marker" : "point";
-}
+const char* ToString(StylusMode mode) { return NameOf(kStylusModeNames, mode); }
 bool FromString(const std::string& text, StylusMode* mode) {
-  if (text == "marker") {
-    *mode = StylusMode::kMarker;
-  } else if (text == "point") {
-    *mode = StylusMode::kPoint;
-  } else {
-    return false;
-  }
-  return true;
+  return ValueOf(kStylusModeNames, text, mode);
 }
 
 bool IsSupportedItem(PolhemusDialect dialect, int item) {

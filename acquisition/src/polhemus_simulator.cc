@@ -14,6 +14,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "plantkit/data_formats/enum_names.h"
+
 namespace plantkit {
 namespace {
 
@@ -49,15 +51,11 @@ std::vector<std::string> SplitCommas(const std::string& s) {
 }  // namespace
 
 const char* ToString(PressFate fate) {
-  switch (fate) {
-    case PressFate::kDelivered:
-      return "delivered";
-    case PressFate::kDropped:
-      return "dropped";
-    case PressFate::kTruncated:
-      return "truncated";
-  }
-  return "unknown";
+  static constexpr EnumName<PressFate> kNames[] = {
+      {PressFate::kDelivered, "delivered"},
+      {PressFate::kDropped, "dropped"},
+      {PressFate::kTruncated, "truncated"}};
+  return NameOf(kNames, fate);
 }
 
 bool PolhemusSimulatorOptions::IsValid(std::string* error) const {

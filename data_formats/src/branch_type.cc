@@ -2,40 +2,29 @@
 
 #include <cstdlib>
 
+#include "plantkit/data_formats/enum_names.h"
+
 namespace plantkit {
 
+namespace {
+
+constexpr EnumName<BranchType> kBranchTypeNames[] = {
+    {BranchType::kTrunk, "trunk"},
+    {BranchType::kMainBranch, "main_branch"},
+    {BranchType::kLateralBranch, "lateral_branch"},
+    {BranchType::kLeafClusterBranch, "leaf_cluster_branch"},
+    {BranchType::kShoot, "shoot"}};
+
+}  // namespace
+
 std::string ToString(BranchType type) {
-  switch (type) {
-    case BranchType::kTrunk:
-      return "trunk";
-    case BranchType::kMainBranch:
-      return "main_branch";
-    case BranchType::kLateralBranch:
-      return "lateral_branch";
-    case BranchType::kLeafClusterBranch:
-      return "leaf_cluster_branch";
-    case BranchType::kShoot:
-      return "shoot";
-    default:
-      return "user_" + std::to_string(static_cast<int>(type));
-  }
+  const char* name = NameOf(kBranchTypeNames, type, nullptr);
+  if (name) return name;
+  return "user_" + std::to_string(static_cast<int>(type));
 }
 
 bool FromString(const std::string& name, BranchType* type) {
-  static const struct {
-    const char* name;
-    BranchType type;
-  } kNames[] = {{"trunk", BranchType::kTrunk},
-                {"main_branch", BranchType::kMainBranch},
-                {"lateral_branch", BranchType::kLateralBranch},
-                {"leaf_cluster_branch", BranchType::kLeafClusterBranch},
-                {"shoot", BranchType::kShoot}};
-  for (const auto& entry : kNames) {
-    if (name == entry.name) {
-      *type = entry.type;
-      return true;
-    }
-  }
+  if (ValueOf(kBranchTypeNames, name, type)) return true;
   if (name.rfind("user_", 0) == 0 && name.size() > 5) {
     char* end = nullptr;
     const long value = std::strtol(name.c_str() + 5, &end, 10);

@@ -7,83 +7,48 @@
 #include <sstream>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/enum_names.h"
+#include "plantkit/data_formats/text_scan.h"
 
 namespace plantkit {
 namespace {
 
-bool IsSpace(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
-std::string Trim(const std::string& s) {
-  size_t b = 0;
-  size_t e = s.size();
-  while (b < e && IsSpace(s[b])) ++b;
-  while (e > b && IsSpace(s[e - 1])) --e;
-  return s.substr(b, e - b);
-}
-
-std::string Lower(std::string s) {
-  for (char& c : s)
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
+using text::Lower;
+using text::Trim;
 
 // Recognises "units: U" inside a comment (text after '#'). Returns true when
 // the comment is a units directive; *value gets U.
-bool ParseUnitsDirective(const std::string& comment, std::string* value) {
+bool ParseUnitsDirective(std::string_view comment, std::string* value) {
   const std::string c = Lower(Trim(comment));
-  const std::string kKey = "units";
+  const std::string_view kKey = "units";
   if (c.compare(0, kKey.size(), kKey) != 0) return false;
-  std::string rest = Trim(c.substr(kKey.size()));
+  std::string_view rest = Trim(std::string_view(c).substr(kKey.size()));
   if (rest.empty() || rest[0] != ':') return false;
-  *value = Trim(rest.substr(1));
+  *value = std::string(Trim(rest.substr(1)));
   return true;
 }
 
 // Shortens a token for an error message (fuzzed input can be huge).
-std::string Quote(const std::string& token) {
-  std::string t = token.size() > 32 ? token.substr(0, 32) + "..." : token;
-  std::string out;
-  for (char c : t) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u >= 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\x%02x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return "'" + out + "'";
-}
+std::string Quote(std::string_view token) { return text::Quote(token, 32); }
+
+}  // namespace
+
+namespace {
+
+constexpr EnumName<LengthUnit> kLengthUnitNames[] = {
+    {LengthUnit::kMillimetre, "mm"},
+    {LengthUnit::kCentimetre, "cm"},
+    {LengthUnit::kMetre, "m"},
+    {LengthUnit::kInch, "in"}};
 
 }  // namespace
 
 const char* ToString(LengthUnit unit) {
-  switch (unit) {
-    case LengthUnit::kMillimetre:
-      return "mm";
-    case LengthUnit::kCentimetre:
-      return "cm";
-    case LengthUnit::kMetre:
-      return "m";
-    case LengthUnit::kInch:
-      return "in";
-  }
-  return "m";
+  return NameOf(kLengthUnitNames, unit, "m");
 }
 
 bool FromString(const std::string& name, LengthUnit* unit) {
-  const std::string n = Lower(name);
-  for (LengthUnit u : {LengthUnit::kMillimetre, LengthUnit::kCentimetre,
-                       LengthUnit::kMetre, LengthUnit::kInch}) {
-    if (n == ToString(u)) {
-      *unit = u;
-      return true;
-    }
-  }
-  return false;
+  return ValueOf(kLengthUnitNames, Lower(name), unit);
 }
 
 double MetresPerUnit(LengthUnit unit) {
@@ -106,22 +71,15 @@ Status ParseDigitizerText(const std::string& text,
   *recording = DigitizerRecording();
   recording->source_name = source_name;
   double scale = 1.0;
-  size_t pos = 0;
-  // Skip a UTF-8 byte-order mark (spreadsheet exports carry one).
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;
-  int line_number = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  text::LineScanner lines(text);
+  std::string_view line;
+  while (lines.Next(&line)) {
+    const int line_number = lines.line_number();
 
-    std::string data = line;
+    std::string_view data = line;
     const size_t hash = line.find('#');
-    if (hash != std::string::npos) {
-      const std::string comment = line.substr(hash + 1);
+    if (hash != std::string_view::npos) {
+      const std::string_view comment = line.substr(hash + 1);
       data = line.substr(0, hash);
       const bool comment_only = Trim(data).empty();
       std::string unit_name;
@@ -163,35 +121,25 @@ Status ParseDigitizerText(const std::string& text,
 
     double values[6];
     int count = 0;
-    size_t i = 0;
-    while (i < data.size()) {
-      while (i < data.size() && IsSpace(data[i])) ++i;
-      if (i >= data.size()) break;
-      size_t j = i;
-      while (j < data.size() && !IsSpace(data[j])) ++j;
-      const std::string token = data.substr(i, j - i);
-      i = j;
+    for (std::string_view token : text::Tokens(data)) {
       if (count >= 6) {
         ++count;
         continue;  // counted for the message below
       }
       double v = 0.0;
-      // from_chars does not accept a leading '+', a common spreadsheet output.
-      const char* first = token.data();
-      const char* last = token.data() + token.size();
-      if (first < last && *first == '+') ++first;
-      const auto result = std::from_chars(first, last, v);
-      if (result.ec == std::errc::result_out_of_range) {
-        return Status::InvalidInput(FileLineMessage(
-            source_name, line_number, "number out of range: " + Quote(token)));
-      }
-      if (result.ec != std::errc() || result.ptr != last || first == last) {
-        return Status::InvalidInput(FileLineMessage(
-            source_name, line_number, "not a number: " + Quote(token)));
-      }
-      if (!std::isfinite(v)) {
-        return Status::InvalidInput(FileLineMessage(
-            source_name, line_number, "non-finite number " + Quote(token)));
+      switch (text::ParseDouble(token, &v)) {
+        case text::NumberError::kOk:
+          break;
+        case text::NumberError::kOutOfRange:
+          return Status::InvalidInput(
+              FileLineMessage(source_name, line_number,
+                              "number out of range: " + Quote(token)));
+        case text::NumberError::kNotANumber:
+          return Status::InvalidInput(FileLineMessage(
+              source_name, line_number, "not a number: " + Quote(token)));
+        case text::NumberError::kNonFinite:
+          return Status::InvalidInput(FileLineMessage(
+              source_name, line_number, "non-finite number " + Quote(token)));
       }
       values[count++] = v;
     }

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/text_scan.h"
 
 namespace plantkit {
 
@@ -69,33 +70,16 @@ constexpr int64_t kMaxRangeLength = 100000;
 constexpr size_t kMaxVertices = 1000000;
 constexpr int kMaxIndexDigits = 9;
 
-bool IsBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
-std::string_view Trim(std::string_view s) {
-  size_t b = 0;
-  while (b < s.size() && IsBlank(s[b])) ++b;
-  size_t e = s.size();
-  while (e > b && IsBlank(s[e - 1])) --e;
-  return s.substr(b, e - b);
-}
+using text::IsBlank;
+using text::ParseFiniteDouble;
+using text::ParseInt64;
+using text::Quote;
+using text::Tokens;
+using text::Trim;
 
 std::string_view StripComment(std::string_view s) {
   const size_t hash = s.find('#');
   return hash == std::string_view::npos ? s : s.substr(0, hash);
-}
-
-std::vector<std::string_view> Tokens(std::string_view s) {
-  std::vector<std::string_view> out;
-  size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && IsBlank(s[i])) ++i;
-    const size_t b = i;
-    while (i < s.size() && !IsBlank(s[i])) ++i;
-    if (i > b) out.push_back(s.substr(b, i - b));
-  }
-  return out;
 }
 
 std::vector<std::string_view> SplitTabs(std::string_view s) {
@@ -110,26 +94,6 @@ std::vector<std::string_view> SplitTabs(std::string_view s) {
     out.push_back(s.substr(b, tab - b));
     b = tab + 1;
   }
-}
-
-// Printable form of text from the file for messages (Latin-1 and control
-// bytes as \xNN), shortened.
-std::string Quote(std::string_view s) {
-  std::string out = "'";
-  const size_t n = std::min<size_t>(s.size(), 40);
-  for (size_t i = 0; i < n; ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      static const char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    }
-  }
-  if (s.size() > n) out += "...";
-  return out + "'";
 }
 
 bool IsAsciiAlpha(char c) {
@@ -162,21 +126,6 @@ int SectionOf(std::string_view line) {
   return -1;
 }
 
-bool ParseInt64(std::string_view s, int64_t* value) {
-  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), *value);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
-bool ParseFiniteDouble(std::string_view s, double* value) {
-  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-  if (s.empty() || s[0] == '+') return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), *value);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size() &&
-         std::isfinite(*value);
-}
-
 bool KnownFeatureType(std::string_view type) {
   static const char* const kTypes[] = {
       "INT",      "REAL",       "STRING", "ALPHA",      "DD/MM",
@@ -202,7 +151,7 @@ struct Token {
 class Parser {
  public:
   Parser(const std::string& text, const std::string& source, MtgDocument* doc)
-      : text_(text), source_(source), doc_(doc) {}
+      : lines_(text), source_(source), doc_(doc) {}
 
   Status Run();
 
@@ -229,11 +178,10 @@ class Parser {
                     std::vector<int>* feature_targets);
   Status CheckFeatureValue(const MtgFeature& feature, std::string_view value);
 
-  const std::string& text_;
+  text::LineScanner lines_;  // skips a byte-order mark, drops CR
   const std::string& source_;
   MtgDocument* doc_;
 
-  size_t pos_ = 0;
   int line_number_ = 0;
 
   // Code section state.
@@ -247,13 +195,9 @@ class Parser {
 };
 
 bool Parser::NextLine(std::string_view* line) {
-  while (pos_ < text_.size()) {
-    size_t end = text_.find('\n', pos_);
-    if (end == std::string::npos) end = text_.size();
-    std::string_view l(text_.data() + pos_, end - pos_);
-    pos_ = end + 1;
-    ++line_number_;
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+  std::string_view l;
+  while (lines_.Next(&l)) {
+    line_number_ = lines_.line_number();
     const std::string_view t = Trim(l);
     if (t.empty()) continue;
     if (t[0] == '#') {

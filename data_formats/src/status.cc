@@ -1,23 +1,18 @@
 #include "plantkit/data_formats/status.h"
 
+#include "plantkit/data_formats/enum_names.h"
+
 namespace plantkit {
 
 const char* ToString(StatusCode code) {
-  switch (code) {
-    case StatusCode::kOk:
-      return "ok";
-    case StatusCode::kInvalidInput:
-      return "invalid input";
-    case StatusCode::kIoError:
-      return "I/O error";
-    case StatusCode::kNotFound:
-      return "not found";
-    case StatusCode::kUnavailable:
-      return "unavailable";
-    case StatusCode::kInternal:
-      return "internal error";
-  }
-  return "unknown";
+  static constexpr EnumName<StatusCode> kNames[] = {
+      {StatusCode::kOk, "ok"},
+      {StatusCode::kInvalidInput, "invalid input"},
+      {StatusCode::kIoError, "I/O error"},
+      {StatusCode::kNotFound, "not found"},
+      {StatusCode::kUnavailable, "unavailable"},
+      {StatusCode::kInternal, "internal error"}};
+  return NameOf(kNames, code);
 }
 
 std::string Status::ToString() const {
