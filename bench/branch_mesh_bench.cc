@@ -98,7 +98,7 @@ const PlantGraph& Tree() {
 // pages the allocator kept (see main), which isolates the meshing itself.
 void MeshBenchmark(benchmark::State& state, bool cold) {
   const PlantGraph& tree = Tree();
-  const SpeciesParameters species = DefaultAppleSpecies();
+  const Species species = DefaultAppleSpecies();
   BranchMeshOptions options;
   options.vertical_division = static_cast<int>(state.range(0));
   options.horizon_division = static_cast<int>(state.range(1));

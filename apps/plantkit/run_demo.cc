@@ -1,11 +1,14 @@
 // plantkit demo: the main job on the bundled real digitized apple tree
 // (agraf.mtg, OpenAlea). MTG -> PlantGraph -> skeleton files -> measured
 // internodes -> fitted internode law + report -> species file -> pipe-model
-// branch mesh -> GLB and OBJ.
+// branch mesh -> GLB and OBJ; then the bundled young apple (a coarse digitizer
+// sketch) segmented into internodes by the fitted law read back from the
+// species file, and meshed the same way.
 #include <sys/stat.h>
 
 #include <cerrno>
 #include <cstdlib>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -19,9 +22,9 @@
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
 #include "plantkit/data_formats/scene_io.h"
-#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/species.h"
 #include "plantkit/fitting/plant_law_fit.h"
-#include "plantkit/modeling/branch_mesh.h"
+#include "plantkit/pipeline/plant_model.h"
 #include "plantkit/reconstruct/read_plant.h"
 
 namespace plantkit {
@@ -33,15 +36,15 @@ bool FileExists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
-// The bundled tree: $PLANTKIT_DATA_DIR, then the source tree, then the install
+// A bundled file: $PLANTKIT_DATA_DIR, then the source tree, then the install
 // prefix.
-std::string FindBundledTree() {
+std::string FindBundled(const std::string& name) {
   std::vector<std::string> dirs;
   if (const char* env = std::getenv("PLANTKIT_DATA_DIR")) dirs.push_back(env);
   dirs.push_back(PLANTKIT_SOURCE_DATA_DIR);
   dirs.push_back(PLANTKIT_INSTALL_DATA_DIR);
   for (const std::string& dir : dirs) {
-    const std::string path = dir + "/agraf.mtg";
+    const std::string path = dir + "/" + name;
     if (FileExists(path)) return path;
   }
   return "";
@@ -62,6 +65,56 @@ Status MakeDirectories(const std::string& dir) {
   return Status::Ok();
 }
 
+// Reads the species file the demo wrote, segments the bundled young apple
+// with its internode law and meshes it; prints one line.
+Status SegmentYoungApple(
+    const std::string& species_path,
+    const std::function<std::string(const std::string&)>& out,
+    std::vector<std::pair<std::string, std::string>>* written) {
+  const std::string input = FindBundled("young_apple.txt");
+  if (input.empty())
+    return Status::NotFound(
+        "young_apple.txt not found (set PLANTKIT_DATA_DIR to the folder "
+        "holding it)");
+  Species species;
+  Status s = ReadSpecies(species_path, &species);
+  if (!s.ok()) return s;
+  PlantModelOptions options;
+  if (!(s = PlantModelOptionsFromSpecies(species, species_path, &options)).ok())
+    return s;
+  options.segment = true;
+  options.segmentation.mode = SegmentationMode::kAllometric;
+  if (!(s = SetInternodeLawFromSpecies(species, species_path, &options)).ok())
+    return s;
+  PlantGraph plant;
+  if (!(s = ReadPlant(input, ReadPlantOptions(), &plant)).ok()) return s;
+  PlantModel model;
+  PlantModelSummary summary;
+  if (!(s = BuildPlantModel(plant, species, options, &model, &summary)).ok())
+    return s;
+  model.scene.metadata["source"] = "young_apple.txt";
+  if (!(s = WritePlantGraphJson(out("young_apple_internodes.json"),
+                                model.plant))
+           .ok())
+    return s;
+  if (!(s = WriteScene(out("young_apple.glb"), model.scene,
+                       SceneWriteOptions()))
+           .ok())
+    return s;
+  written->push_back({out("young_apple_internodes.json"),
+                      "young apple segmented by the fitted law"});
+  written->push_back({out("young_apple.glb"), "young apple branch mesh"});
+  int internodes = 0;
+  for (const AxisSegmentation& a : summary.segmentation.axes)
+    internodes += a.internodes;
+  std::cout << "  young apple (" << input.substr(input.rfind('/') + 1)
+            << "): " << summary.segmentation.original_nodes
+            << " digitized nodes -> " << internodes
+            << " internodes by the fitted law, " << summary.mesh.num_triangles
+            << " triangles\n";
+  return Status::Ok();
+}
+
 }  // namespace
 
 int RunDemo(int argc, char** argv) {
@@ -79,7 +132,7 @@ int RunDemo(int argc, char** argv) {
   if (!ParseArgs(app, argc, argv, &code)) return code;
 
   if (input.empty()) {
-    input = FindBundledTree();
+    input = FindBundled("agraf.mtg");
     if (input.empty()) {
       return Fail("demo", Status::NotFound(
                               "agraf.mtg not found (set PLANTKIT_DATA_DIR to "
@@ -89,7 +142,8 @@ int RunDemo(int argc, char** argv) {
   Status s = MakeDirectories(out_dir);
   if (!s.ok()) return Fail("demo", s);
   std::vector<std::pair<std::string, std::string>> written;
-  auto out = [&](const std::string& name) { return out_dir + "/" + name; };
+  const std::function<std::string(const std::string&)> out =
+      [&](const std::string& name) { return out_dir + "/" + name; };
 
   // 1. Skeleton.
   PlantGraph plant;
@@ -129,29 +183,33 @@ int RunDemo(int argc, char** argv) {
   written.push_back({out("internode_fit.json"), "fitted internode law"});
   written.push_back({out("internode_fit_report.html"), "fit report"});
   std::cout << "  internode law (" << fit.n << " internodes): y["
-            << fitted.law.y_unit << "] = " << std::defaultfloat
+            << fitted.law.file_y_unit << "] = " << std::defaultfloat
             << std::setprecision(4) << fit.parameters[0] << " x^2 + "
             << fit.parameters[1] << " x + " << fit.parameters[2]
             << ", R^2 = " << std::setprecision(3) << fit.r2 << "\n";
 
-  SpeciesParameters species = DefaultAppleSpecies();
+  Species species = DefaultAppleSpecies();
   species.name = "Malus domestica 'Braeburn' (fitted on agraf.mtg)";
   species.laws[fitted.role] = fitted.law;
-  if (!(s = WriteSpeciesParameters(out("species.json"), species)).ok())
+  if (!(s = WriteSpecies(out("species.json"), species)).ok())
     return Fail("demo", s);
   written.push_back({out("species.json"), "species file with the fitted law"});
 
-  // 3. Branch geometry: pipe-model radii where the file has no diameter,
-  // B-spline axes.
-  Scene scene;
-  BranchMeshOptions mesh_options;
-  if (!(s = BranchMeshOptionsFromSpecies(species, &mesh_options)).ok())
-    return Fail("demo", s);
-  BranchMeshSummary mesh_summary;
-  if (!(s = BuildBranchMesh(plant, species, mesh_options, &scene,
-                            &mesh_summary))
+  // 3. Branch geometry through the pipeline: pipe-model radii where the file
+  // has no diameter, B-spline axes.
+  PlantModelOptions model_options;
+  if (!(s = PlantModelOptionsFromSpecies(species, out("species.json"),
+                                         &model_options))
            .ok())
     return Fail("demo", s);
+  PlantModel model;
+  PlantModelSummary model_summary;
+  if (!(s = BuildPlantModel(plant, species, model_options, &model,
+                            &model_summary))
+           .ok())
+    return Fail("demo", s);
+  const BranchMeshSummary& mesh_summary = model_summary.mesh;
+  Scene& scene = model.scene;
   scene.metadata["source"] = input;
   SceneWriteOptions write_options;
   for (const char* name : {"branches.glb", "branches.obj"}) {
@@ -164,7 +222,13 @@ int RunDemo(int argc, char** argv) {
   written.push_back({out("branches.mtl"), "materials of the OBJ"});
   std::cout << "  branch mesh: " << mesh_summary.num_meshed_axes << " axes, "
             << scene.num_vertices() << " vertices, " << scene.num_triangles()
-            << " triangles\n\nWrote:\n";
+            << " triangles\n";
+
+  // 4. The fitted law drives another plant: the young apple's coarse axes
+  // are segmented into internodes by the law read back from species.json.
+  if (!(s = SegmentYoungApple(out("species.json"), out, &written)).ok())
+    return Fail("demo", s);
+  std::cout << "\nWrote:\n";
   for (const auto& [path, what] : written) {
     std::cout << "  " << path << "  (" << what << ")\n";
   }

@@ -12,10 +12,11 @@
 #include "commands.h"
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/csv_table.h"
-#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/species.h"
 #include "plantkit/fitting/curve_fit.h"
 #include "plantkit/fitting/fit_report.h"
 #include "plantkit/fitting/model.h"
+#include "plantkit/fitting/plant_law_fit.h"
 #include "plantkit/fitting/plant_measurements.h"
 #include "plantkit/reconstruct/read_plant.h"
 
@@ -195,22 +196,20 @@ int RunFit(int argc, char** argv) {
   if (y_unit.empty()) y_unit = UnitFromColumn(y_col);
 
   // Everything is computed before the first file is written.
-  SpeciesParameters species;
+  Species species;
   if (!species_path.empty()) {
     if (FileExists(species_path)) {
-      st = ReadSpeciesParameters(species_path, &species);
+      st = ReadSpecies(species_path, &species);
       if (!st.ok()) return Fail("fit", st);
     } else {
       species = DefaultAppleSpecies();
       std::cerr << "plantkit fit: " << species_path
                 << " does not exist; starting from the seed's apple species\n";
     }
-    LawParameters law;
-    law.model = model_name;
-    law.names = fit.pooled.parameter_names;
-    law.values = fit.pooled.parameters;
-    law.x_unit = x_col == "rank" ? "rank" : x_col;
-    law.y_unit = y_unit;
+    Law law;
+    st = LawFromFit(model_name, fit.pooled, x_col == "rank" ? "rank" : x_col,
+                    y_unit, &law);
+    if (!st.ok()) return Fail("fit", st);
     species.laws[role] = law;
   }
   st = WriteFileAtomically(out_path, [&](std::ostream& out) {
@@ -228,7 +227,7 @@ int RunFit(int argc, char** argv) {
     if (!st.ok()) return Fail("fit", st);
   }
   if (!species_path.empty()) {
-    st = WriteSpeciesParameters(species_path, species);
+    st = WriteSpecies(species_path, species);
     if (!st.ok()) return Fail("fit", st);
   }
   if (json) {

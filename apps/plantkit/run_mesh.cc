@@ -1,9 +1,10 @@
-// plantkit mesh INPUT -o OUT: branch geometry (pipe-model radii, B-spline
-// axes, rotation-minimizing cross-sections, node bulges, tip postures) from a
+// plantkit mesh INPUT -o OUT: branch geometry (optional internode
+// segmentation by the species' law, pipe-model radii, B-spline axes,
+// rotation-minimizing cross-sections, node bulges, tip postures) from a
 // skeleton, written as GLB, glTF, OBJ or PLY.
 //
-// Every meshing parameter is a flag and a key of the species file's `meshing`
-// section (key = flag name with underscores); flags override the file.
+// Every parameter is a flag and a key of the species file (key = flag name
+// with underscores); the pipeline reads the file, the flags given override it.
 #include <unistd.h>
 
 #include <cstdio>
@@ -15,9 +16,8 @@
 #include "commands.h"
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/scene_io.h"
-#include "plantkit/data_formats/species_parameters.h"
-#include "plantkit/modeling/branch_mesh.h"
-#include "plantkit/modeling/pipe_model_radii.h"
+#include "plantkit/data_formats/species.h"
+#include "plantkit/pipeline/plant_model.h"
 #include "plantkit/reconstruct/read_plant.h"
 
 namespace plantkit {
@@ -32,164 +32,225 @@ Status About(const std::string& path, const Status& s) {
   return Status(s.code(), path + ": " + s.message());
 }
 
-}  // namespace
-
-int RunMesh(int argc, char** argv) {
-  CLI::App app(
-      "Turn a skeleton into branch geometry: pipe-model radii where the input "
-      "has none, one tube per axis along an interpolating cubic B-spline "
-      "(bend) or the polyline (straight), cross-sections on rotation-"
-      "minimizing frames, node bulges and oblique or cuspidal tips. Writes "
-      ".glb, .gltf, .obj or .ply. Every option below can also be set in the "
-      "species file's \"meshing\" section (key = flag name with underscores, "
-      "e.g. \"vertical_division\": 6); flags override the file.",
-      kCommand);
-  std::string input;
-  std::string output;
-  std::string species_path;
-  std::string posture;
-  std::string tip;
-  std::string radii = "keep";
-  int vertical_division = 0;
-  int horizon_division = 0;
-  double convex_ratio = 0.0;
-  double tip_cut_angle_deg = 0.0;
-  double taper = 0.0;
-  bool merged = false;
-  bool cap_trunk_base = true;
-  bool texture_coordinates = true;
+// The flags of the command; an option pointer's count() says whether the
+// user gave it (only given flags override the species file).
+struct MeshFlags {
+  std::string input, output, species_path, posture, tip, radii, segment;
+  int vertical_division = 0, horizon_division = 0;
+  double convex_ratio = 0.0, tip_cut_angle_deg = 0.0, taper = 0.0;
+  bool merged = false, cap_trunk_base = true, texture_coordinates = true;
   bool json_output = false;
-  const BranchMeshOptions defaults;
+  CLI::Option *o_posture, *o_vd, *o_hd, *o_cr, *o_tip, *o_cut, *o_merged,
+      *o_cap, *o_uv, *o_radii, *o_taper, *o_segment;
+};
 
-  app.add_option("INPUT", input, "plant file: " + ReadPlantExtensions())
+void AddFlags(CLI::App& app, MeshFlags* f) {
+  const BranchMeshOptions defaults;
+  app.add_option("INPUT", f->input, "plant file: " + ReadPlantExtensions())
       ->required();
-  app.add_option("-o,--output", output, "mesh file: .glb, .gltf, .obj or .ply")
+  app.add_option("-o,--output", f->output,
+                 "mesh file: .glb, .gltf, .obj or .ply")
       ->required();
-  app.add_option("--species", species_path,
-                 "species JSON (branch-type colours, tip radii, textures and "
-                 "the \"meshing\" section); default: the built-in apple");
-  CLI::Option* o_posture =
-      app.add_option("--posture", posture,
+  app.add_option("--species", f->species_path,
+                 "species JSON (laws, branch-type colours, tip radii, "
+                 "textures, the \"segmentation\" and \"meshing\" sections; "
+                 "docs/species_format.md); default: the built-in apple");
+  f->o_segment =
+      app.add_option("--segment", f->segment,
+                     "segment the axes into internodes first: none, equal, or "
+                     "allometric (the species' internode_length law) "
+                     "[default: the species' segmentation/mode, else none]")
+          ->check(CLI::IsMember({"none", "equal", "allometric"}));
+  f->o_posture =
+      app.add_option("--posture", f->posture,
                      "bend (cubic B-spline through the nodes) or straight "
                      "(polyline) [default: bend]")
           ->check(CLI::IsMember({"bend", "straight"}));
-  CLI::Option* o_vd =
-      app.add_option("--vertical-division", vertical_division,
+  f->o_vd =
+      app.add_option("--vertical-division", f->vertical_division,
                      "cross-sections per internode, >= 1 [default: " +
                          std::to_string(defaults.vertical_division) + "]");
-  CLI::Option* o_hd =
-      app.add_option("--horizon-division", horizon_division,
-                     "points per cross-section circle, >= 3 [default: " +
-                         std::to_string(defaults.horizon_division) + "]");
-  CLI::Option* o_cr = app.add_option(
-      "--convex-ratio", convex_ratio,
+  f->o_hd = app.add_option("--horizon-division", f->horizon_division,
+                           "points per cross-section circle, >= 3 [default: " +
+                               std::to_string(defaults.horizon_division) + "]");
+  f->o_cr = app.add_option(
+      "--convex-ratio", f->convex_ratio,
       "node bulge in [0, 1]: radius x (1 + ratio) at each node, raised-cosine "
       "profile over a quarter internode each side [default: 0.1]");
-  CLI::Option* o_tip =
-      app.add_option("--tip", tip,
-                     "tip posture: oblique (closed, obliquely cut cap) or "
-                     "cuspidal (cone to a point) [default: oblique]")
-          ->check(CLI::IsMember({"oblique", "cuspidal"}));
-  CLI::Option* o_cut = app.add_option(
-      "--tip-cut-angle-deg", tip_cut_angle_deg,
+  f->o_tip = app.add_option("--tip", f->tip,
+                            "tip posture: oblique (closed, obliquely cut cap) "
+                            "or cuspidal (cone to a point) [default: oblique]")
+                 ->check(CLI::IsMember({"oblique", "cuspidal"}));
+  f->o_cut = app.add_option(
+      "--tip-cut-angle-deg", f->tip_cut_angle_deg,
       "[deg] angle of the oblique tip cut, in [0, 80) [default: 30]");
-  CLI::Option* o_merged = app.add_flag(
-      "--merged,!--no-merged", merged,
+  f->o_merged = app.add_flag(
+      "--merged,!--no-merged", f->merged,
       "one mesh for the whole plant instead of one scene node per axis");
-  CLI::Option* o_cap =
-      app.add_flag("--cap-trunk-base,!--no-cap-trunk-base", cap_trunk_base,
+  f->o_cap =
+      app.add_flag("--cap-trunk-base,!--no-cap-trunk-base", f->cap_trunk_base,
                    "close the base of the trunk [default: on]");
-  CLI::Option* o_uv = app.add_flag(
-      "--texture-coordinates,!--no-texture-coordinates", texture_coordinates,
+  f->o_uv = app.add_flag(
+      "--texture-coordinates,!--no-texture-coordinates", f->texture_coordinates,
       "write UVs (u around, v along by the branch type's tiling or repeat) "
       "[default: on]");
-  CLI::Option* o_radii =
-      app.add_option("--radii", radii,
+  f->o_radii =
+      app.add_option("--radii", f->radii,
                      "keep: keep the input radii, pipe model where missing; "
                      "pipe: recompute every radius with the pipe model from "
                      "the species' tip radii [default: keep]")
           ->check(CLI::IsMember({"keep", "pipe"}));
-  CLI::Option* o_taper = app.add_option(
-      "--taper", taper,
+  f->o_taper = app.add_option(
+      "--taper", f->taper,
       "[m per m] pipe model: radius growth toward the base along unbranched "
       "stretches, >= 0 [default: 0]");
-  app.add_flag("--json", json_output, "print a JSON summary to stdout");
+  app.add_flag("--json", f->json_output, "print a JSON summary to stdout");
+}
 
+// The given flags over the options the species file made.
+Status ApplyFlags(const MeshFlags& f,
+                  const Species& species,
+                  const std::string& species_source,
+                  PlantModelOptions* o) {
+  BranchMeshOptions& m = o->mesh;
+  if (f.o_posture->count()) FromString(f.posture, &m.posture);
+  if (f.o_tip->count()) FromString(f.tip, &m.tip);
+  if (f.o_vd->count()) m.vertical_division = f.vertical_division;
+  if (f.o_hd->count()) m.horizon_division = f.horizon_division;
+  if (f.o_cr->count()) m.convex_ratio = f.convex_ratio;
+  if (f.o_cut->count()) m.tip_cut_angle_deg = f.tip_cut_angle_deg;
+  if (f.o_merged->count()) m.merged = f.merged;
+  if (f.o_cap->count()) m.cap_trunk_base = f.cap_trunk_base;
+  if (f.o_uv->count()) m.texture_coordinates = f.texture_coordinates;
+  if (f.o_radii->count()) FromString(f.radii, &o->radii);
+  if (f.o_taper->count()) o->pipe.taper = f.taper;
+  if (f.o_segment->count()) {
+    o->segment = f.segment != "none";
+    if (o->segment) FromString(f.segment, &o->segmentation.mode);
+    if (o->segment && o->segmentation.mode == SegmentationMode::kAllometric &&
+        !o->segmentation.law) {
+      const Status s = SetInternodeLawFromSpecies(species, species_source, o);
+      if (!s.ok()) return s;
+    }
+  }
+  std::string error;
+  if (!o->IsValid(&error))
+    return Status::InvalidInput("invalid parameter: " + error);
+  return Status::Ok();
+}
+
+int InternodeCount(const InternodeSegmentationSummary& s) {
+  int n = 0;
+  for (const AxisSegmentation& a : s.axes) n += a.internodes;
+  return n;
+}
+
+void Report(const MeshFlags& f,
+            const ReadPlantSummary& read,
+            const PlantGraph& input,
+            const Species& species,
+            const PlantModelOptions& o,
+            const PlantModelSummary& sum) {
+  const BranchMeshSummary& mesh = sum.mesh;
+  std::cerr << f.input << ": " << read.format << ", " << input.size()
+            << " nodes";
+  if (sum.segmented) {
+    std::cerr << " -> " << sum.segmentation.nodes << " ("
+              << ToString(o.segmentation.mode) << " segmentation, "
+              << InternodeCount(sum.segmentation) << " internodes)";
+  }
+  std::cerr << ", " << mesh.num_axes << " axes (" << sum.radii.num_assigned
+            << " radii from the pipe model) -> " << f.output << ": "
+            << mesh.num_scene_nodes << " scene node"
+            << (mesh.num_scene_nodes == 1 ? "" : "s") << ", "
+            << mesh.num_vertices << " vertices, " << mesh.num_triangles
+            << " triangles (" << ToString(o.mesh.posture) << ", "
+            << o.mesh.vertical_division << "x" << o.mesh.horizon_division
+            << " divisions, " << ToString(o.mesh.tip) << " tips)\n";
+  if (!f.json_output) return;
+  nlohmann::json j;
+  j["input"] = f.input;
+  j["input_format"] = read.format;
+  j["output"] = f.output;
+  j["species"] = species.name;
+  j["nodes"] = input.size();
+  j["segment"] = sum.segmented ? ToString(o.segmentation.mode) : "none";
+  if (sum.segmented) {
+    j["segmented_nodes"] = sum.segmentation.nodes;
+    j["internodes"] = InternodeCount(sum.segmentation);
+  }
+  j["axes"] = mesh.num_axes;
+  j["meshed_axes"] = mesh.num_meshed_axes;
+  j["radii_from_pipe_model"] = sum.radii.num_assigned;
+  j["scene_nodes"] = mesh.num_scene_nodes;
+  j["vertices"] = mesh.num_vertices;
+  j["triangles"] = mesh.num_triangles;
+  j["posture"] = ToString(o.mesh.posture);
+  j["vertical_division"] = o.mesh.vertical_division;
+  j["horizon_division"] = o.mesh.horizon_division;
+  j["convex_ratio"] = o.mesh.convex_ratio;
+  j["tip"] = ToString(o.mesh.tip);
+  j["tip_cut_angle_deg"] = o.mesh.tip_cut_angle_deg;
+  j["merged"] = o.mesh.merged;
+  j["cap_trunk_base"] = o.mesh.cap_trunk_base;
+  j["texture_coordinates"] = o.mesh.texture_coordinates;
+  j["radii"] = ToString(o.radii);
+  j["taper"] = o.pipe.taper;
+  j["mesh_seconds"] = mesh.seconds;
+  std::cout << j.dump() << "\n";
+}
+
+}  // namespace
+
+int RunMesh(int argc, char** argv) {
+  CLI::App app(
+      "Turn a skeleton into branch geometry: optional internode segmentation "
+      "by the species' law, pipe-model radii where the input has none, one "
+      "tube per axis along an interpolating cubic B-spline (bend) or the "
+      "polyline (straight), cross-sections on rotation-minimizing frames, "
+      "node bulges and oblique or cuspidal tips. Writes .glb, .gltf, .obj or "
+      ".ply. Every option below can also be set in the species file "
+      "(\"meshing\" and \"segmentation\" sections, key = flag name with "
+      "underscores, e.g. \"vertical_division\": 6); flags override the file.",
+      kCommand);
+  MeshFlags f;
+  AddFlags(app, &f);
   int exit_code = kExitOk;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
 
-  const std::string ext = FileExtension(output);
+  const std::string ext = FileExtension(f.output);
   if (ext != "glb" && ext != "gltf" && ext != "obj" && ext != "ply") {
     return Fail(kCommand,
                 Status::InvalidInput(
-                    output + ": unknown output extension (expected .glb, "
-                             ".gltf, .obj or .ply)"));
+                    f.output + ": unknown output extension (expected .glb, "
+                               ".gltf, .obj or .ply)"));
   }
 
-  SpeciesParameters species = DefaultAppleSpecies();
-  if (!species_path.empty()) {
-    const Status s = ReadSpeciesParameters(species_path, &species);
-    if (!s.ok()) return Fail(kCommand, About(species_path, s));
+  // 1. Options: the species file, then the flags that were given.
+  Species species = DefaultAppleSpecies();
+  if (!f.species_path.empty()) {
+    const Status s = ReadSpecies(f.species_path, &species);
+    if (!s.ok()) return Fail(kCommand, About(f.species_path, s));
   }
   const std::string species_source =
-      species_path.empty() ? std::string("built-in species") : species_path;
+      f.species_path.empty() ? std::string("built-in species") : f.species_path;
+  PlantModelOptions options;
+  Status status =
+      PlantModelOptionsFromSpecies(species, species_source, &options);
+  if (status.ok()) status = ApplyFlags(f, species, species_source, &options);
+  if (!status.ok()) return Fail(kCommand, status);
 
-  // Options: defaults, then the species file, then the flags that were given.
-  BranchMeshOptions options;
-  Status status = BranchMeshOptionsFromSpecies(species, &options);
-  if (!status.ok()) {
-    return Fail(kCommand, Status(status.code(),
-                                 species_source + ": " + status.message()));
-  }
-  PipeModelOptions pipe = PipeModelOptions::FromSpecies(species);
-  auto it = species.meshing_strings.find("radii");
-  if (it != species.meshing_strings.end()) {
-    if (it->second != "keep" && it->second != "pipe") {
-      return Fail(kCommand, Status::InvalidInput(
-                                species_source + ": field 'meshing/radii': '" +
-                                it->second + "' (must be keep or pipe)"));
-    }
-    if (o_radii->count() == 0) radii = it->second;
-  }
-  auto taper_it = species.meshing.find("taper");
-  if (taper_it != species.meshing.end()) pipe.taper = taper_it->second;
-  if (o_posture->count()) FromString(posture, &options.posture);
-  if (o_tip->count()) FromString(tip, &options.tip);
-  if (o_vd->count()) options.vertical_division = vertical_division;
-  if (o_hd->count()) options.horizon_division = horizon_division;
-  if (o_cr->count()) options.convex_ratio = convex_ratio;
-  if (o_cut->count()) options.tip_cut_angle_deg = tip_cut_angle_deg;
-  if (o_merged->count()) options.merged = merged;
-  if (o_cap->count()) options.cap_trunk_base = cap_trunk_base;
-  if (o_uv->count()) options.texture_coordinates = texture_coordinates;
-  if (o_taper->count()) pipe.taper = taper;
-  std::string error;
-  if (!options.IsValid(&error)) {
-    return Fail(kCommand,
-                Status::InvalidInput("invalid meshing parameter: " + error));
-  }
-  pipe.keep_measured_radii = radii == "keep";
-  if (!pipe.IsValid(&error)) {
-    return Fail(kCommand,
-                Status::InvalidInput("invalid pipe-model parameter: " + error));
-  }
-
+  // 2. The plant.
   PlantGraph plant;
   ReadPlantSummary read_summary;
-  status = ReadPlant(input, ReadPlantOptions(), &plant, &read_summary);
-  if (!status.ok()) return Fail(kCommand, About(input, status));
-  if (plant.empty()) {
-    return Fail(kCommand,
-                Status::InvalidInput(input + ": the plant has no node"));
-  }
-  // Radii: the pipe model wherever a radius is missing (or everywhere with
-  // --radii pipe), with the species' tip radii and the taper.
-  const PipeModelSummary pipe_summary = AssignPipeModelRadii(pipe, &plant);
+  status = ReadPlant(f.input, ReadPlantOptions(), &plant, &read_summary);
+  if (!status.ok()) return Fail(kCommand, About(f.input, status));
 
-  const bool progress_bar = ::isatty(STDERR_FILENO) != 0;
+  // 3. The pipeline, with a progress bar on a terminal.
   int last_percent = -1;
+  const bool progress_bar = ::isatty(STDERR_FILENO) != 0;
   if (progress_bar) {
-    options.progress = [&last_percent](double fraction) {
+    options.progress = [&last_percent](PlantModelStage, double fraction) {
       const int percent = static_cast<int>(fraction * 100.0);
       if (percent != last_percent) {
         last_percent = percent;
@@ -198,62 +259,21 @@ int RunMesh(int argc, char** argv) {
       return true;
     };
   }
-  Scene scene;
-  BranchMeshSummary summary;
-  status = BuildBranchMesh(plant, species, options, &scene, &summary);
+  PlantModel model;
+  PlantModelSummary summary;
+  status = BuildPlantModel(plant, species, options, &model, &summary);
   if (progress_bar) std::fprintf(stderr, "\r");
-  if (!status.ok()) return Fail(kCommand, About(input, status));
-  if (summary.num_triangles == 0) {
-    return Fail(kCommand,
-                Status::InvalidInput(input + ": no internode to mesh (" +
-                                     std::to_string(plant.size()) +
-                                     " node(s), all axes without length)"));
-  }
-  scene.metadata["generator"] = "plantkit mesh";
-  scene.metadata["source"] = input;
-  scene.metadata["species"] = species.name;
+  if (!status.ok()) return Fail(kCommand, About(f.input, status));
 
+  // 4. The file, then what was done.
+  model.scene.metadata["generator"] = "plantkit mesh";
+  model.scene.metadata["source"] = f.input;
+  model.scene.metadata["species"] = species.name;
   SceneWriteOptions write_options;
   write_options.generator = "plantkit mesh";
-  status = WriteScene(output, scene, write_options);
-  if (!status.ok()) return Fail(kCommand, About(output, status));
-
-  std::cerr << input << ": " << read_summary.format << ", " << plant.size()
-            << " nodes, " << summary.num_axes << " axes ("
-            << pipe_summary.num_assigned << " radii from the pipe model) -> "
-            << output << ": " << summary.num_scene_nodes << " scene node"
-            << (summary.num_scene_nodes == 1 ? "" : "s") << ", "
-            << summary.num_vertices << " vertices, " << summary.num_triangles
-            << " triangles (" << ToString(options.posture) << ", "
-            << options.vertical_division << "x" << options.horizon_division
-            << " divisions, " << ToString(options.tip) << " tips)\n";
-  if (json_output) {
-    nlohmann::json j;
-    j["input"] = input;
-    j["input_format"] = read_summary.format;
-    j["output"] = output;
-    j["species"] = species.name;
-    j["nodes"] = plant.size();
-    j["axes"] = summary.num_axes;
-    j["meshed_axes"] = summary.num_meshed_axes;
-    j["radii_from_pipe_model"] = pipe_summary.num_assigned;
-    j["scene_nodes"] = summary.num_scene_nodes;
-    j["vertices"] = summary.num_vertices;
-    j["triangles"] = summary.num_triangles;
-    j["posture"] = ToString(options.posture);
-    j["vertical_division"] = options.vertical_division;
-    j["horizon_division"] = options.horizon_division;
-    j["convex_ratio"] = options.convex_ratio;
-    j["tip"] = ToString(options.tip);
-    j["tip_cut_angle_deg"] = options.tip_cut_angle_deg;
-    j["merged"] = options.merged;
-    j["cap_trunk_base"] = options.cap_trunk_base;
-    j["texture_coordinates"] = options.texture_coordinates;
-    j["radii"] = radii;
-    j["taper"] = pipe.taper;
-    j["mesh_seconds"] = summary.seconds;
-    std::cout << j.dump() << "\n";
-  }
+  status = WriteScene(f.output, model.scene, write_options);
+  if (!status.ok()) return Fail(kCommand, About(f.output, status));
+  Report(f, read_summary, plant, species, options, summary);
   return kExitOk;
 }
 

@@ -18,6 +18,15 @@ bool PlantLawFitOptions::IsValid(std::string* error) const {
   return fit.IsValid(error);
 }
 
+Status LawFromFit(const std::string& model_name,
+                  const FitSummary& fit,
+                  const std::string& x_unit,
+                  const std::string& y_unit,
+                  Law* law) {
+  return MakeLaw(model_name, fit.parameter_names, fit.parameters, x_unit,
+                 y_unit, "fitted " + model_name + " law", law);
+}
+
 Status FitPlantLaw(const PlantGraph& plant,
                    const PlantLawFitOptions& options,
                    PlantLawFitSummary* summary) {
@@ -40,12 +49,9 @@ Status FitPlantLaw(const PlantGraph& plant,
   out.role = SpeciesRoleOfModel(model_name);
   const std::string y_unit =
       internodes ? options.measure.length_unit_name : "deg";
-  out.law.model = model_name;
-  out.law.names = out.fit.parameter_names;
-  out.law.values = out.fit.parameters;
-  out.law.x_unit = "rank";
-  out.law.y_unit = y_unit;
   if (out.fit.converged) {
+    st = LawFromFit(model_name, out.fit, "rank", y_unit, &out.law);
+    if (!st.ok()) return st;
     if (!options.fit_json_path.empty()) {
       const std::string json = out.fit.ToJson();
       st = WriteFileAtomically(options.fit_json_path, [&](std::ostream& o) {

@@ -74,78 +74,6 @@ bool BranchMeshOptions::IsValid(std::string* error) const {
   return false;
 }
 
-Status BranchMeshOptionsFromSpecies(const SpeciesParameters& species,
-                                    BranchMeshOptions* options) {
-  BranchMeshOptions out = *options;
-  auto bad = [&](const std::string& key, const std::string& what) {
-    return Status::InvalidInput("species '" + species.name +
-                                "': field 'meshing/" + key + "': " + what);
-  };
-  for (const auto& [key, value] : species.meshing_strings) {
-    if (key == "posture") {
-      if (!FromString(value, &out.posture))
-        return bad(key, "'" + value + "' (must be bend or straight)");
-    } else if (key == "tip") {
-      if (!FromString(value, &out.tip))
-        return bad(key, "'" + value + "' (must be oblique or cuspidal)");
-    } else if (key == "vertical_division" || key == "horizon_division" ||
-               key == "convex_ratio" || key == "tip_cut_angle_deg" ||
-               key == "cap_trunk_base" || key == "merged" ||
-               key == "texture_coordinates" || key == "fill_missing_radii") {
-      return bad(key, "'" + value + "' must be a number or boolean");
-    }
-  }
-  for (const auto& [key, value] : species.meshing) {
-    auto as_int = [&](int* field) {
-      if (!(std::isfinite(value) && value == std::floor(value) &&
-            std::abs(value) < 1e6))
-        return false;
-      *field = static_cast<int>(value);
-      return true;
-    };
-    auto as_bool = [&](bool* field) {
-      if (value != 0.0 && value != 1.0) return false;
-      *field = value != 0.0;
-      return true;
-    };
-    std::ostringstream v;
-    v << value;
-    if (key == "vertical_division") {
-      if (!as_int(&out.vertical_division))
-        return bad(key, v.str() + " (must be an integer)");
-    } else if (key == "horizon_division") {
-      if (!as_int(&out.horizon_division))
-        return bad(key, v.str() + " (must be an integer)");
-    } else if (key == "convex_ratio") {
-      out.convex_ratio = value;
-    } else if (key == "tip_cut_angle_deg") {
-      out.tip_cut_angle_deg = value;
-    } else if (key == "cap_trunk_base") {
-      if (!as_bool(&out.cap_trunk_base))
-        return bad(key, v.str() + " (must be a boolean)");
-    } else if (key == "merged") {
-      if (!as_bool(&out.merged))
-        return bad(key, v.str() + " (must be a boolean)");
-    } else if (key == "texture_coordinates") {
-      if (!as_bool(&out.texture_coordinates))
-        return bad(key, v.str() + " (must be a boolean)");
-    } else if (key == "fill_missing_radii") {
-      if (!as_bool(&out.fill_missing_radii))
-        return bad(key, v.str() + " (must be a boolean)");
-    } else if (key == "posture" || key == "tip") {
-      return bad(key, v.str() + " (must be a string)");
-    }
-  }
-  std::string error;
-  if (!out.IsValid(&error)) {
-    // The message starts with the field name.
-    const std::string field = error.substr(0, error.find(' '));
-    return bad(field, error);
-  }
-  *options = std::move(out);
-  return Status::Ok();
-}
-
 std::string BranchMeshSummary::BriefReport() const {
   std::ostringstream out;
   out << "branch mesh: " << num_meshed_axes << " of " << num_axes
@@ -335,7 +263,7 @@ bool GatherAxisPoints(const PlantGraph& plant,
 }  // namespace
 
 Status BuildBranchMesh(const PlantGraph& input,
-                       const SpeciesParameters& species,
+                       const Species& species,
                        const BranchMeshOptions& options,
                        Scene* scene,
                        BranchMeshSummary* summary) {

@@ -83,6 +83,10 @@ bool InternodeSegmentationOptions::IsValid(std::string* error) const {
   } else if (!std::isfinite(p1) || !std::isfinite(p2) || !std::isfinite(p3)) {
     why << "p1, p2, p3 = " << p1 << ", " << p2 << ", " << p3
         << " (must be finite)";
+  } else if (mode == SegmentationMode::kAllometric && law) {
+    const double y1 = law(1);
+    if (!(std::isfinite(y1) && y1 > 0.0))
+      why << "law(1) = " << y1 << " (the tip internode must be > 0 m)";
   } else if (mode == SegmentationMode::kAllometric && !(p1 + p2 + p3 > 0.0)) {
     why << "p1 + p2 + p3 = " << p1 + p2 + p3
         << " (the tip internode y(1) must be > 0 cm)";
@@ -101,6 +105,7 @@ bool InternodeSegmentationOptions::IsValid(std::string* error) const {
 
 double AllometricInternodeLength(const InternodeSegmentationOptions& options,
                                  int rank_from_top) {
+  if (options.law) return options.law(rank_from_top);
   const double x = rank_from_top;
   return (options.p1 * x * x + options.p2 * x + options.p3) / 100.0;
 }
@@ -231,7 +236,7 @@ Status SegmentInternodes(const PlantGraph& input,
       for (int x = 1; x <= options.max_internodes_per_axis; ++x) {
         if (x > kMaxNodes) {
           return Status::InvalidInput(
-              "internode segmentation: the law p1, p2, p3 needs more than " +
+              "internode segmentation: the internode law needs more than " +
               std::to_string(kMaxNodes) + " internodes to fill an axis");
         }
         const double y = AllometricInternodeLength(options, x);

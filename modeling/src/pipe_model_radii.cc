@@ -9,7 +9,7 @@
 namespace plantkit {
 
 PipeModelOptions PipeModelOptions::FromSpecies(
-    const SpeciesParameters& species) {
+    const Species& species) {
   PipeModelOptions options;
   for (const BranchTypeProperties& p : species.branch_types) {
     options.tip_radius[p.type] = p.tip_radius;

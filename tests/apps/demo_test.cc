@@ -6,7 +6,7 @@
 
 #include "common/test_util.h"
 #include "plantkit/data_formats/scene_io.h"
-#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/species.h"
 #include "plantkit/reconstruct/read_plant.h"
 
 namespace plantkit {
@@ -54,10 +54,10 @@ TEST(Demo, WritesValidOutputsForTheBundledAppleTree) {
 
   // The species file carries the law fitted on this tree, not the seed's
   // default.
-  SpeciesParameters species;
-  ASSERT_TRUE(ReadSpeciesParameters(dir + "/species.json", &species).ok());
+  Species species;
+  ASSERT_TRUE(ReadSpecies(dir + "/species.json", &species).ok());
   ASSERT_EQ(species.laws.count("internode_length"), 1u);
-  const LawParameters& law = species.laws.at("internode_length");
+  const Law& law = species.laws.at("internode_length");
   EXPECT_EQ(law.model, "quadratic");
   EXPECT_NE(law.Get("p3"),
             DefaultAppleSpecies().laws.at("internode_length").Get("p3"));

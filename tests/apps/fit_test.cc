@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "common/test_util.h"
-#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/species.h"
 
 namespace plantkit {
 namespace {
@@ -97,23 +97,27 @@ TEST(FitCommandTest, QuadraticFromCsvWithReportAndSpecies) {
   EXPECT_EQ(html.find("http://cdn"), std::string::npos);
   EXPECT_NE(html.find("Fuji"), std::string::npos);
   // Species file: the law as internode_length, the seed's branch types kept.
-  SpeciesParameters species;
-  ASSERT_TRUE(ReadSpeciesParameters(dir + "/species.json", &species).ok());
+  Species species;
+  ASSERT_TRUE(ReadSpecies(dir + "/species.json", &species).ok());
   ASSERT_TRUE(species.laws.count("internode_length"));
   EXPECT_EQ(species.laws["internode_length"].model, "quadratic");
+  // Held in SI, declared in the data's unit (cm) in the file.
   EXPECT_DOUBLE_EQ(species.laws["internode_length"].Get("p1"),
-                   j["params"]["p1"].get<double>());
-  EXPECT_EQ(species.laws["internode_length"].y_unit, "cm");
+                   j["params"]["p1"].get<double>() / 100.0);
+  EXPECT_EQ(species.laws["internode_length"].y_unit, "m");
+  EXPECT_EQ(species.laws["internode_length"].file_y_unit, "cm");
+  EXPECT_EQ(species.laws["internode_length"].file_values[0],
+            j["params"]["p1"].get<double>());
   EXPECT_EQ(species.branch_types.size(),
             DefaultAppleSpecies().branch_types.size());
 }
 
 TEST(FitCommandTest, ExistingSpeciesFileKeepsTheRest) {
   const std::string dir = TempDir("fit_species");
-  SpeciesParameters sp = DefaultAppleSpecies();
+  Species sp = DefaultAppleSpecies();
   sp.name = "Malus domestica 'Braeburn'";
-  sp.meshing["vertical_division"] = 7;
-  ASSERT_TRUE(WriteSpeciesParameters(dir + "/s.json", sp).ok());
+  sp.meshing.vertical_division = 7;
+  ASSERT_TRUE(WriteSpecies(dir + "/s.json", sp).ok());
   std::ofstream(dir + "/li.csv")
       << "rank,leaf_inclination_deg\n1,31.9\n2,2.1\n3,-12.0\n"
          "4,-21.3\n5,-24.1\n6,-27.5\n7,-27.9\n8,-28.6\n";
@@ -121,10 +125,10 @@ TEST(FitCommandTest, ExistingSpeciesFileKeepsTheRest) {
       RunCommand(PlantkitExecutable() + " fit " + dir + "/li.csv -o " + dir +
                  "/fit.json --model exp-decay --species " + dir + "/s.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  SpeciesParameters back;
-  ASSERT_TRUE(ReadSpeciesParameters(dir + "/s.json", &back).ok());
+  Species back;
+  ASSERT_TRUE(ReadSpecies(dir + "/s.json", &back).ok());
   EXPECT_EQ(back.name, sp.name);
-  EXPECT_EQ(back.meshing["vertical_division"], 7);
+  EXPECT_EQ(back.meshing.vertical_division, 7);
   ASSERT_TRUE(back.laws.count("leaf_inclination"));
   EXPECT_EQ(back.laws["leaf_inclination"].names,
             (std::vector<std::string>{"a0", "a1", "a2"}));

@@ -117,8 +117,8 @@ TEST(MeshCommandTest, FlagsOverrideTheSpeciesFile) {
   o.horizon_division = 8;
   o.tip = TipPosture::kCuspidal;
   o.merged = true;
-  SpeciesParameters sp;
-  ASSERT_TRUE(ReadSpeciesParameters(species, &sp).ok());
+  Species sp;
+  ASSERT_TRUE(ReadSpecies(species, &sp).ok());
   Scene scene;
   BranchMeshSummary summary;
   ASSERT_TRUE(BuildBranchMesh(plant, sp, o, &scene, &summary).ok());

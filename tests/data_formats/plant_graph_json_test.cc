@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_util.h"
-#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/species.h"
 
 namespace plantkit {
 namespace {
@@ -122,9 +122,8 @@ TEST(PlantGraphJson, NumberOverflowIsInvalidInput) {
   const Status s = ParsePlantGraphJson("66e666e6", "big.json", &graph);
   EXPECT_EQ(s.code(), StatusCode::kInvalidInput) << s.ToString();
   EXPECT_NE(s.message().find("big.json"), std::string::npos) << s.message();
-  SpeciesParameters species;
-  const Status t =
-      ParseSpeciesParameters("{\"name\": 1e999}", "s.json", &species);
+  Species species;
+  const Status t = ParseSpecies("{\"name\": 1e999}", "s.json", &species);
   EXPECT_EQ(t.code(), StatusCode::kInvalidInput) << t.ToString();
 }
 

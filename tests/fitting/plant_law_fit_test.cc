@@ -53,8 +53,11 @@ TEST(PlantLawFitTest, RecoversTheLawTheTreeWasBuiltWith) {
   EXPECT_NEAR(s.fit.parameters[2], 3.707, 1e-8);
   EXPECT_EQ(s.role, "internode_length");
   EXPECT_EQ(s.law.model, "quadratic");
-  EXPECT_EQ(s.law.y_unit, "cm");
-  EXPECT_DOUBLE_EQ(s.law.Get("p2"), s.fit.parameters[1]);
+  // The law is held in SI and declares the data's unit for the file.
+  EXPECT_EQ(s.law.y_unit, "m");
+  EXPECT_EQ(s.law.file_y_unit, "cm");
+  EXPECT_DOUBLE_EQ(s.law.Get("p2"), s.fit.parameters[1] / 100.0);
+  EXPECT_EQ(s.law.file_values, s.fit.parameters);
   struct stat st;
   EXPECT_EQ(::stat(o.report_path.c_str(), &st), 0);
   EXPECT_EQ(::stat(o.fit_json_path.c_str(), &st), 0);

@@ -344,7 +344,7 @@ TEST(BranchMeshTest, ChildBaseStartsInsideItsParent) {
 
 TEST(BranchMeshTest, TextureCoordinatesTilingAndRepeat) {
   const double length = 1.0;
-  SpeciesParameters species = DefaultAppleSpecies();
+  Species species = DefaultAppleSpecies();
   BranchTypeProperties& trunk = species.branch_types[0];
   ASSERT_EQ(trunk.type, BranchType::kTrunk);
   BranchMeshOptions o;
@@ -420,7 +420,7 @@ TEST(BranchMeshTest, CuspidalTipEndsAtTheTipNode) {
 
 TEST(BranchMeshTest, SceneNodesCarryMetadataAndMaterials) {
   const PlantGraph g = SmallTree();
-  const SpeciesParameters species = DefaultAppleSpecies();
+  const Species species = DefaultAppleSpecies();
   Scene scene;
   BranchMeshSummary summary;
   ASSERT_TRUE(
@@ -527,40 +527,6 @@ TEST(BranchMeshTest, ProgressCanCancel) {
   EXPECT_TRUE(scene.nodes.empty());
   EXPECT_EQ(seen.size(), 2u);
   EXPECT_EQ(seen[0], 0.0);
-}
-
-TEST(BranchMeshTest, OptionsFromSpeciesMeshingSection) {
-  SpeciesParameters species = DefaultAppleSpecies();
-  species.meshing["vertical_division"] = 6;
-  species.meshing["horizon_division"] = 16;
-  species.meshing["convex_ratio"] = 0.2;
-  species.meshing["merged"] = 1;
-  species.meshing_strings["posture"] = "straight";
-  species.meshing_strings["tip"] = "cuspidal";
-  species.meshing["leaf_size"] = 3;  // another stage's key: ignored
-  BranchMeshOptions o;
-  ASSERT_TRUE(BranchMeshOptionsFromSpecies(species, &o).ok());
-  EXPECT_EQ(o.vertical_division, 6);
-  EXPECT_EQ(o.horizon_division, 16);
-  EXPECT_EQ(o.convex_ratio, 0.2);
-  EXPECT_TRUE(o.merged);
-  EXPECT_EQ(o.posture, BranchPosture::kStraight);
-  EXPECT_EQ(o.tip, TipPosture::kCuspidal);
-
-  species.meshing["horizon_division"] = 2.5;
-  Status s = BranchMeshOptionsFromSpecies(species, &o);
-  EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
-  EXPECT_NE(s.message().find("meshing/horizon_division"), std::string::npos)
-      << s.message();
-  EXPECT_EQ(o.horizon_division, 16);  // unchanged on error
-  species.meshing["horizon_division"] = 2;
-  s = BranchMeshOptionsFromSpecies(species, &o);
-  EXPECT_NE(s.message().find("meshing/horizon_division"), std::string::npos)
-      << s.message();
-  species.meshing["horizon_division"] = 16;
-  species.meshing_strings["tip"] = "round";
-  s = BranchMeshOptionsFromSpecies(species, &o);
-  EXPECT_NE(s.message().find("meshing/tip"), std::string::npos) << s.message();
 }
 
 TEST(BranchMeshTest, GlbOfTheMeshPassesTheValidator) {

@@ -78,7 +78,7 @@ TEST(PipeModelRadiiTest, InvariantsOnARandomTree) {
 }
 
 TEST(PipeModelRadiiTest, TipRadiiFromTheSpecies) {
-  const SpeciesParameters s = DefaultAppleSpecies();
+  const Species s = DefaultAppleSpecies();
   const PipeModelOptions o = PipeModelOptions::FromSpecies(s);
   for (const BranchTypeProperties& p : s.branch_types)
     EXPECT_EQ(o.TipRadius(p.type), p.tip_radius);

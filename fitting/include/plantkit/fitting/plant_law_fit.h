@@ -5,7 +5,7 @@
 
 #include "plantkit/data_formats/measurement_table.h"
 #include "plantkit/data_formats/plant_graph.h"
-#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/species.h"
 #include "plantkit/data_formats/status.h"
 #include "plantkit/fitting/curve_fit.h"
 #include "plantkit/fitting/plant_measurements.h"
@@ -29,9 +29,18 @@ struct PlantLawFitOptions {
 struct PlantLawFitSummary {
   MeasurementTable table;  ///< the measurements fitted
   FitSummary fit;          ///< check fit.converged
-  LawParameters law;       ///< the fitted law, ready for a species file
+  Law law;                 ///< the fitted law in SI, ready for a species file
   std::string role;        ///< "internode_length" or "leaf_inclination"
 };
+
+/// The species-file law of a fit: `fit`'s parameters, given in `y_unit`
+/// (the data's unit, e.g. "cm"), converted to SI once (MakeLaw); the file
+/// keeps declaring `y_unit`. InvalidInput when the unit cannot be converted.
+Status LawFromFit(const std::string& model_name,
+                  const FitSummary& fit,
+                  const std::string& x_unit,
+                  const std::string& y_unit,
+                  Law* law);
 
 /// InvalidInput when nothing could be measured or fitted. A fit that did
 /// not converge returns Ok with summary->fit.converged == false and writes

@@ -6,7 +6,7 @@
 
 #include "plantkit/data_formats/plant_graph.h"
 #include "plantkit/data_formats/scene.h"
-#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/species.h"
 #include "plantkit/data_formats/status.h"
 
 namespace plantkit {
@@ -25,7 +25,7 @@ bool FromString(const std::string& name, TipPosture* tip);
 
 /// Options of BuildBranchMesh (section 4 of "Methods and tools for modeling 3D
 /// plants with detailed features"). Every field has a species-file key in the
-/// `meshing` section with the same name (see BranchMeshOptionsFromSpecies).
+/// `meshing` section with the same name (pipeline/plant_model.h reads them).
 struct BranchMeshOptions {
   BranchPosture posture = BranchPosture::kBend;
   /// Cross-sections per internode: each internode is cut into this many
@@ -69,15 +69,6 @@ struct BranchMeshOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// Reads the `meshing` section of a species file into *options (fields absent
-/// from the file keep their value). Keys: posture, vertical_division,
-/// horizon_division, convex_ratio, tip, tip_cut_angle_deg, cap_trunk_base,
-/// merged, texture_coordinates, fill_missing_radii. Other keys are ignored
-/// (the section may carry parameters of other stages). A bad value returns
-/// kInvalidInput naming "meshing/<key>".
-Status BranchMeshOptionsFromSpecies(const SpeciesParameters& species,
-                                    BranchMeshOptions* options);
-
 /// What BuildBranchMesh produced.
 struct BranchMeshSummary {
   int num_axes = 0;          ///< axes of the skeleton
@@ -120,7 +111,7 @@ long long BranchTubeTriangleCount(const BranchMeshOptions& options,
 /// Returns kInvalidInput for invalid options (naming the field), an invalid
 /// or empty plant, or a node without radius when fill_missing_radii is off.
 Status BuildBranchMesh(const PlantGraph& plant,
-                       const SpeciesParameters& species,
+                       const Species& species,
                        const BranchMeshOptions& options,
                        Scene* scene,
                        BranchMeshSummary* summary);

@@ -17,8 +17,10 @@
 /// original nodes are kept, so every axis keeps its length, its endpoints and
 /// its branch insertion nodes exactly.
 ///
-/// Mode kAllometric: internode length by rank from the axis top,
-///   y(x) = p1 x^2 + p2 x + p3   [cm], x = 1 for the internode at the tip.
+/// Mode kAllometric: internode length y(x) [m] by rank x from the axis top
+/// (x = 1 for the internode at the tip), given by `law` (the pipeline passes
+/// the species file's internode_length law) or, when `law` is empty, by
+///   y(x) = p1 x^2 + p2 x + p3   [cm].
 /// Walking from the tip down, internodes of length y(1), y(2), ... are laid
 /// while y > 0; their number N is the one whose sum S_N is nearest to L (at
 /// least 1, at most max_internodes_per_axis), and they are rescaled by L / S_N
@@ -46,6 +48,7 @@
 /// axis is always the original tip.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,8 +69,13 @@ struct InternodeSegmentationOptions {
   /// kEqual: if > 0, the number of internodes per axis instead of
   /// internode_length. Default 0.
   int internode_count = 0;
-  /// kAllometric: y = p1 x^2 + p2 x + p3 [cm], x = rank from the top. Defaults:
-  /// the apple law of the seed (p1 = -0.06, p2 = 0.821, p3 = 3.707).
+  /// kAllometric: internode length [m] at rank x from the top. Any law the
+  /// fitting module knows fits here (pipeline/law_function.h builds it from a
+  /// species file). When empty, the quadratic p1..p3 below is used.
+  std::function<double(int rank_from_top)> law;
+  /// kAllometric without `law`: y = p1 x^2 + p2 x + p3 [cm], x = rank from the
+  /// top. Defaults: the apple law of the seed (p1 = -0.06, p2 = 0.821,
+  /// p3 = 3.707).
   double p1 = -0.06;
   double p2 = 0.821;
   double p3 = 3.707;
@@ -80,8 +88,8 @@ struct InternodeSegmentationOptions {
   bool keep_branch_nodes = true;
 
   /// False with the bad field and value: internode_length > 0 (kEqual without
-  /// a count), internode_count >= 0, finite p's with y(1) = p1 + p2 + p3 > 0
-  /// (kAllometric), max_internodes_per_axis >= 1, 0 <= variation_percent <
+  /// a count), internode_count >= 0, finite p's, y(1) > 0 (kAllometric: law(1)
+  /// or p1 + p2 + p3), max_internodes_per_axis >= 1, 0 <= variation_percent <
   /// 100.
   bool IsValid(std::string* error) const;
 };
@@ -111,7 +119,8 @@ Status SegmentInternodes(const PlantGraph& input,
                          PlantGraph* output,
                          InternodeSegmentationSummary* summary);
 
-/// y(x) of the options' law [m] (the cm value / 100), for tests and tools.
+/// y(x) [m] of the options' law: `law` when set, else the quadratic (its cm
+/// value / 100). For tests and tools.
 double AllometricInternodeLength(const InternodeSegmentationOptions& options,
                                  int rank_from_top);
 

@@ -6,7 +6,7 @@
 
 #include "plantkit/data_formats/branch_type.h"
 #include "plantkit/data_formats/plant_graph.h"
-#include "plantkit/data_formats/species_parameters.h"
+#include "plantkit/data_formats/species.h"
 
 namespace plantkit {
 
@@ -35,7 +35,7 @@ struct PipeModelOptions {
 
   /// Tip radii from the species' branch types (BranchTypeProperties::
   /// tip_radius); the other fields keep their defaults.
-  static PipeModelOptions FromSpecies(const SpeciesParameters& species);
+  static PipeModelOptions FromSpecies(const Species& species);
 
   /// Radius for the tip of an axis of `type`.
   double TipRadius(BranchType type) const;
