@@ -23,6 +23,8 @@ const Command kCommands[] = {
      "run the main job on the bundled digitized apple tree"},
     {"fit", plantkit::cli::RunFit,
      "fit a law (internode length, leaf inclination) to measurements"},
+    {"flower", plantkit::cli::RunFlower,
+     "build a 3D flower from a floral formula or diagram description"},
     {"info", plantkit::cli::RunInfo,
      "summarize a plant (nodes, axes, orders, length) or a mesh"},
     {"measure", plantkit::cli::RunMeasure,

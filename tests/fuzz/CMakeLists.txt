@@ -11,6 +11,6 @@ foreach(_f ${_fuzzers})
   add_executable(${_name} ${_f})
   target_link_options(${_name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${_name} PRIVATE plantkit::data_formats plantkit::reconstruct
-    plantkit::fitting plantkit::acquisition)
+    plantkit::fitting plantkit::acquisition plantkit::modeling)
   add_dependencies(fuzzers ${_name})
 endforeach()
