@@ -302,9 +302,9 @@ Status ParseFlowerDescription(const std::string& text,
     const Reader r(root, "");
     if (!root.is_object()) throw FieldError{"(top level)", "must be an object"};
     r.AllowOnly({"name", "formula", "symmetry", "ovary", "regions",
-                 "median_deg", "bilateral_strength", "whorls", "receptacle",
-                 "sepal", "petal", "tepal", "bract", "stamen", "pistil", "seed",
-                 "generator"});
+                 "median_deg", "bilateral_strength", "whorls",
+                 "indefinite_organ_radius", "receptacle", "sepal", "petal",
+                 "tepal", "bract", "stamen", "pistil", "seed", "generator"});
     FloralDiagram diagram;
     std::string formula;
     if (r.Has("formula")) {
@@ -338,6 +338,15 @@ Status ParseFlowerDescription(const std::string& text,
       for (int k = 0; k < 4; ++k) {
         if (!a[k].is_number()) r.Fail("regions", "must be 4 numbers");
         diagram.region_outer[k] = a[k].get<double>();
+      }
+    }
+    if (r.Has("indefinite_organ_radius")) {
+      // Per organ kind, for the indefinite whorls a formula makes.
+      const Reader c = r.Child("indefinite_organ_radius");
+      c.AllowOnly({"pistil", "stamen", "petal", "sepal", "bract"});
+      for (Whorl& w : diagram.whorls) {
+        if (w.layout == WhorlLayout::kIndefinite)
+          w.organ_radius = c.Number(ToString(w.kind), w.organ_radius);
       }
     }
     diagram.median_deg = r.Number("median_deg", diagram.median_deg);

@@ -15,6 +15,9 @@
 //                                          // petal, sepal regions (bracts
 //                                          beyond)
 //     "median_deg": 90, "bilateral_strength": 0.35,
+//     "indefinite_organ_radius": {"stamen": 0.08, "pistil": 0.06},
+//                                          // area-rule radius (diagram units) of
+//                                          // the indefinite whorls, per organ
 //     "whorls": [ { "organ": "sepal"|"petal"|"stamen"|"pistil"|"bract",
 //                   "layout": "uniform"|"free"|"indefinite",
 //                   "count": 5, "min_count": 0, "organ_radius": 0.04,
