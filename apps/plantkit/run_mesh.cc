@@ -39,9 +39,10 @@ struct MeshFlags {
   int vertical_division = 0, horizon_division = 0;
   double convex_ratio = 0.0, tip_cut_angle_deg = 0.0, taper = 0.0;
   bool merged = false, cap_trunk_base = true, texture_coordinates = true;
+  bool cap_branch_bases = true;
   bool json_output = false;
   CLI::Option *o_posture, *o_vd, *o_hd, *o_cr, *o_tip, *o_cut, *o_merged,
-      *o_cap, *o_uv, *o_radii, *o_taper, *o_segment;
+      *o_cap, *o_uv, *o_radii, *o_taper, *o_segment, *o_cap_branches;
 };
 
 void AddFlags(CLI::App& app, MeshFlags* f) {
@@ -90,6 +91,10 @@ void AddFlags(CLI::App& app, MeshFlags* f) {
   f->o_cap =
       app.add_flag("--cap-trunk-base,!--no-cap-trunk-base", f->cap_trunk_base,
                    "close the base of the trunk [default: on]");
+  f->o_cap_branches = app.add_flag(
+      "--cap-branch-bases,!--no-cap-branch-bases", f->cap_branch_bases,
+      "close each branch base with a cap inside its bearer (closed axes) "
+      "[default: on]");
   f->o_uv = app.add_flag(
       "--texture-coordinates,!--no-texture-coordinates", f->texture_coordinates,
       "write UVs (u around, v along by the branch type's tiling or repeat) "
@@ -121,6 +126,7 @@ Status ApplyFlags(const MeshFlags& f,
   if (f.o_cut->count()) m.tip_cut_angle_deg = f.tip_cut_angle_deg;
   if (f.o_merged->count()) m.merged = f.merged;
   if (f.o_cap->count()) m.cap_trunk_base = f.cap_trunk_base;
+  if (f.o_cap_branches->count()) m.cap_branch_bases = f.cap_branch_bases;
   if (f.o_uv->count()) m.texture_coordinates = f.texture_coordinates;
   if (f.o_radii->count()) FromString(f.radii, &o->radii);
   if (f.o_taper->count()) o->pipe.taper = f.taper;
@@ -193,6 +199,7 @@ void Report(const MeshFlags& f,
   j["tip_cut_angle_deg"] = o.mesh.tip_cut_angle_deg;
   j["merged"] = o.mesh.merged;
   j["cap_trunk_base"] = o.mesh.cap_trunk_base;
+  j["cap_branch_bases"] = o.mesh.cap_branch_bases;
   j["texture_coordinates"] = o.mesh.texture_coordinates;
   j["radii"] = ToString(o.radii);
   j["taper"] = o.pipe.taper;

@@ -384,6 +384,8 @@ Status ParseMeshing(const Context& ctx, const json& v, MeshingParameters* m) {
   if (m->tip_cut_angle_deg && !(*m->tip_cut_angle_deg < 80))
     return r.Bad("tip_cut_angle_deg", "must be < 80 (degrees)");
   PLANTKIT_RETURN_IF_ERROR(ctx.Bool(&r, "cap_trunk_base", &m->cap_trunk_base));
+  PLANTKIT_RETURN_IF_ERROR(
+      ctx.Bool(&r, "cap_branch_bases", &m->cap_branch_bases));
   PLANTKIT_RETURN_IF_ERROR(ctx.Bool(&r, "merged", &m->merged));
   PLANTKIT_RETURN_IF_ERROR(
       ctx.Bool(&r, "texture_coordinates", &m->texture_coordinates));
@@ -542,6 +544,7 @@ std::string SpeciesToJson(const Species& s) {
   if (m.tip) meshing["tip"] = *m.tip;
   if (m.tip_cut_angle_deg) meshing["tip_cut_angle_deg"] = *m.tip_cut_angle_deg;
   if (m.cap_trunk_base) meshing["cap_trunk_base"] = *m.cap_trunk_base;
+  if (m.cap_branch_bases) meshing["cap_branch_bases"] = *m.cap_branch_bases;
   if (m.merged) meshing["merged"] = *m.merged;
   if (m.texture_coordinates)
     meshing["texture_coordinates"] = *m.texture_coordinates;

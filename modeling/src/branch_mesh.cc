@@ -102,6 +102,8 @@ long long BranchTubeTriangleCount(const BranchMeshOptions& options,
 namespace {
 
 constexpr double kBulgeHalfWidth = 0.25;  // internode fraction
+constexpr double kBulgeFullLengthRadii = 8.0;
+constexpr int kMaxUnfoldPasses = 200;
 constexpr double kPi = 3.14159265358979323846;
 
 // Geometry of one axis before it is written: its sweep and counts.
@@ -152,6 +154,79 @@ double BulgeDerivative(double d) {
   return -0.5 * kPi / kBulgeHalfWidth * std::sin(kPi * d / kBulgeHalfWidth);
 }
 
+// Node bulge ratio at interior point k: convex_ratio where the internodes on
+// both sides are at least kBulgeFullLengthRadii radii long, scaled down in
+// proportion below, so dense nodes do not corrugate the tube (the bulge's
+// slope stays under convex_ratio * pi / kBulgeFullLengthRadii).
+double NodeBulgeRatio(double convex_ratio, int k, const Workspace& ws) {
+  if (!(convex_ratio > 0.0)) return 0.0;
+  const double r = ws.radii[k];
+  if (!(r > 0.0)) return convex_ratio;
+  const double shortest = std::min((ws.points[k] - ws.points[k - 1]).norm(),
+                                   (ws.points[k + 1] - ws.points[k]).norm());
+  return convex_ratio * std::min(1.0, shortest / (kBulgeFullLengthRadii * r));
+}
+
+// True when consecutive rings a, b cross: a point of b's circle behind a's
+// plane or a point of a's circle in front of b's (the tube folds, as it does
+// where a tight bend or a short internode meets a thick radius).
+bool RingsCross(const TubeSection& a, const TubeSection& b) {
+  const Eigen::Vector3d chord = b.center - a.center;
+  const double sin_angle = a.tangent.cross(b.tangent).norm();
+  return chord.dot(a.tangent) <= b.radius * sin_angle ||
+         chord.dot(b.tangent) <= a.radius * sin_angle;
+}
+
+// Turns ring tangents (not centres) until no two consecutive rings cross:
+// each crossing pair is pulled toward the bisector of its tangents, or toward
+// its chord when the bisector turns back. A bounded number of passes; the
+// tube stays on the curve, only the cross-sections tilt.
+void UnfoldRings(std::vector<TubeSection>* rings) {
+  const int n = static_cast<int>(rings->size());
+  for (int pass = 0; pass < kMaxUnfoldPasses; ++pass) {
+    bool crossed = false;
+    for (int i = 0; i + 1 < n; ++i) {
+      TubeSection& a = (*rings)[i];
+      TubeSection& b = (*rings)[i + 1];
+      if (!RingsCross(a, b)) continue;
+      crossed = true;
+      const Eigen::Vector3d chord = b.center - a.center;
+      Eigen::Vector3d mid = a.tangent + b.tangent;
+      if (mid.dot(chord) <= 0.0 || mid.squaredNorm() < 1e-24) mid = chord;
+      if (mid.squaredNorm() < 1e-24) continue;  // coincident centres
+      mid.normalize();
+      a.tangent = (a.tangent + mid).normalized();
+      b.tangent = (b.tangent + mid).normalized();
+    }
+    if (!crossed) return;
+  }
+}
+
+// True when the tip ring cut obliquely by tan_cut (its points moved along
+// the tangent by r tan_cut cos(a), as TubeSweeper writes them) crosses the
+// ring before it. Checked on 64 points of each circle.
+bool TipCutCrosses(const TubeSection& before,
+                   const TubeSection& tip,
+                   double tan_cut) {
+  const Eigen::Vector3d tip_plane =
+      (tip.tangent - tan_cut * tip.normal).normalized();
+  const Eigen::Vector3d tip_binormal = tip.tangent.cross(tip.normal);
+  const Eigen::Vector3d before_binormal = before.tangent.cross(before.normal);
+  for (int j = 0; j < 64; ++j) {
+    const double a = 2.0 * kPi * j / 64;
+    const Eigen::Vector3d p =
+        tip.center +
+        tip.radius * (std::cos(a) * tip.normal + std::sin(a) * tip_binormal) +
+        tip.radius * tan_cut * std::cos(a) * tip.tangent;
+    if ((p - before.center).dot(before.tangent) <= 0.0) return true;
+    const Eigen::Vector3d q =
+        before.center + before.radius * (std::cos(a) * before.normal +
+                                         std::sin(a) * before_binormal);
+    if ((q - tip.center).dot(tip_plane) >= 0.0) return true;
+  }
+  return false;
+}
+
 // Samples the curve of one axis into ws->rings. ws->points and ws->radii hold
 // the deduplicated points (>= 2). Returns the tube's counts.
 AxisTube SampleAxis(const BranchMeshOptions& options,
@@ -171,8 +246,10 @@ AxisTube SampleAxis(const BranchMeshOptions& options,
     const double t0 = curve.parameter(k);
     const double dt = curve.parameter(k + 1) - t0;
     const bool last_internode = k == m - 2;
-    const bool bulge_k = c > 0.0 && k >= 1;
-    const bool bulge_k1 = c > 0.0 && k + 1 <= m - 2;
+    const double c_k = k >= 1 ? NodeBulgeRatio(c, k, *ws) : 0.0;
+    const double c_k1 = k + 1 <= m - 2 ? NodeBulgeRatio(c, k + 1, *ws) : 0.0;
+    const bool bulge_k = c_k > 0.0;
+    const bool bulge_k1 = c_k1 > 0.0;
     const double r0 = ws->radii[k];
     const double r1 = (cuspidal && last_internode) ? 0.0 : ws->radii[k + 1];
     const int j_end = last_internode ? vd : vd - 1;
@@ -193,12 +270,12 @@ AxisTube SampleAxis(const BranchMeshOptions& options,
       double f = 1.0;
       double df = 0.0;
       if (bulge_k) {
-        f += c * Bulge(s);
-        df += c * BulgeDerivative(s);
+        f += c_k * Bulge(s);
+        df += c_k * BulgeDerivative(s);
       }
       if (bulge_k1) {
-        f += c * Bulge(1.0 - s);
-        df -= c * BulgeDerivative(1.0 - s);
+        f += c_k1 * Bulge(1.0 - s);
+        df -= c_k1 * BulgeDerivative(1.0 - s);
       }
       g.radius = r_lin * f;
       const double dr_ds = (r1 - r0) * f + r_lin * df;
@@ -206,6 +283,7 @@ AxisTube SampleAxis(const BranchMeshOptions& options,
       g.radius_slope = ds_arc > 1e-15 ? dr_ds / ds_arc : 0.0;
     }
   }
+  UnfoldRings(&ws->rings);
   // Frames and arc length.
   Eigen::Vector3d normal = AnyPerpendicular(ws->rings[0].tangent);
   ws->rings[0].normal = normal;
@@ -231,6 +309,12 @@ AxisTube SampleAxis(const BranchMeshOptions& options,
     double tan_cut = std::tan(options.tip_cut_angle_deg * kPi / 180.0);
     if (tip.radius > 0.0)
       tan_cut = std::min(tan_cut, 0.5 * spacing / tip.radius);
+    // The cut tilts the tip ring; halve it while it would cross the ring
+    // before (a tilted previous ring leaves less room than the spacing).
+    const TubeSection& before = ws->rings[num_rings - 2];
+    while (tan_cut > 0.0 && TipCutCrosses(before, tip, tan_cut)) {
+      tan_cut = tan_cut > 1e-3 ? 0.5 * tan_cut : 0.0;
+    }
     tube.sweep.tip_cut_tan = tan_cut;
   }
   tube.num_vertices = TubeVertexCount(tube.sweep, num_rings);
@@ -341,7 +425,8 @@ Status BuildBranchMesh(const PlantGraph& input,
       const int internodes = static_cast<int>(ws.points.size()) - 1;
       TubeSweepOptions sweep;
       sweep.horizon_division = h;
-      sweep.base_cap = axis.base_node < 0 && options.cap_trunk_base;
+      sweep.base_cap = axis.base_node < 0 ? options.cap_trunk_base
+                                          : options.cap_branch_bases;
       sweep.tip = options.tip == TipPosture::kOblique ? TubeTip::kObliqueCap
                                                       : TubeTip::kApex;
       const int rings = internodes * options.vertical_division + 1;
@@ -375,7 +460,8 @@ Status BuildBranchMesh(const PlantGraph& input,
       ++sum.num_skipped_axes;
       continue;
     }
-    const bool cap = axis.base_node < 0 && options.cap_trunk_base;
+    const bool cap =
+        axis.base_node < 0 ? options.cap_trunk_base : options.cap_branch_bases;
     const AxisTube tube = SampleAxis(options, cap, &ws);
     if (!options.merged && tube.num_vertices >= (1LL << 32))
       return Status::InvalidInput("plant: axis " + std::to_string(a) +

@@ -100,6 +100,7 @@ void MeshingFromSpecies(const Species& species, PlantModelOptions* o) {
   if (m.tip) FromString(*m.tip, &b.tip);
   if (m.tip_cut_angle_deg) b.tip_cut_angle_deg = *m.tip_cut_angle_deg;
   if (m.cap_trunk_base) b.cap_trunk_base = *m.cap_trunk_base;
+  if (m.cap_branch_bases) b.cap_branch_bases = *m.cap_branch_bases;
   if (m.merged) b.merged = *m.merged;
   if (m.texture_coordinates) b.texture_coordinates = *m.texture_coordinates;
   if (m.fill_missing_radii) b.fill_missing_radii = *m.fill_missing_radii;

@@ -180,7 +180,7 @@ TEST(BranchMeshTest, EveryAxisTubeHasTheFormulaCount) {
       const int rings = internodes * 3 + 1;
       int expected = tip == TipPosture::kOblique ? 2 * h * (rings - 1) + h
                                                  : 2 * h * (rings - 2) + h;
-      if (axes[a].base_node < 0) expected += h;
+      expected += h;  // every base is capped (the trunk's and branches')
       EXPECT_EQ(scene.nodes[a].mesh.num_triangles(), expected) << a;
       total += expected;
     }
@@ -189,7 +189,7 @@ TEST(BranchMeshTest, EveryAxisTubeHasTheFormulaCount) {
   }
 }
 
-TEST(BranchMeshTest, TrunkIsClosedAndBranchesHaveOneOpenBase) {
+TEST(BranchMeshTest, EveryAxisIsClosedUnlessBranchBasesAreLeftOpen) {
   const PlantGraph g = SmallTree();
   for (TipPosture tip : {TipPosture::kOblique, TipPosture::kCuspidal}) {
     for (BranchPosture posture :
@@ -208,7 +208,18 @@ TEST(BranchMeshTest, TrunkIsClosedAndBranchesHaveOneOpenBase) {
           EXPECT_LE(n, 2) << "non-manifold edge in axis " << a;
           if (n == 1) ++boundary;
         }
-        // The trunk is closed; a branch is open only at its base ring.
+        // Every axis is closed (branch bases are capped inside the bearer).
+        EXPECT_EQ(boundary, 0) << "axis " << a;
+      }
+      o.cap_branch_bases = false;
+      Scene open;
+      ASSERT_TRUE(
+          BuildBranchMesh(g, DefaultAppleSpecies(), o, &open, nullptr).ok());
+      for (size_t a = 0; a < open.nodes.size(); ++a) {
+        int boundary = 0;
+        for (const auto& [edge, n] : EdgeUses(open.nodes[a].mesh))
+          boundary += n == 1;
+        // Without branch base caps a branch is open only at its base ring.
         EXPECT_EQ(boundary, a == 0 ? 0 : 9) << "axis " << a;
       }
       if (tip == TipPosture::kOblique) {

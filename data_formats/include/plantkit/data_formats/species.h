@@ -132,6 +132,7 @@ struct MeshingParameters {
   std::optional<std::string> tip;           ///< "oblique" or "cuspidal"
   std::optional<double> tip_cut_angle_deg;  ///< [deg]
   std::optional<bool> cap_trunk_base;
+  std::optional<bool> cap_branch_bases;
   std::optional<bool> merged;
   std::optional<bool> texture_coordinates;
   std::optional<bool> fill_missing_radii;

@@ -35,20 +35,26 @@ struct BranchMeshOptions {
   /// vertex (the seam is duplicated so u runs from 0 to 1).
   int horizon_division = 12;
   /// Node bulge in [0, 1]: at every node inside an axis (not its base, not
-  /// its tip) the radius is r * (1 + convex_ratio * b(d)) with the raised
-  /// cosine b(d) = (1 + cos(pi d / w)) / 2 for d < w, 0 beyond; d is the
-  /// distance from the node in internode fractions (0 at the node, 1 at the
-  /// next node) and w = 0.25 the bulge half-width. Only cross-sections carry
-  /// the bulge, so with vertical_division < 4 only the node ring swells.
+  /// its tip) the radius is r * (1 + c * b(d)) with the raised cosine
+  /// b(d) = (1 + cos(pi d / w)) / 2 for d < w, 0 beyond; d is the distance
+  /// from the node in internode fractions (0 at the node, 1 at the next node)
+  /// and w = 0.25 the bulge half-width. c = convex_ratio * min(1, l / (8 r))
+  /// with l the shorter internode at the node and r its radius: dense nodes
+  /// (internodes under 8 radii) swell less, so the tube does not corrugate.
+  /// Only cross-sections carry the bulge, so with vertical_division < 4 only
+  /// the node ring swells.
   double convex_ratio = 0.1;
   TipPosture tip = TipPosture::kOblique;
   /// [deg] angle of the oblique cut at the tip, between the cap plane and the
   /// cross-section plane, in [0, 80). The tilt is limited so the cut never
   /// reaches the previous cross-section.
   double tip_cut_angle_deg = 30.0;
-  /// Close the base of the trunk with a flat cap (branch bases start inside
-  /// their bearing axis and stay open).
+  /// Close the base of the trunk with a flat cap.
   bool cap_trunk_base = true;
+  /// Close the base of every branch with a flat cap. A branch starts on its
+  /// bearer's axis, so the cap lies inside the bearer and does not show; it
+  /// makes every axis tube a closed surface (a per-axis volume).
+  bool cap_branch_bases = true;
   /// One scene node holding every axis ("branches") instead of one node per
   /// axis ("axis_<i>").
   bool merged = false;
@@ -97,8 +103,12 @@ long long BranchTubeTriangleCount(const BranchMeshOptions& options,
 /// The curve of an axis runs from its insertion point (the node of the
 /// bearing axis it is borne on, i.e. a point on the parent's axis, so the
 /// child starts inside its parent and no gap shows) through its nodes;
-/// consecutive coincident nodes are skipped. Cross-sections are placed on the
-/// curve with rotation-minimizing frames (double reflection, no twist); the
+/// consecutive coincident nodes are merged, and an axis left without length
+/// makes no geometry (counted in num_skipped_axes, not an error).
+/// Cross-sections are placed on the curve with rotation-minimizing frames
+/// (double reflection, no twist), tilted where two consecutive ones would
+/// cross (tight bends, short internodes on thick axes) so the tube never
+/// folds through itself; the
 /// radius is interpolated linearly between node radii (the insertion point
 /// takes the radius of the axis' first node) and swollen at nodes by
 /// convex_ratio. Normals are per vertex (analytic normals of the swept tube);
