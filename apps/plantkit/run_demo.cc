@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -210,7 +211,8 @@ int RunDemo(int argc, char** argv) {
     return Fail("demo", s);
   const BranchMeshSummary& mesh_summary = model_summary.mesh;
   Scene& scene = model.scene;
-  scene.metadata["source"] = input;
+  // The file name only: outputs must not reveal the user's directories.
+  scene.metadata["source"] = std::filesystem::path(input).filename().string();
   SceneWriteOptions write_options;
   for (const char* name : {"branches.glb", "branches.obj"}) {
     if (!(s = WriteScene(out(name), scene, write_options)).ok())

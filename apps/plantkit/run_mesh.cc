@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -274,7 +275,9 @@ int RunMesh(int argc, char** argv) {
 
   // 4. The file, then what was done.
   model.scene.metadata["generator"] = "plantkit mesh";
-  model.scene.metadata["source"] = f.input;
+  // The file name only: outputs must not reveal the user's directories.
+  model.scene.metadata["source"] =
+      std::filesystem::path(f.input).filename().string();
   model.scene.metadata["species"] = species.name;
   SceneWriteOptions write_options;
   write_options.generator = "plantkit mesh";

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -80,6 +81,13 @@ TEST(MeshCommandTest, DigitizedAppleToValidGlb) {
   EXPECT_EQ(back.nodes[0].name, "axis_0");
   // It said what it wrote.
   EXPECT_NE(r.output.find("-> " + out), std::string::npos) << r.output;
+  // The output names its input by file name, without the user's directories.
+  std::ifstream glb(out, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(glb)),
+                          std::istreambuf_iterator<char>());
+  EXPECT_NE(bytes.find("young_apple.txt"), std::string::npos);
+  EXPECT_EQ(bytes.find(fs::path(input).parent_path().string()),
+            std::string::npos);
 }
 
 TEST(MeshCommandTest, FlagsOverrideTheSpeciesFile) {
