@@ -350,6 +350,78 @@ double FitSummary::Predict(const Model& model, const double* x) const {
   return model.Evaluate(x, parameters.data(), nullptr);
 }
 
+namespace {
+
+// True when every value is finite: v * 0 is NaN exactly for NaN and +-inf.
+// Four independent sums let the loop vectorize (one long chain of adds
+// cannot be reordered without -ffast-math).
+bool AllFinite(const double* v, size_t n) {
+  double a[4] = {0.0, 0.0, 0.0, 0.0};
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (int k = 0; k < 4; ++k) a[k] += v[i + k] * 0.0;
+  for (; i < n; ++i) a[0] += v[i] * 0.0;
+  return (a[0] + a[1]) + (a[2] + a[3]) == 0.0;
+}
+
+// Minimum and maximum of finite values in one pass (false for n = 0 or a
+// value that is not finite), four lanes as above.
+bool FiniteRange(const double* v, size_t n, double* lo, double* hi) {
+  if (n == 0) return false;
+  double mn[4] = {v[0], v[0], v[0], v[0]};
+  double mx[4] = {v[0], v[0], v[0], v[0]};
+  double probe[4] = {0.0, 0.0, 0.0, 0.0};
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (int k = 0; k < 4; ++k) {
+      const double x = v[i + k];
+      mn[k] = x < mn[k] ? x : mn[k];
+      mx[k] = x > mx[k] ? x : mx[k];
+      probe[k] += x * 0.0;
+    }
+  }
+  for (; i < n; ++i) {
+    mn[0] = v[i] < mn[0] ? v[i] : mn[0];
+    mx[0] = v[i] > mx[0] ? v[i] : mx[0];
+    probe[0] += v[i] * 0.0;
+  }
+  if ((probe[0] + probe[1]) + (probe[2] + probe[3]) != 0.0) return false;
+  *lo = std::min(std::min(mn[0], mn[1]), std::min(mn[2], mn[3]));
+  *hi = std::max(std::max(mx[0], mx[1]), std::max(mx[2], mx[3]));
+  return true;
+}
+
+// Per-group weight, shifted sum and shifted sum of squares of y for integer
+// x in [lo, lo + m). The shift c_g (the group's first y) keeps the
+// within-group sum of squares free of cancellation in one pass.
+struct GroupSums {
+  std::vector<double> sw, sd, sdd, shift;
+  explicit GroupSums(int m) : sw(m, 0.0), sd(m, 0.0), sdd(m, 0.0), shift(m) {}
+
+  // False when an x is not an integer. One loop per weighting so the
+  // unweighted one carries no multiply by 1.
+  template <bool kWeighted>
+  bool Add(
+      const double* x, const double* y, const double* w, size_t n, double lo) {
+    bool integral = true;
+    for (size_t i = 0; i < n; ++i) {
+      // Truncation instead of std::floor, a libm call on baseline x86-64;
+      // x - lo is in [0, 65536).
+      const int g = static_cast<int>(x[i] - lo);
+      integral &= lo + g == x[i];
+      const double wi = kWeighted ? w[i] : 1.0;
+      if (sw[g] == 0.0) shift[g] = y[i];
+      const double e = y[i] - shift[g];
+      sw[g] += wi;
+      sd[g] += kWeighted ? wi * e : e;
+      sdd[g] += kWeighted ? wi * e * e : e * e;
+    }
+    return integral;
+  }
+};
+
+}  // namespace
+
 namespace internal {
 
 bool CollapseRepeatedX(const FitData& data,
@@ -358,36 +430,21 @@ bool CollapseRepeatedX(const FitData& data,
                        double* within_ss) {
   const size_t n = data.y.size();
   if (num_inputs != 1 || n < 8) return false;
-  double lo = data.x[0], hi = data.x[0];
-  bool integral = true;
-  for (size_t i = 0; i < n; ++i) {
-    const double v = data.x[i];
-    // Truncation instead of std::floor, which is a libm call on baseline
-    // x86-64; ranks are far below 2^31.
-    integral &= std::abs(v) < 1e9 &&
-                static_cast<double>(static_cast<std::int64_t>(v)) == v;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  if (!integral) return false;
+  double lo = 0.0, hi = 0.0;
+  if (!FiniteRange(data.x.data(), n, &lo, &hi)) return false;
+  if (!(std::abs(lo) < 1e9 && std::abs(hi) < 1e9)) return false;
   const double range = hi - lo;
   if (!(range < 65536.0) || range + 1 > 0.5 * n) return false;
   const int m = static_cast<int>(range) + 1;
-  // One pass with per-group shifts c_g (the group's first y) keeps the
-  // within-group sum of squares free of cancellation.
-  std::vector<double> sw(m, 0.0), sd(m, 0.0), sdd(m, 0.0), shift(m, 0.0);
-  const bool weighted = !data.weights.empty();
-  for (size_t i = 0; i < n; ++i) {
-    const int g = static_cast<int>(data.x[i] - lo);
-    const double w = weighted ? data.weights[i] : 1.0;
-    if (sw[g] == 0.0) shift[g] = data.y[i];
-    const double e = data.y[i] - shift[g];
-    sw[g] += w;
-    sd[g] += w * e;
-    sdd[g] += w * e * e;
-  }
+  GroupSums sums(m);
+  const bool ok =
+      data.weights.empty()
+          ? sums.Add<false>(data.x.data(), data.y.data(), nullptr, n, lo)
+          : sums.Add<true>(data.x.data(), data.y.data(), data.weights.data(), n,
+                           lo);
+  if (!ok) return false;
   int groups = 0;
-  for (int g = 0; g < m; ++g) groups += sw[g] > 0.0;
+  for (int g = 0; g < m; ++g) groups += sums.sw[g] > 0.0;
   if (2 * static_cast<size_t>(groups) > n) return false;
   double within = 0.0;
   out->x.clear();
@@ -396,32 +453,34 @@ bool CollapseRepeatedX(const FitData& data,
   out->x_name = data.x_name;
   out->y_name = data.y_name;
   for (int g = 0; g < m; ++g) {
-    if (sw[g] > 0.0) {
-      const double d = sd[g] / sw[g];
-      within += std::max(0.0, sdd[g] - d * sd[g]);
+    if (sums.sw[g] > 0.0) {
+      const double d = sums.sd[g] / sums.sw[g];
+      within += std::max(0.0, sums.sdd[g] - d * sums.sd[g]);
       out->x.push_back(lo + g);
-      out->y.push_back(shift[g] + d);
-      out->weights.push_back(sw[g]);
+      out->y.push_back(sums.shift[g] + d);
+      out->weights.push_back(sums.sw[g]);
     }
   }
+  if (!std::isfinite(within)) return false;  // overflow: fit point by point
   *within_ss = within;
   return true;
 }
 
 }  // namespace internal
 
-Status FitCurve(const Model& model,
-                const FitData& data,
-                const FitOptions& options,
-                FitSummary* summary) {
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+// Step 1: the data and options can be fitted at all (counts, finite values,
+// positive weights, bound sizes).
+Status CheckFitInput(const Model& model,
+                     int p,
+                     const FitData& data,
+                     const FitOptions& options) {
   std::string error;
   if (!options.IsValid(&error))
     return Status::InvalidInput("fit options: " + error);
-  const int p = model.NumParameters();
   const int d = model.NumInputs();
   const int n = static_cast<int>(data.y.size());
-  const std::vector<ParameterInfo> info = model.Parameters();
   if (data.x.size() != static_cast<size_t>(n) * d) {
     return Status::InvalidInput("fit data: " + std::to_string(data.x.size()) +
                                 " x values for " + std::to_string(n) +
@@ -434,20 +493,20 @@ Status FitCurve(const Model& model,
         " parameters and needs at least " + std::to_string(p + 1) +
         " observations, got " + std::to_string(n));
   }
-  // v * 0 is NaN exactly for NaN and +-inf: one vectorizable pass, and the
-  // row-by-row search only when something is wrong.
-  double probe = 0.0;
-  for (double v : data.x) probe += v * 0.0;
-  for (double v : data.y) probe += v * 0.0;
-  for (int i = 0; i < n && probe != 0.0; ++i) {
-    for (int k = 0; k < d; ++k) {
-      if (!std::isfinite(data.x[static_cast<size_t>(i) * d + k]))
+  // One vectorized probe per column, and the row-by-row search only when
+  // something is wrong.
+  if (!AllFinite(data.x.data(), data.x.size()) ||
+      !AllFinite(data.y.data(), data.y.size())) {
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < d; ++k) {
+        if (!std::isfinite(data.x[static_cast<size_t>(i) * d + k]))
+          return Status::InvalidInput("observation " + std::to_string(i + 1) +
+                                      ": " + data.x_name + " is not finite");
+      }
+      if (!std::isfinite(data.y[i]))
         return Status::InvalidInput("observation " + std::to_string(i + 1) +
-                                    ": " + data.x_name + " is not finite");
+                                    ": " + data.y_name + " is not finite");
     }
-    if (!std::isfinite(data.y[i]))
-      return Status::InvalidInput("observation " + std::to_string(i + 1) +
-                                  ": " + data.y_name + " is not finite");
   }
   if (!data.weights.empty()) {
     if (data.weights.size() != static_cast<size_t>(n))
@@ -466,7 +525,14 @@ Status FitCurve(const Model& model,
                                   std::to_string(p) + " values, got " +
                                   std::to_string(b->size()));
   }
+  return Status::Ok();
+}
 
+// Step 2: the summary's description of the problem.
+FitSummary NewSummary(const Model& model,
+                      const std::vector<ParameterInfo>& info,
+                      const FitData& data,
+                      const FitOptions& options) {
   FitSummary s;
   s.model = model.Name();
   s.formula = model.Formula();
@@ -476,89 +542,160 @@ Status FitCurve(const Model& model,
     s.parameter_names.push_back(pi.name);
     s.parameter_units.push_back(pi.unit);
   }
-  s.n = n;
-  s.num_parameters = p;
-  s.dof = n - p;
+  s.n = static_cast<int>(data.y.size());
+  s.num_parameters = static_cast<int>(info.size());
+  s.dof = s.n - s.num_parameters;
   s.confidence_level = options.confidence_level;
   s.loss = options.loss;
+  return s;
+}
 
-  // Repeated x (ranks are small integers) collapse exactly into their
-  // weighted means for plain least squares: sum w (y - f)^2 = sum_g W_g
-  // (ybar_g - f(x_g))^2 + sum w (y - ybar_g)^2, so the solver sees a few
-  // dozen points whatever n is. Not with a robust loss (it acts per point).
+// The observations the solver sees: the data, or its repeated x collapsed
+// into weighted means (step 3), with sqrt of the weights.
+struct WorkingData {
+  const Model& model;
+  const FitData& data;  // as given
   FitData collapsed;
-  double within_ss = 0.0;
-  const bool use_collapsed =
-      options.loss == LossType::kNone &&
-      internal::CollapseRepeatedX(data, d, &collapsed, &within_ss);
-  const FitData& wd = use_collapsed ? collapsed : data;
-  const int nw = static_cast<int>(wd.y.size());
-  std::vector<double> start = options.initial_parameters;
-  if (start.empty()) {
-    if (!model.InitialGuess(wd.x, wd.y, &start, &error))
-      return Status::InvalidInput("model '" + model.Name() +
-                                  "': no starting values: " + error);
-  } else if (start.size() != static_cast<size_t>(p)) {
-    return Status::InvalidInput("fit options: initial_parameters needs " +
-                                std::to_string(p) + " values, got " +
-                                std::to_string(start.size()));
-  }
-  // Clamp the start inside the bounds (Ceres requires a feasible start).
-  for (int k = 0; k < p; ++k) {
-    if (!options.lower_bounds.empty() && start[k] < options.lower_bounds[k])
-      start[k] = options.lower_bounds[k];
-    if (!options.upper_bounds.empty() && start[k] > options.upper_bounds[k])
-      start[k] = options.upper_bounds[k];
-  }
-  s.initial_parameters = start;
-
+  bool use_collapsed = false;
+  double within_ss = 0.0;  // sum of squares inside the collapsed groups
   std::vector<double> sqrt_w;
-  if (!wd.weights.empty()) {
-    sqrt_w.resize(nw);
-    for (int i = 0; i < nw; ++i) sqrt_w[i] = std::sqrt(wd.weights[i]);
-  }
-  auto residuals_at = [&](const std::vector<double>& params,
-                          std::vector<double>* r, Eigen::MatrixXd* jac) {
-    r->resize(nw);
+  int p = 0;
+
+  WorkingData(const Model& m, const FitData& d, int num_parameters)
+      : model(m), data(d), p(num_parameters) {}
+  const FitData& wd() const { return use_collapsed ? collapsed : data; }
+  int nw() const { return static_cast<int>(wd().y.size()); }
+
+  // r = sqrt(w) (y - f(x; params)), jac = sqrt(w) df/dp (n x p).
+  void Residuals(const std::vector<double>& params,
+                 std::vector<double>* r,
+                 Eigen::MatrixXd* jac) const {
+    const FitData& w = wd();
+    const int n = nw();
+    r->resize(n);
     std::vector<double> j_rowmajor;
-    if (jac) j_rowmajor.resize(static_cast<size_t>(nw) * p);
-    model.EvaluateMany(nw, wd.x.data(), params.data(), r->data(),
+    if (jac) j_rowmajor.resize(static_cast<size_t>(n) * p);
+    model.EvaluateMany(n, w.x.data(), params.data(), r->data(),
                        jac ? j_rowmajor.data() : nullptr);
-    for (int i = 0; i < nw; ++i) {
-      const double w = sqrt_w.empty() ? 1.0 : sqrt_w[i];
-      (*r)[i] = w * (wd.y[i] - (*r)[i]);
+    for (int i = 0; i < n; ++i) {
+      const double sw = sqrt_w.empty() ? 1.0 : sqrt_w[i];
+      (*r)[i] = sw * (w.y[i] - (*r)[i]);
     }
     if (jac) {
       *jac =
           Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                   Eigen::RowMajor>>(j_rowmajor.data(), nw, p);
+                                   Eigen::RowMajor>>(j_rowmajor.data(), n, p);
       if (!sqrt_w.empty())
         *jac =
-            Eigen::Map<const Eigen::VectorXd>(sqrt_w.data(), nw).asDiagonal() *
+            Eigen::Map<const Eigen::VectorXd>(sqrt_w.data(), n).asDiagonal() *
             *jac;
     }
-  };
-
-  std::vector<double> r;
-  double loss_scale = options.loss_scale;
-  if (options.loss != LossType::kNone && !(loss_scale > 0.0)) {
-    residuals_at(start, &r, nullptr);
-    std::vector<double> a(nw);
-    for (int i = 0; i < nw; ++i) a[i] = std::abs(r[i]);
-    loss_scale = 1.345 * 1.4826 * Median(a);
-    if (!(loss_scale > 0.0) || !std::isfinite(loss_scale)) loss_scale = 1.0;
   }
-  s.loss_scale = options.loss == LossType::kNone ? 0.0 : loss_scale;
+};
 
+// Step 3. Repeated x (ranks are small integers) collapse exactly into their
+// weighted means for plain least squares: sum w (y - f)^2 = sum_g W_g
+// (ybar_g - f(x_g))^2 + sum w (y - ybar_g)^2, so the solver sees a few
+// dozen points whatever n is. Not with a robust loss (it acts per point).
+void PrepareWorkingData(const FitOptions& options, WorkingData* w) {
+  w->use_collapsed = options.loss == LossType::kNone &&
+                     internal::CollapseRepeatedX(w->data, w->model.NumInputs(),
+                                                 &w->collapsed, &w->within_ss);
+  const FitData& wd = w->wd();
+  if (!wd.weights.empty()) {
+    w->sqrt_w.resize(wd.weights.size());
+    for (size_t i = 0; i < wd.weights.size(); ++i)
+      w->sqrt_w[i] = std::sqrt(wd.weights[i]);
+  }
+}
+
+// Step 4: starting values, from the options or the model, clamped inside
+// the bounds (Ceres requires a feasible start).
+Status StartingValues(const WorkingData& w,
+                      const FitOptions& options,
+                      std::vector<double>* start) {
+  *start = options.initial_parameters;
+  std::string error;
+  if (start->empty()) {
+    if (!w.model.InitialGuess(w.wd().x, w.wd().y, start, &error))
+      return Status::InvalidInput("model '" + w.model.Name() +
+                                  "': no starting values: " + error);
+  } else if (start->size() != static_cast<size_t>(w.p)) {
+    return Status::InvalidInput("fit options: initial_parameters needs " +
+                                std::to_string(w.p) + " values, got " +
+                                std::to_string(start->size()));
+  }
+  for (int k = 0; k < w.p; ++k) {
+    if (!options.lower_bounds.empty() && (*start)[k] < options.lower_bounds[k])
+      (*start)[k] = options.lower_bounds[k];
+    if (!options.upper_bounds.empty() && (*start)[k] > options.upper_bounds[k])
+      (*start)[k] = options.upper_bounds[k];
+  }
+  return Status::Ok();
+}
+
+// 1.345 x the robust residual scale (1.4826 MAD) of r; may be 0 or NaN.
+double AutomaticLossScale(const std::vector<double>& r) {
+  std::vector<double> a(r.size());
+  for (size_t i = 0; i < r.size(); ++i) a[i] = std::abs(r[i]);
+  return 1.345 * 1.4826 * Median(a);
+}
+
+bool HasFiniteBound(const FitOptions& options) {
+  for (const auto* b : {&options.lower_bounds, &options.upper_bounds})
+    for (double v : *b)
+      if (std::isfinite(v)) return true;
+  return false;
+}
+
+// Step 5a: a law linear in its parameters, plain least squares, no bounds:
+// the minimum of |sqrt(w) (y - J p)|^2 in one Householder QR of the design
+// matrix J (its Jacobian, the same at every p). Fills parameters, costs and
+// the solver fields as Ceres would.
+void SolveLinear(const WorkingData& w,
+                 const std::vector<double>& start,
+                 FitSummary* s) {
+  std::vector<double> r;
+  Eigen::MatrixXd jac;
+  w.Residuals(start, &r, &jac);
+  const Eigen::Map<const Eigen::VectorXd> r0(r.data(), r.size());
+  s->initial_cost = 0.5 * r0.squaredNorm();
+  // r(start) = sqrt(w) y - J start, so the step from start solves J dp = r0;
+  // solving for the step keeps the start's digits where it is already right.
+  const Eigen::VectorXd dp = jac.colPivHouseholderQr().solve(r0);
+  std::vector<double> params = start;
+  for (int k = 0; k < w.p; ++k) params[k] += dp[k];
+  w.Residuals(params, &r, nullptr);
+  double cost = 0.0;
+  for (double v : r) cost += v * v;
+  s->parameters = params;
+  s->final_cost = 0.5 * cost;
+  s->iterations = 0;
+  s->termination = "CONVERGENCE";
+  s->message =
+      "linear in its parameters: solved directly (Householder QR of the "
+      "design matrix)";
+  s->converged = dp.allFinite() && std::isfinite(cost);
+}
+
+// Step 5b: Levenberg-Marquardt with Ceres (dense QR), one residual block for
+// plain least squares, one per point with a robust loss.
+void SolveWithCeres(const WorkingData& w,
+                    const FitOptions& options,
+                    double loss_scale,
+                    const std::vector<double>& start,
+                    FitSummary* s) {
+  const FitData& wd = w.wd();
+  const int nw = w.nw();
+  const int p = w.p;
   std::vector<double> params = start;
   ceres::Problem::Options problem_options;
   problem_options.enable_fast_removal = false;
   ceres::Problem problem(problem_options);
   if (options.loss == LossType::kNone) {
-    problem.AddResidualBlock(new BatchCost(model, wd, 0, nw, sqrt_w), nullptr,
-                             params.data());
+    problem.AddResidualBlock(new BatchCost(w.model, wd, 0, nw, w.sqrt_w),
+                             nullptr, params.data());
   } else {
-    // A robust loss acts on each residual, so each point is its own block.
     for (int i = 0; i < nw; ++i) {
       ceres::LossFunction* loss = nullptr;
       switch (options.loss) {
@@ -574,7 +711,7 @@ Status FitCurve(const Model& model,
         case LossType::kNone:
           break;
       }
-      problem.AddResidualBlock(new BatchCost(model, wd, i, 1, sqrt_w), loss,
+      problem.AddResidualBlock(new BatchCost(w.model, wd, i, 1, w.sqrt_w), loss,
                                params.data());
     }
   }
@@ -600,63 +737,83 @@ Status FitCurve(const Model& model,
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);
 
-  s.parameters = params;
-  s.termination = ceres::TerminationTypeToString(cs.termination_type);
-  s.message = cs.message;
-  s.iterations = static_cast<int>(cs.iterations.size()) - 1;
-  s.initial_cost = cs.initial_cost;
-  s.final_cost = cs.final_cost;
-  s.converged =
+  s->parameters = params;
+  s->termination = ceres::TerminationTypeToString(cs.termination_type);
+  s->message = cs.message;
+  s->iterations = static_cast<int>(cs.iterations.size()) - 1;
+  s->initial_cost = cs.initial_cost;
+  s->final_cost = cs.final_cost;
+  s->converged =
       cs.termination_type == ceres::CONVERGENCE && cs.IsSolutionUsable();
   if (cs.termination_type == ceres::NO_CONVERGENCE) {
-    s.message = "did not converge in " + std::to_string(s.iterations) +
-                " iterations: " + cs.message;
+    s->message = "did not converge in " + std::to_string(s->iterations) +
+                 " iterations: " + cs.message;
   }
+}
 
-  // Statistics at the solution from our own evaluation (no loss applied).
-  Eigen::MatrixXd jac;
-  residuals_at(params, &r, &jac);
-  double rss = within_ss;  // 0 unless repeated x were collapsed
-  for (double v : r) rss += v * v;
-  s.rss = rss;
-  if (!std::isfinite(rss)) s.converged = false;
-  const double s2 = rss / s.dof;
-  s.residual_std_error = std::sqrt(s2);
+// Step 6: RSS, residual standard error, R^2, log-likelihood, AIC, BIC at the
+// solution from our own evaluation (no loss applied). `r` receives the
+// weighted residuals of the working data, `jac` its Jacobian.
+void GoodnessOfFit(const WorkingData& w,
+                   std::vector<double>* r,
+                   Eigen::MatrixXd* jac,
+                   FitSummary* s) {
+  const FitData& wd = w.wd();
+  const int nw = w.nw();
+  const int n = s->n;
+  const int p = w.p;
+  w.Residuals(s->parameters, r, jac);
+  double rss = w.within_ss;  // 0 unless repeated x were collapsed
+  for (double v : *r) rss += v * v;
+  s->rss = rss;
+  if (!std::isfinite(rss)) s->converged = false;
+  s->residual_std_error = std::sqrt(rss / s->dof);
   // SST about the weighted mean; with collapsed ranks it follows exactly
   // from the group means: SST = within + sum_g W_g (ybar_g - ybar)^2.
   double sum_log_w = 0.0, wsum = 0.0, wy = 0.0;
   for (int i = 0; i < nw; ++i) {
-    const double w = wd.weights.empty() ? 1.0 : wd.weights[i];
-    wsum += w;
-    wy += w * wd.y[i];
+    const double wi = wd.weights.empty() ? 1.0 : wd.weights[i];
+    wsum += wi;
+    wy += wi * wd.y[i];
   }
-  if (!data.weights.empty()) {
-    for (int i = 0; i < n; ++i) sum_log_w += std::log(data.weights[i]);
+  if (!w.data.weights.empty()) {
+    for (int i = 0; i < n; ++i) sum_log_w += std::log(w.data.weights[i]);
   }
   const double ybar = wy / wsum;
-  double sst = within_ss;
+  double sst = w.within_ss;
   for (int i = 0; i < nw; ++i) {
-    const double w = wd.weights.empty() ? 1.0 : wd.weights[i];
-    sst += w * (wd.y[i] - ybar) * (wd.y[i] - ybar);
+    const double wi = wd.weights.empty() ? 1.0 : wd.weights[i];
+    sst += wi * (wd.y[i] - ybar) * (wd.y[i] - ybar);
   }
-  s.r2 = sst > 0.0 ? 1.0 - rss / sst : kNaN;
-  s.log_likelihood =
+  s->r2 = sst > 0.0 ? 1.0 - rss / sst : kNaN;
+  s->log_likelihood =
       -0.5 * n * (std::log(2.0 * M_PI) + 1.0 - std::log(n) + std::log(rss)) +
       0.5 * sum_log_w;
-  s.aic = -2.0 * s.log_likelihood + 2.0 * (p + 1);
-  s.bic = -2.0 * s.log_likelihood + std::log(n) * (p + 1);
+  s->aic = -2.0 * s->log_likelihood + 2.0 * (p + 1);
+  s->bic = -2.0 * s->log_likelihood + std::log(n) * (p + 1);
+}
 
-  // Covariance (J^T J)^-1 s^2 from the SVD of the column-scaled Jacobian;
-  // scaling keeps badly scaled parameters (NIST Misra1b, Bennett5) from
-  // looking singular.
-  double variance = options.scale_covariance ? s2 : 1.0;
+// Step 7: covariance (J^T J)^-1 s^2 from the SVD of the column-scaled
+// Jacobian (scaling keeps badly scaled parameters, NIST Misra1b, Bennett5,
+// from looking singular), standard errors, Wald intervals, correlation; a
+// rank-deficient Jacobian makes the fit not a result.
+void Covariance(const WorkingData& w,
+                const FitOptions& options,
+                double loss_scale,
+                const std::vector<double>& r,
+                Eigen::MatrixXd jac,
+                FitSummary* s) {
+  const FitData& wd = w.wd();
+  const int nw = w.nw();
+  const int p = w.p;
+  const std::vector<double>& params = s->parameters;
+  double variance = options.scale_covariance ? s->rss / s->dof : 1.0;
   if (options.loss != LossType::kNone) {
     // Robust fit: rows weighted by rho'(s) as in IRLS; an approximation.
     double wrss = 0.0;
     for (int i = 0; i < nw; ++i) {
       const double sq = r[i] * r[i];
       double rho[3];
-      const double a2 = loss_scale * loss_scale;
       switch (options.loss) {
         case LossType::kHuber:
           ceres::HuberLoss(loss_scale).Evaluate(sq, rho);
@@ -671,20 +828,19 @@ Status FitCurve(const Model& model,
           rho[1] = 1.0;
           break;
       }
-      (void)a2;
-      const double w = std::max(rho[1], 0.0);
-      jac.row(i) *= std::sqrt(w);
-      wrss += w * sq;
+      const double wi = std::max(rho[1], 0.0);
+      jac.row(i) *= std::sqrt(wi);
+      wrss += wi * sq;
     }
-    if (options.scale_covariance) variance = wrss / s.dof;
-    s.covariance_message =
+    if (options.scale_covariance) variance = wrss / s->dof;
+    s->covariance_message =
         "robust fit: standard errors are approximate (IRLS weights)";
   }
   Eigen::VectorXd col = jac.colwise().norm().transpose();
   std::vector<std::string> degenerate;
   for (int k = 0; k < p; ++k) {
     if (!(col[k] > 0.0) || !std::isfinite(col[k])) {
-      degenerate.push_back(s.parameter_names[k]);
+      degenerate.push_back(s->parameter_names[k]);
       col[k] = 1.0;
     }
   }
@@ -693,21 +849,22 @@ Status FitCurve(const Model& model,
   // exp(-b2 x) ~ 0); column scaling alone would hide it.
   double y_norm = 0.0;
   for (int i = 0; i < nw; ++i) {
-    const double w = sqrt_w.empty() ? 1.0 : sqrt_w[i];
-    y_norm += w * w * wd.y[i] * wd.y[i];
+    const double sw = w.sqrt_w.empty() ? 1.0 : w.sqrt_w[i];
+    y_norm += sw * sw * wd.y[i] * wd.y[i];
   }
   y_norm = std::sqrt(y_norm);
   for (int k = 0; k < p; ++k) {
     if (params[k] != 0.0 && degenerate.size() < static_cast<size_t>(p) &&
         col[k] * std::abs(params[k]) < 1e-10 * y_norm &&
-        std::find(degenerate.begin(), degenerate.end(), s.parameter_names[k]) ==
-            degenerate.end()) {
-      degenerate.push_back(s.parameter_names[k]);
+        std::find(degenerate.begin(), degenerate.end(),
+                  s->parameter_names[k]) == degenerate.end()) {
+      degenerate.push_back(s->parameter_names[k]);
     }
   }
   const Eigen::MatrixXd js = jac * col.cwiseInverse().asDiagonal();
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;
-  bool regular = degenerate.empty() && js.allFinite();
+  // Fewer (collapsed) observations than parameters: J cannot have rank p.
+  bool regular = degenerate.empty() && js.allFinite() && nw >= p;
   if (regular) {
     svd.compute(js, Eigen::ComputeThinV);
     const Eigen::VectorXd& sv = svd.singularValues();
@@ -717,79 +874,126 @@ Status FitCurve(const Model& model,
       // parameters that cannot be told apart.
       const Eigen::VectorXd v = svd.matrixV().col(p - 1);
       for (int k = 0; k < p; ++k) {
-        if (std::abs(v[k]) > 0.3) degenerate.push_back(s.parameter_names[k]);
+        if (std::abs(v[k]) > 0.3) degenerate.push_back(s->parameter_names[k]);
       }
     }
   }
-  s.std_errors.assign(p, kNaN);
-  s.confidence_intervals.assign(p, {kNaN, kNaN});
-  s.covariance = Eigen::MatrixXd::Constant(p, p, kNaN);
-  s.correlation = Eigen::MatrixXd::Constant(p, p, kNaN);
-  if (regular) {
-    const Eigen::VectorXd inv_sv2 =
-        svd.singularValues().array().square().inverse();
-    const Eigen::MatrixXd& v = svd.matrixV();
-    Eigen::MatrixXd c = v * inv_sv2.asDiagonal() * v.transpose();
-    c = col.cwiseInverse().asDiagonal() * c * col.cwiseInverse().asDiagonal();
-    s.covariance = variance * c;
-    const double t = StudentTQuantile(options.confidence_level, s.dof);
-    for (int k = 0; k < p; ++k) {
-      s.std_errors[k] = std::sqrt(s.covariance(k, k));
-      s.confidence_intervals[k] = {params[k] - t * s.std_errors[k],
-                                   params[k] + t * s.std_errors[k]};
-    }
-    for (int a = 0; a < p; ++a)
-      for (int b = 0; b < p; ++b)
-        s.correlation(a, b) = c(a, b) / std::sqrt(c(a, a) * c(b, b));
-    s.covariance_ok = true;
-    for (int k = 0; k < p; ++k) {
-      const bool at_lower =
-          !options.lower_bounds.empty() && params[k] == options.lower_bounds[k];
-      const bool at_upper =
-          !options.upper_bounds.empty() && params[k] == options.upper_bounds[k];
-      if (at_lower || at_upper) {
-        s.covariance_message += (s.covariance_message.empty() ? "" : "; ") +
-                                s.parameter_names[k] +
-                                " is at its bound: its standard error ignores "
-                                "the bound";
-      }
-    }
-  } else {
+  s->std_errors.assign(p, kNaN);
+  s->confidence_intervals.assign(p, {kNaN, kNaN});
+  s->covariance = Eigen::MatrixXd::Constant(p, p, kNaN);
+  s->correlation = Eigen::MatrixXd::Constant(p, p, kNaN);
+  if (!regular) {
     std::string names;
     for (const std::string& k : degenerate)
       names += (names.empty() ? "" : ", ") + k;
-    s.covariance_message = "Jacobian is rank deficient at the solution (" +
-                           names + " not identifiable): no covariance";
-    if (s.converged) {
+    s->covariance_message = "Jacobian is rank deficient at the solution (" +
+                            names + " not identifiable): no covariance";
+    if (s->converged) {
       // A flat direction at the end means the point is not a regular
       // minimum (BoxBOD from start 1): not a result.
-      s.converged = false;
-      s.termination = "RANK_DEFICIENT";
-      s.message = s.covariance_message;
+      s->converged = false;
+      s->termination = "RANK_DEFICIENT";
+      s->message = s->covariance_message;
+    }
+    return;
+  }
+  const Eigen::VectorXd inv_sv2 =
+      svd.singularValues().array().square().inverse();
+  const Eigen::MatrixXd& v = svd.matrixV();
+  Eigen::MatrixXd c = v * inv_sv2.asDiagonal() * v.transpose();
+  c = col.cwiseInverse().asDiagonal() * c * col.cwiseInverse().asDiagonal();
+  s->covariance = variance * c;
+  const double t = StudentTQuantile(options.confidence_level, s->dof);
+  for (int k = 0; k < p; ++k) {
+    s->std_errors[k] = std::sqrt(s->covariance(k, k));
+    s->confidence_intervals[k] = {params[k] - t * s->std_errors[k],
+                                  params[k] + t * s->std_errors[k]};
+  }
+  for (int a = 0; a < p; ++a)
+    for (int b = 0; b < p; ++b)
+      s->correlation(a, b) = c(a, b) / std::sqrt(c(a, a) * c(b, b));
+  s->covariance_ok = true;
+  for (int k = 0; k < p; ++k) {
+    const bool at_lower =
+        !options.lower_bounds.empty() && params[k] == options.lower_bounds[k];
+    const bool at_upper =
+        !options.upper_bounds.empty() && params[k] == options.upper_bounds[k];
+    if (at_lower || at_upper) {
+      s->covariance_message += (s->covariance_message.empty() ? "" : "; ") +
+                               s->parameter_names[k] +
+                               " is at its bound: its standard error ignores "
+                               "the bound";
     }
   }
-  if (options.loss != LossType::kNone && !(options.loss_scale > 0.0) &&
-      s.converged) {
+}
+
+// Steps 5-7 from one start and loss scale; `r` receives the residuals at
+// the solution.
+void SolveAndDescribe(const WorkingData& w,
+                      const FitOptions& options,
+                      double loss_scale,
+                      const std::vector<double>& start,
+                      std::vector<double>* r,
+                      FitSummary* s) {
+  s->initial_parameters = start;
+  s->loss_scale = options.loss == LossType::kNone ? 0.0 : loss_scale;
+  const bool direct =
+      options.direct_linear_solve && w.model.IsLinearInParameters() &&
+      options.loss == LossType::kNone && !HasFiniteBound(options);
+  if (direct) {
+    SolveLinear(w, start, s);
+  } else {
+    SolveWithCeres(w, options, loss_scale, start, s);
+  }
+  Eigen::MatrixXd jac;
+  GoodnessOfFit(w, r, &jac, s);
+  Covariance(w, options, loss_scale, *r, std::move(jac), s);
+}
+
+}  // namespace
+
+Status FitCurve(const Model& model,
+                const FitData& data,
+                const FitOptions& options,
+                FitSummary* summary) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<ParameterInfo> info = model.Parameters();
+  const int p = static_cast<int>(info.size());
+  Status st = CheckFitInput(model, p, data, options);
+  if (!st.ok()) return st;
+  FitSummary s = NewSummary(model, info, data, options);
+  WorkingData w(model, data, p);
+  PrepareWorkingData(options, &w);
+  std::vector<double> start;
+  st = StartingValues(w, options, &start);
+  if (!st.ok()) return st;
+
+  std::vector<double> r;
+  double loss_scale = options.loss_scale;
+  const bool auto_scale =
+      options.loss != LossType::kNone && !(loss_scale > 0.0);
+  if (auto_scale) {
+    w.Residuals(start, &r, nullptr);
+    loss_scale = AutomaticLossScale(r);
+    if (!(loss_scale > 0.0) || !std::isfinite(loss_scale)) loss_scale = 1.0;
+  }
+  SolveAndDescribe(w, options, loss_scale, start, &r, &s);
+  if (auto_scale && s.converged) {
     // The automatic scale came from residuals at the start, inflated by the
     // very outliers the loss is for; re-estimate it at the robust solution
-    // and solve once more from there.
-    std::vector<double> a(nw);
-    for (int i = 0; i < nw; ++i) a[i] = std::abs(r[i]);
-    const double scale = 1.345 * 1.4826 * Median(a);
-    if (scale > 0.0 && std::isfinite(scale)) {
-      FitOptions again = options;
-      again.initial_parameters = params;
-      again.loss_scale = scale;
-      FitSummary second;
-      Status st = FitCurve(model, data, again, &second);
-      if (st.ok() && second.converged) {
+    // and solve once more from there (once: this is the last pass).
+    const double scale = AutomaticLossScale(r);
+    FitSummary second = NewSummary(model, info, data, options);
+    std::vector<double> again = s.parameters;
+    FitOptions bounded = options;
+    bounded.initial_parameters = again;
+    if (scale > 0.0 && std::isfinite(scale) &&
+        StartingValues(w, bounded, &again).ok()) {
+      SolveAndDescribe(w, options, scale, again, &r, &second);
+      if (second.converged) {
         second.initial_parameters = s.initial_parameters;
         second.iterations += s.iterations;
-        second.time_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-                .count();
-        *summary = std::move(second);
-        return Status::Ok();
+        s = std::move(second);
       }
     }
   }

@@ -48,6 +48,13 @@ struct FitOptions {
   double function_tolerance = std::numeric_limits<double>::epsilon();
   double gradient_tolerance = std::numeric_limits<double>::epsilon();
   double parameter_tolerance = std::numeric_limits<double>::epsilon();
+  /// Laws linear in their parameters (Model::IsLinearInParameters: quadratic,
+  /// linear) fitted without a robust loss or finite bounds are solved
+  /// directly, one Householder QR of the design matrix, instead of by
+  /// Levenberg-Marquardt; the summary is the same (parameters, standard
+  /// errors, intervals, AIC, ... agree with the iterative path to 1e-10),
+  /// with iterations = 0. false forces the iterative path.
+  bool direct_linear_solve = true;
   /// Coverage of the confidence intervals, in (0, 1).
   double confidence_level = 0.95;
   /// Scale the covariance by the residual variance s^2 = RSS/(n - p) (the
