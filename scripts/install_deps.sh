@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libceres-dev libpcl-dev libflann-dev liblz4-dev libcgal-dev libtinygltf-dev
   libusb-1.0-0-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-  clang-14 libclang-rt-14-dev python3 python3-numpy python3-scipy
+  libtinyxml2-dev clang-14 libclang-rt-14-dev python3 python3-numpy python3-scipy
 )
 # Node.js may come from outside Debian (with its own npm); only ask Debian for it when absent.
 command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)

@@ -35,5 +35,54 @@ int Fail(const std::string& command, const Status& status) {
   }
 }
 
+void AddSketchOptions(CLI::App& app, ReadPlantOptions* o, SketchFlags* flags) {
+  app.add_option(
+         "--scale", o->sketch.scale,
+         "sketch: metres per SVG user unit (or per JSON unit); default: the "
+         "file's data-scale / scale")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag(
+      "--flat", [o](int64_t) { o->lift_sketch = false; },
+      "sketch: keep the flat skeleton in the x-z plane (no 3D lift)");
+  app.add_option("--sketch-seed", o->lift.seed,
+                 "sketch: seed of the random turns")
+      ->capture_default_str();
+  app.add_option(
+         "--random-share", o->lift.random_share,
+         "sketch: share of branches turned at random after even spacing")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--random-bound-deg", o->lift.random_bound_deg,
+                 "sketch: bound of the random turn [deg]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 180.0));
+  app.add_option("--attach-tolerance", o->sketch_skeleton.attach_tolerance,
+                 "sketch: [m] how far a stroke may start from its bearer (0 = "
+                 "3% of the sketch)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--colour-type", flags->colour_types,
+                 "sketch: stroke colour to branch type, e.g. '#8b4513=trunk' "
+                 "(repeatable)");
+}
+
+Status FinishSketchOptions(const SketchFlags& flags, ReadPlantOptions* o) {
+  for (const std::string& item : flags.colour_types) {
+    const size_t eq = item.find('=');
+    std::string colour;
+    BranchType type;
+    std::string name = eq == std::string::npos ? "" : item.substr(eq + 1);
+    for (char& c : name) c = c == '-' ? '_' : c;
+    if (eq == std::string::npos ||
+        !NormalizeSketchColour(item.substr(0, eq), &colour) ||
+        !FromString(name, &type)) {
+      return Status::InvalidInput(
+          "--colour-type '" + item +
+          "': expected COLOUR=BRANCH_TYPE, e.g. '#8b4513=trunk'");
+    }
+    o->sketch.colour_types[colour] = type;
+  }
+  return Status::Ok();
+}
+
 }  // namespace cli
 }  // namespace plantkit

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "plantkit/data_formats/status.h"
+#include "plantkit/reconstruct/read_plant.h"
 
 namespace plantkit {
 namespace cli {
@@ -21,6 +22,20 @@ bool ParseArgs(CLI::App& app, int argc, char** argv, int* exit_code);
 /// Prints "plantkit <command>: <message>" to stderr and returns the exit code
 /// for the status: 2 for bad input or a missing file, 1 otherwise, 0 when ok.
 int Fail(const std::string& command, const Status& status);
+
+/// The options of sketch inputs (.svg, .sketch.json) shared by every command
+/// that reads a plant: --scale, --flat, --sketch-seed, --random-share,
+/// --random-bound-deg, --attach-tolerance, --colour-type. Call
+/// FinishSketchOptions after parsing.
+struct SketchFlags {
+  std::vector<std::string> colour_types;  ///< "#rrggbb=branch_type"
+};
+void AddSketchOptions(CLI::App& app,
+                      ReadPlantOptions* options,
+                      SketchFlags* flags);
+/// Applies what AddSketchOptions could not bind directly; a bad value is bad
+/// input naming the flag.
+Status FinishSketchOptions(const SketchFlags& flags, ReadPlantOptions* options);
 
 }  // namespace cli
 }  // namespace plantkit

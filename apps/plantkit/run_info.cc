@@ -34,7 +34,7 @@ Status Classify(const std::string& path, FileKind* kind) {
     *kind = FileKind::kMesh;
     return Status::Ok();
   }
-  if (ext == "txt" || ext == "mtg" || ext == "json") {
+  if (ext == "txt" || ext == "mtg" || ext == "json" || ext == "svg") {
     *kind = FileKind::kPlant;
     return Status::Ok();
   }
@@ -82,10 +82,10 @@ std::string Fixed(double value, int digits) {
   return s.str();
 }
 
-int InfoPlant(const std::string& path, bool json) {
+int InfoPlant(const std::string& path, bool json, const ReadPlantOptions& read_options) {
   PlantGraph graph;
   ReadPlantSummary summary;
-  Status status = ReadPlant(path, ReadPlantOptions(), &graph, &summary);
+  Status status = ReadPlant(path, read_options, &graph, &summary);
   if (!status.ok()) return Fail(kCommand, status);
   const int nodes = graph.size();
   const int axes = graph.empty() ? 0 : static_cast<int>(graph.Axes().size());
@@ -162,12 +162,19 @@ int RunInfo(int argc, char** argv) {
   app.add_option("FILE", input, "plant or mesh file")->required();
   app.add_flag("--json", json, "print one JSON object to stdout");
   int exit_code = kExitOk;
+  ReadPlantOptions read_options;
+  SketchFlags sketch_flags;
+  AddSketchOptions(app, &read_options, &sketch_flags);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
+  {
+    const Status sketch_status = FinishSketchOptions(sketch_flags, &read_options);
+    if (!sketch_status.ok()) return Fail(kCommand, sketch_status);
+  }
 
   FileKind kind;
   Status status = Classify(input, &kind);
   if (!status.ok()) return Fail(kCommand, status);
-  return kind == FileKind::kPlant ? InfoPlant(input, json)
+  return kind == FileKind::kPlant ? InfoPlant(input, json, read_options)
                                   : InfoMesh(input, json);
 }
 

@@ -37,6 +37,9 @@ int RunMeasure(int argc, char** argv) {
   app.add_option("--leaf-factor", leaf_factor,
                  "factor from the feature to degrees (0.1 for tenths)");
   int exit_code = 0;
+  ReadPlantOptions read_options;
+  SketchFlags sketch_flags;
+  AddSketchOptions(app, &read_options, &sketch_flags);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
   if (what != "internode-length" && what != "leaf-inclination")
     return Fail("measure", Status::InvalidInput(
@@ -59,7 +62,11 @@ int RunMeasure(int argc, char** argv) {
   }
   options.length_unit_name = unit;
   PlantGraph plant;
-  Status st = ReadPlant(plant_path, ReadPlantOptions(), &plant);
+  {
+    const Status sketch_status = FinishSketchOptions(sketch_flags, &read_options);
+    if (!sketch_status.ok()) return Fail("measure", sketch_status);
+  }
+  Status st = ReadPlant(plant_path, read_options, &plant);
   if (!st.ok()) return Fail("measure", st);
   MeasurementTable table;
   st = what == "leaf-inclination"

@@ -224,6 +224,9 @@ int RunMesh(int argc, char** argv) {
   MeshFlags f;
   AddFlags(app, &f);
   int exit_code = kExitOk;
+  ReadPlantOptions read_options;
+  SketchFlags sketch_flags;
+  AddSketchOptions(app, &read_options, &sketch_flags);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
 
   const std::string ext = FileExtension(f.output);
@@ -251,7 +254,9 @@ int RunMesh(int argc, char** argv) {
   // 2. The plant.
   PlantGraph plant;
   ReadPlantSummary read_summary;
-  status = ReadPlant(f.input, ReadPlantOptions(), &plant, &read_summary);
+  status = FinishSketchOptions(sketch_flags, &read_options);
+  if (!status.ok()) return Fail(kCommand, status);
+  status = ReadPlant(f.input, read_options, &plant, &read_summary);
   if (!status.ok()) return Fail(kCommand, About(f.input, status));
 
   // 3. The pipeline, with a progress bar on a terminal.

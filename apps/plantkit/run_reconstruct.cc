@@ -54,6 +54,7 @@ int RunReconstruct(int argc, char** argv) {
   bool no_keep_branch_nodes = false;
   bool ply_binary = false;
   bool json_output = false;
+  SketchFlags sketch_flags;
   app.add_option("INPUT", input, "plant file: " + ReadPlantExtensions())
       ->required();
   app.add_option("-o,--output", output, "output file: .json, .mtg or .ply")
@@ -97,6 +98,7 @@ int RunReconstruct(int argc, char** argv) {
   app.add_flag("--ply-binary", ply_binary,
                "write PLY as binary_little_endian (default ascii)");
   app.add_flag("--json", json_output, "print a JSON summary to stdout");
+  AddSketchOptions(app, &read_options, &sketch_flags);
 
   int exit_code = kExitOk;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
@@ -114,7 +116,9 @@ int RunReconstruct(int argc, char** argv) {
 
   PlantGraph graph;
   ReadPlantSummary read_summary;
-  Status status = ReadPlant(input, read_options, &graph, &read_summary);
+  Status status = FinishSketchOptions(sketch_flags, &read_options);
+  if (!status.ok()) return Fail(kCommand, status);
+  status = ReadPlant(input, read_options, &graph, &read_summary);
   if (!status.ok()) return Fail(kCommand, status);
   const int read_nodes = graph.size();
 
@@ -143,6 +147,13 @@ int RunReconstruct(int argc, char** argv) {
   if (segmented) {
     std::cerr << "; " << segment << " segmentation: " << graph.size()
               << " nodes";
+  }
+  if (read_summary.format == "svg_sketch" || read_summary.format == "json_sketch") {
+    std::cerr << " from " << read_summary.sketch.strokes << " strokes (scale "
+              << read_summary.sketch.scale << " m per unit, from "
+              << read_summary.sketch.scale_source << "; "
+              << read_summary.lift.rotated_branches << " branches spread, "
+              << read_summary.lift.randomized_branches << " turned at random)";
   }
   std::cerr << ", " << axes << " axes, max order " << graph.MaxBranchOrder()
             << ", total length " << length << " m -> " << output << "\n";

@@ -1,5 +1,7 @@
 #include "plantkit/reconstruct/read_plant.h"
 
+#include <cctype>
+
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
@@ -16,10 +18,49 @@ bool ReadPlantOptions::IsValid(std::string* error) const {
     if (error) *error = "mtg." + why;
     return false;
   }
+  if (!sketch.IsValid(&why)) {
+    if (error) *error = "sketch." + why;
+    return false;
+  }
+  if (!sketch_skeleton.IsValid(&why)) {
+    if (error) *error = "sketch_skeleton." + why;
+    return false;
+  }
+  if (!lift.IsValid(&why)) {
+    if (error) *error = "lift." + why;
+    return false;
+  }
   return true;
 }
 
-std::string ReadPlantExtensions() { return ".txt, .mtg, .json, .ply"; }
+std::string ReadPlantExtensions() {
+  return ".txt, .mtg, .json, .ply, .svg, .sketch.json";
+}
+
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (size_t i = 0; i < suffix.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
+      return false;
+  }
+  return true;
+}
+
+Status ReadSketch(const std::string& path, bool svg, const ReadPlantOptions& options,
+                  PlantGraph* graph, ReadPlantSummary* s) {
+  std::vector<SketchStroke> strokes;
+  Status status = svg ? ReadSvgSketch(path, options.sketch, &strokes, &s->sketch)
+                      : ReadJsonSketch(path, options.sketch, &strokes, &s->sketch);
+  if (!status.ok()) return status;
+  status = SkeletonFromStrokes(strokes, path, options.sketch_skeleton, graph, &s->sketch_skeleton);
+  if (!status.ok()) return status;
+  if (options.lift_sketch) return LiftSketchSkeleton(options.lift, graph, &s->lift);
+  return Status::Ok();
+}
+
+}  // namespace
 
 Status ReadPlant(const std::string& path,
                  const ReadPlantOptions& options,
@@ -41,6 +82,12 @@ Status ReadPlant(const std::string& path,
   } else if (ext == "mtg") {
     s->format = "mtg";
     status = ReadPlantGraphFromMtgFile(path, options.mtg, &result, &s->mtg);
+  } else if (ext == "svg") {
+    s->format = "svg_sketch";
+    status = ReadSketch(path, true, options, &result, s);
+  } else if (ext == "json" && EndsWith(path, ".sketch.json")) {
+    s->format = "json_sketch";
+    status = ReadSketch(path, false, options, &result, s);
   } else if (ext == "json") {
     s->format = "plant_graph_json";
     status = ReadPlantGraphJson(path, &result);

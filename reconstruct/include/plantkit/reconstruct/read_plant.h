@@ -9,6 +9,9 @@
 ///   .mtg   MTG coding file (plantkit/reconstruct/plant_from_mtg.h)
 ///   .json  PlantGraph JSON (plantkit/data_formats/plant_graph_json.h)
 ///   .ply   PLY skeleton (plantkit/data_formats/ply_skeleton.h)
+///   .svg   2D sketch strokes, joined and lifted to 3D
+///          (plantkit/reconstruct/sketch_skeleton.h); also `*.sketch.json`
+///          for JSON polylines
 /// Any other extension: kInvalidInput naming the file.
 
 #include <string>
@@ -17,12 +20,18 @@
 #include "plantkit/data_formats/status.h"
 #include "plantkit/reconstruct/measurement_regulation.h"
 #include "plantkit/reconstruct/plant_from_mtg.h"
+#include "plantkit/reconstruct/sketch_skeleton.h"
+#include "plantkit/reconstruct/sketch_strokes.h"
 
 namespace plantkit {
 
 struct ReadPlantOptions {
   MeasurementRegulationOptions regulation;  ///< for .txt
   PlantFromMtgOptions mtg;                  ///< for .mtg
+  SketchReadOptions sketch;                 ///< for .svg / .sketch.json
+  SketchSkeletonOptions sketch_skeleton;    ///< for .svg / .sketch.json
+  LiftOptions lift;                         ///< for .svg / .sketch.json
+  bool lift_sketch = true;  ///< false keeps the flat x-z skeleton
 
   /// False with the bad field ("regulation.insertion_tolerance = -1 ...").
   bool IsValid(std::string* error) const;
@@ -30,9 +39,13 @@ struct ReadPlantOptions {
 
 /// What ReadPlant did.
 struct ReadPlantSummary {
-  /// "digitizer", "mtg", "plant_graph_json", "ply_skeleton".
+  /// "digitizer", "mtg", "plant_graph_json", "ply_skeleton", "svg_sketch",
+  /// "json_sketch".
   std::string format;
   PlantFromMtgSummary mtg;  ///< filled for .mtg
+  SketchReadSummary sketch;              ///< filled for sketches
+  SketchSkeletonSummary sketch_skeleton;  ///< filled for sketches
+  LiftSummary lift;                      ///< filled for lifted sketches
 };
 
 /// The file extensions ReadPlant understands, e.g. for a --help text:
