@@ -202,6 +202,9 @@ Status SkeletonFromStrokes(const std::vector<SketchStroke>& input,
   const Eigen::Vector2d origin = strokes[0].points.front();
   std::vector<int> child_base(strokes.size(), -1);  // node a branch is borne on
   constexpr double kEps = 1e-9;
+  // [m] a stroke starting this close to its bearer starts on it (a drawing's
+  // precision, far below any internode).
+  constexpr double kOnBearer = 1e-4;
   for (size_t k = 0; k < strokes.size(); ++k) {
     const SketchStroke& s = strokes[k];
     const int last = static_cast<int>(s.points.size()) - 1;
@@ -239,7 +242,7 @@ Status SkeletonFromStrokes(const std::vector<SketchStroke>& input,
     for (int i = 0; i <= last; ++i) {
       const Eigen::Vector2d& p = s.points[i];
       int node;
-      if (k > 0 && i == 0 && (p - base_point).norm() <= kEps) {
+      if (k > 0 && i == 0 && (p - base_point).norm() <= kOnBearer) {
         node = child_base[k];  // drawn from the bearer itself
       } else {
         node = add(p, prev < 0 ? radius : 0.0);
@@ -347,10 +350,20 @@ Status LiftSketchSkeleton(const LiftOptions& options,
         const int j = index_on_poly[axes[c].base_node];
         if (j < 0) continue;
         const Eigen::Vector3d base = P(j);
+        // The branch's direction at its base: toward its first node at least
+        // 2 % of its length away, so a first point drawn a hair off the bearer
+        // does not decide the azimuth.
+        double length = 0;
+        Eigen::Vector3d prev_p = base;
+        for (int n : axes[c].nodes) {
+          length += (graph->node(n).position - prev_p).norm();
+          prev_p = graph->node(n).position;
+        }
         Eigen::Vector3d d = Eigen::Vector3d::Zero();
         for (int n : axes[c].nodes) {
-          if ((graph->node(n).position - base).norm() > 1e-12) {
-            d = (graph->node(n).position - base).normalized();
+          const Eigen::Vector3d off = graph->node(n).position - base;
+          if (off.norm() > 1e-12 && off.norm() >= 0.02 * length) {
+            d = off.normalized();
             break;
           }
         }
@@ -388,7 +401,7 @@ Status LiftSketchSkeleton(const LiftOptions& options,
       for (int i = 0; i < n; ++i) {
         const double target = first + 2 * kPi * i / n + jitter[i];
         const double delta = target - branches[i].azimuth;
-        if (std::abs(std::remainder(delta, 2 * kPi)) < 1e-15) continue;
+        if (std::abs(std::remainder(delta, 2 * kPi)) < 1e-12) continue;
         const Eigen::Vector3d base = P(branches[i].j);
         const Eigen::Matrix3d R =
             Eigen::AngleAxisd(delta, tangent[branches[i].j]).toRotationMatrix();

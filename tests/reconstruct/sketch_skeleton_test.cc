@@ -22,7 +22,10 @@ SketchStroke Stroke(std::vector<Eigen::Vector2d> pts,
 
 // A straight 2 m trunk with n main branches alternating left/right, each at
 // `angle_deg` to the trunk, 0.6 m long, optionally with two laterals each.
-std::vector<SketchStroke> FlatTree(int n, double angle_deg, bool laterals) {
+std::vector<SketchStroke> FlatTree(int n,
+                                   double angle_deg,
+                                   bool laterals,
+                                   double gap = 0.0) {
   std::vector<SketchStroke> s;
   s.push_back(Stroke({{0, 0}, {0, 1}, {0, 2}}, BranchType::kTrunk));
   const double a = angle_deg * kPi / 180;
@@ -84,8 +87,9 @@ TEST(SketchSkeletonTest, FlatSkeletonInXZPlane) {
 }
 
 TEST(SketchSkeletonTest, MainBranchesEvenlySpacedKeepAngleAndLength) {
-  for (int n : {3, 4, 7, 12}) {
-    PlantGraph g = Build(FlatTree(n, 50, false));
+  for (const auto& [n, gap] : std::vector<std::pair<int, double>>{
+           {3, 0.0}, {4, 0.0}, {7, 0.0}, {12, 0.0}, {6, 0.0005}, {6, 0.003}}) {
+    PlantGraph g = Build(FlatTree(n, 50, false, gap));
     const std::vector<Axis> before_axes = g.Axes();
     std::vector<double> angle_before, len_before;
     for (size_t a = 1; a < before_axes.size(); ++a) {
@@ -101,17 +105,20 @@ TEST(SketchSkeletonTest, MainBranchesEvenlySpacedKeepAngleAndLength) {
     for (size_t a = 1; a < axes.size(); ++a) {
       const Eigen::Vector3d d = AxisDirection(g, axes[a]);
       az.push_back(std::atan2(d.y(), d.x()));
-      EXPECT_NEAR(std::acos(d.z()), angle_before[a - 1], 1e-9);
+      EXPECT_NEAR(std::acos(d.z()), angle_before[a - 1], 1e-9)
+          << "n " << n << " gap " << gap;
       EXPECT_NEAR(AxisLength(g, axes[a]), len_before[a - 1], 1e-9);
     }
     // Axes() lists main branches in trunk order: consecutive ones 360/n apart.
     for (size_t i = 1; i < az.size(); ++i) {
       const double step = std::remainder(az[i] - az[i - 1], 2 * kPi);
-      EXPECT_NEAR(std::abs(step), n == 2 ? kPi : 2 * kPi / n, 1e-9)
-          << "n " << n << " i " << i;
+      EXPECT_NEAR(std::abs(step), 2 * kPi / n, 1e-9)
+          << "n " << n << " gap " << gap << " i " << i;
       if (n > 2) {
         const double first = std::remainder(az[1] - az[0], 2 * kPi);
-        EXPECT_NEAR(step, first, 1e-9);  // same turning sense throughout
+        EXPECT_NEAR(
+            step, first,
+            gap > 0 ? kPi / 90 : 1e-9);  // same turning sense throughout
       }
     }
   }
