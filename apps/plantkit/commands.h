@@ -11,6 +11,7 @@ int RunAcquire(int argc, char** argv);
 int RunDemo(int argc, char** argv);
 int RunFit(int argc, char** argv);
 int RunFlower(int argc, char** argv);
+int RunInflorescence(int argc, char** argv);
 int RunInfo(int argc, char** argv);
 int RunMeasure(int argc, char** argv);
 int RunMesh(int argc, char** argv);

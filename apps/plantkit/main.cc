@@ -25,6 +25,8 @@ const Command kCommands[] = {
      "fit a law (internode length, leaf inclination) to measurements"},
     {"flower", plantkit::cli::RunFlower,
      "build a 3D flower from a floral formula or diagram description"},
+    {"inflorescence", plantkit::cli::RunInflorescence,
+     "build an inflorescence (raceme, umbel, cyme, ...) carrying flowers by age"},
     {"info", plantkit::cli::RunInfo,
      "summarize a plant (nodes, axes, orders, length) or a mesh"},
     {"measure", plantkit::cli::RunMeasure,

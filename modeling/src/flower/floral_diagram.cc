@@ -4,28 +4,26 @@
 #include <cmath>
 #include <sstream>
 
-#include "name_table.h"
 #include "plantkit/data_formats/check.h"
+#include "plantkit/data_formats/enum_names.h"
 #include "plantkit/modeling/flower/organ_filling.h"
 
 namespace plantkit {
 namespace flower {
 namespace {
 
-using internal::NameEntry;
-
-const NameEntry<OrganKind> kOrganNames[] = {
+const EnumName<OrganKind> kOrganNames[] = {
     {OrganKind::kPistil, "pistil"}, {OrganKind::kStamen, "stamen"},
     {OrganKind::kPetal, "petal"},   {OrganKind::kSepal, "sepal"},
     {OrganKind::kBract, "bract"},
 };
-const NameEntry<Symmetry> kSymmetryNames[] = {
+const EnumName<Symmetry> kSymmetryNames[] = {
     {Symmetry::kRadial, "radial"}, {Symmetry::kBilateral, "bilateral"}};
-const NameEntry<OvaryPosition> kOvaryNames[] = {
+const EnumName<OvaryPosition> kOvaryNames[] = {
     {OvaryPosition::kSuperior, "superior"},
     {OvaryPosition::kHalfInferior, "half-inferior"},
     {OvaryPosition::kInferior, "inferior"}};
-const NameEntry<WhorlLayout> kLayoutNames[] = {
+const EnumName<WhorlLayout> kLayoutNames[] = {
     {WhorlLayout::kUniform, "uniform"},
     {WhorlLayout::kFree, "free"},
     {WhorlLayout::kIndefinite, "indefinite"}};
@@ -34,27 +32,21 @@ constexpr int kMaxOrgansPerWhorl = 100000;
 
 }  // namespace
 
-const char* ToString(OrganKind kind) {
-  return internal::NameOf(kOrganNames, kind);
-}
+const char* ToString(OrganKind kind) { return NameOf(kOrganNames, kind); }
 bool FromString(const std::string& name, OrganKind* kind) {
-  return internal::ValueOf(kOrganNames, name, kind);
+  return ValueOf(kOrganNames, name, kind);
 }
-const char* ToString(Symmetry s) { return internal::NameOf(kSymmetryNames, s); }
+const char* ToString(Symmetry s) { return NameOf(kSymmetryNames, s); }
 bool FromString(const std::string& name, Symmetry* s) {
-  return internal::ValueOf(kSymmetryNames, name, s);
+  return ValueOf(kSymmetryNames, name, s);
 }
-const char* ToString(OvaryPosition p) {
-  return internal::NameOf(kOvaryNames, p);
-}
+const char* ToString(OvaryPosition p) { return NameOf(kOvaryNames, p); }
 bool FromString(const std::string& name, OvaryPosition* p) {
-  return internal::ValueOf(kOvaryNames, name, p);
+  return ValueOf(kOvaryNames, name, p);
 }
-const char* ToString(WhorlLayout l) {
-  return internal::NameOf(kLayoutNames, l);
-}
+const char* ToString(WhorlLayout l) { return NameOf(kLayoutNames, l); }
 bool FromString(const std::string& name, WhorlLayout* l) {
-  return internal::ValueOf(kLayoutNames, name, l);
+  return ValueOf(kLayoutNames, name, l);
 }
 
 int FloralDiagram::CountWhorls(OrganKind kind) const {
