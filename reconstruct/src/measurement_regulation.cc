@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -96,63 +97,282 @@ std::string PressOutcome::ToString() const {
   return out.str();
 }
 
+// A uniform grid over the internodes for the insertion lookup. An internode
+// is registered in the cells of points sampled along it at most
+// insertion_tolerance apart; with cells of 2 x insertion_tolerance, every
+// internode within insertion_tolerance of a press is registered in one of the
+// 27 cells around the press's cell. Entries are never removed: an internode
+// that changes (a split, an undo) gets a new version and its old entries are
+// skipped, so the grid only grows with the presses.
+class MeasurementRegulation::SegmentGrid {
+ public:
+  explicit SegmentGrid(double tolerance)
+      : tolerance_(tolerance), cell_(2.0 * tolerance) {}
+
+  // (Re)registers the internode parent -> child (ids), replacing the old one.
+  void Set(int child, const Eigen::Vector3d& s0, const Eigen::Vector3d& s1) {
+    Grow(child);
+    const int version = ++version_[child];
+    const double length = (s1 - s0).norm();
+    const double steps = std::ceil(length / tolerance_);
+    if (!(steps <= kMaxSamples)) {
+      // Very long (or non-finite) internodes are checked on every lookup.
+      long_.push_back({child, version});
+      return;
+    }
+    const int m = std::max(1, static_cast<int>(steps));
+    Cell last{INT32_MIN, INT32_MIN, INT32_MIN};
+    for (int k = 0; k <= m; ++k) {
+      const Eigen::Vector3d q = s0 + (static_cast<double>(k) / m) * (s1 - s0);
+      const Cell c = CellOf(q);
+      if (c == last) continue;
+      last = c;
+      Insert(c, child, version);
+    }
+  }
+  // Forgets the internode ending at child.
+  void Remove(int child) {
+    Grow(child);
+    ++version_[child];
+  }
+
+  // Calls f(child) once for each internode that may lie within tolerance.
+  template <typename F>
+  void ForEachNear(const Eigen::Vector3d& p, F f) {
+    ++stamp_;
+    const Cell c = CellOf(p);
+    auto visit = [&](int child, int version) {
+      if (version_[child] != version || seen_[child] == stamp_) return;
+      seen_[child] = stamp_;
+      f(child);
+    };
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const Cell q{Clamp(int64_t{c.x} + dx), Clamp(int64_t{c.y} + dy),
+                       Clamp(int64_t{c.z} + dz)};
+          for (int e = Find(q); e >= 0; e = entries_[e].next) {
+            visit(entries_[e].child, entries_[e].version);
+          }
+        }
+      }
+    }
+    for (const Entry& e : long_) visit(e.child, e.version);
+  }
+
+ private:
+  static constexpr double kMaxSamples = 4096;
+  struct Cell {
+    int32_t x, y, z;
+    bool operator==(const Cell& o) const {
+      return x == o.x && y == o.y && z == o.z;
+    }
+  };
+  struct Entry {
+    int child;
+    int version;
+    int next = -1;
+  };
+  static int32_t Clamp(int64_t v) {
+    return static_cast<int32_t>(
+        std::clamp<int64_t>(v, INT32_MIN + 2, INT32_MAX - 2));
+  }
+  Cell CellOf(const Eigen::Vector3d& q) const {
+    auto axis = [&](double v) {
+      const double c = std::floor(v / cell_);
+      if (!(c > -2e9)) return INT32_MIN + 2;
+      if (!(c < 2e9)) return INT32_MAX - 2;
+      return static_cast<int32_t>(c);
+    };
+    return {axis(q.x()), axis(q.y()), axis(q.z())};
+  }
+  static uint64_t Hash(const Cell& c) {
+    uint64_t h = static_cast<uint32_t>(c.x) * 0x9E3779B97F4A7C15ull;
+    h ^= static_cast<uint32_t>(c.y) * 0xC2B2AE3D27D4EB4Full + (h << 6);
+    h ^= static_cast<uint32_t>(c.z) * 0x165667B19E3779F9ull + (h >> 3);
+    return h ^ (h >> 29);
+  }
+  void Grow(int child) {
+    if (child >= static_cast<int>(version_.size())) {
+      version_.resize(child + 1, 0);
+      seen_.resize(child + 1, 0);
+    }
+  }
+  // Open addressing: slot -> cell and the head of its entry list.
+  int Find(const Cell& c) const {
+    if (keys_.empty()) return -1;
+    const size_t mask = keys_.size() - 1;
+    for (size_t i = Hash(c) & mask;; i = (i + 1) & mask) {
+      if (heads_[i] < 0) return -1;
+      if (keys_[i] == c) return heads_[i];
+    }
+  }
+  void Insert(const Cell& c, int child, int version) {
+    if ((used_ + 1) * 2 > keys_.size()) Rehash();
+    const size_t mask = keys_.size() - 1;
+    size_t i = Hash(c) & mask;
+    while (heads_[i] >= 0 && !(keys_[i] == c)) i = (i + 1) & mask;
+    if (heads_[i] < 0) {
+      keys_[i] = c;
+      ++used_;
+    }
+    entries_.push_back({child, version, heads_[i]});
+    heads_[i] = static_cast<int>(entries_.size()) - 1;
+  }
+  void Rehash() {
+    std::vector<Cell> keys = std::move(keys_);
+    std::vector<int> heads = std::move(heads_);
+    const size_t capacity = std::max<size_t>(1024, keys.size() * 2);
+    keys_.assign(capacity, Cell{0, 0, 0});
+    heads_.assign(capacity, -1);
+    const size_t mask = capacity - 1;
+    for (size_t j = 0; j < keys.size(); ++j) {
+      if (heads[j] < 0) continue;
+      size_t i = Hash(keys[j]) & mask;
+      while (heads_[i] >= 0) i = (i + 1) & mask;
+      keys_[i] = keys[j];
+      heads_[i] = heads[j];
+    }
+  }
+
+  double tolerance_;
+  double cell_;
+  std::vector<Cell> keys_;
+  std::vector<int> heads_;
+  size_t used_ = 0;
+  std::vector<Entry> entries_;
+  std::vector<Entry> long_;
+  std::vector<int> version_;  // by child id; 0 = never registered
+  std::vector<int> seen_;
+  int stamp_ = 0;
+};
+
+// The nearest point of the digitized axes to a press.
+struct MeasurementRegulation::Nearest {
+  double d = std::numeric_limits<double>::infinity();
+  int axis = -1;
+  NodeId child;  // internode ending here; invalid: the root alone
+  double along = 0.0;
+  double length = 0.0;
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();
+};
+
 MeasurementRegulation::MeasurementRegulation(
     const MeasurementRegulationOptions& options)
     : options_(options) {
   std::string error;
   PLANTKIT_CHECK(options_.IsValid(&error)) << error;
+  grid_ = std::make_unique<SegmentGrid>(options_.insertion_tolerance);
 }
+
+MeasurementRegulation::~MeasurementRegulation() = default;
+MeasurementRegulation::MeasurementRegulation(MeasurementRegulation&&) noexcept =
+    default;
+MeasurementRegulation& MeasurementRegulation::operator=(
+    MeasurementRegulation&&) noexcept = default;
 
 void MeasurementRegulation::Reset() {
   presses_.clear();
+  records_.clear();
   state_ = State::kExpectFirstPoint;
-  nodes_.clear();
   axes_.clear();
+  axis_of_.clear();
   pending_ = false;
-  pending_insertion_ = PendingInsertion();
   last_press_.setZero();
-  graph_index_.clear();
   graph_ = PlantGraph();
+  grid_ = std::make_unique<SegmentGrid>(options_.insertion_tolerance);
 }
 
-Eigen::Vector3d MeasurementRegulation::AxisPoint(const InternalAxis& axis,
-                                                 int k) const {
-  return nodes_[AxisPointId(axis, k)].position;
+PlantGraph MeasurementRegulation::FinishedGraph() const {
+  PlantGraph out = graph_;
+  out.ResetIds();
+  return out;
 }
 
-// The axis polyline: the bearing node (for a branch), then the axis's nodes.
-int MeasurementRegulation::AxisPointId(const InternalAxis& axis, int k) const {
-  if (axis.base >= 0) return k == 0 ? axis.base : axis.nodes[k - 1];
-  return axis.nodes[k];
-}
-
-void MeasurementRegulation::RebuildGraph() {
-  graph_ = PlantGraph();
-  graph_index_.assign(nodes_.size(), -1);
-  for (const InternalAxis& axis : axes_) {
-    const BranchType type = DefaultBranchTypeForOrder(axis.order);
-    for (size_t k = 0; k < axis.nodes.size(); ++k) {
-      const int id = axis.nodes[k];
-      const InternalNode& n = nodes_[id];
-      int index;
-      if (axis.base < 0 && k == 0) {
-        index = graph_.AddRoot(n.position, 0.0, type);
-      } else {
-        const int parent = k == 0 ? axis.base : axis.nodes[k - 1];
-        index =
-            graph_.AddNode(graph_index_[parent],
-                           k == 0 ? EdgeType::kBranch : EdgeType::kSuccessor,
-                           n.position, 0.0, type);
-      }
-      graph_index_[id] = index;
-      PlantNode& pn = graph_.mutable_node(index);
-      if (n.split) {
-        pn.features["digitizer_split"] = "1";
-      } else if (n.source_line > 0) {
-        pn.features["digitizer_line"] = std::to_string(n.source_line);
-      }
-    }
+NodeId MeasurementRegulation::AddGraphNode(NodeId parent,
+                                           EdgeType edge,
+                                           const Eigen::Vector3d& p,
+                                           int source_line,
+                                           int axis) {
+  PlantNode data;
+  data.position = p;
+  data.branch_type = DefaultBranchTypeForOrder(axes_[axis].order);
+  if (source_line > 0) {
+    data.features["digitizer_line"] = std::to_string(source_line);
   }
+  const NodeId id = graph_.AddNode(parent, edge, data).added.front();
+  if (id.value >= static_cast<int>(axis_of_.size())) {
+    axis_of_.resize(id.value + 1, -1);
+  }
+  axis_of_[id.value] = axis;
+  if (parent.valid()) {
+    grid_->Set(id.value, graph_.node(parent).position, p);
+  }
+  return id;
+}
+
+// True when internode a lies nearer the base of their common axis than b.
+// Walks both toward the base in step, so adjacent internodes (the usual tie:
+// a press at a node) cost one step.
+bool MeasurementRegulation::NearerBase(NodeId a, NodeId b) const {
+  const int axis = axis_of_[a.value];
+  NodeId wa = a, wb = b;
+  while (true) {
+    wb = graph_.parent(wb);
+    if (wb == a) return true;  // a is below b
+    if (!wb.valid() || axis_of_[wb.value] != axis) return false;
+    wa = graph_.parent(wa);
+    if (wa == b) return false;
+    if (!wa.valid() || axis_of_[wa.value] != axis) return true;
+  }
+}
+
+MeasurementRegulation::Nearest MeasurementRegulation::FindNearest(
+    const Eigen::Vector3d& p) {
+  Nearest best;
+  if (graph_.size() == 1) {
+    // The trunk is the root alone.
+    best.d = (p - graph_.node(graph_.root()).position).norm();
+    best.axis = 0;
+    best.foot = graph_.node(graph_.root()).position;
+    return best;
+  }
+  grid_->ForEachNear(p, [&](int child_value) {
+    const NodeId child(child_value);
+    const Eigen::Vector3d& s0 = graph_.node(graph_.parent(child)).position;
+    const Eigen::Vector3d& s1 = graph_.node(child).position;
+    const Eigen::Vector3d ab = s1 - s0;
+    const double length2 = ab.squaredNorm();
+    double t = 0.0;
+    if (length2 > 0.0) t = std::clamp((p - s0).dot(ab) / length2, 0.0, 1.0);
+    const Eigen::Vector3d foot = s0 + t * ab;
+    const double d = (p - foot).norm();
+    const int axis = axis_of_[child_value];
+    // Ties go to the axis digitized first, then the internode nearer the base.
+    bool better = d < best.d;
+    if (!better && d == best.d) {
+      better = axis < best.axis ||
+               (axis == best.axis && NearerBase(child, best.child));
+    }
+    if (better) {
+      best.d = d;
+      best.axis = axis;
+      best.child = child;
+      best.length = std::sqrt(length2);
+      best.along = t * best.length;
+      best.foot = foot;
+    }
+  });
+  return best;
+}
+
+void MeasurementRegulation::FillIndices(PressOutcome* outcome) const {
+  auto index = [&](NodeId id) { return id.valid() ? graph_.index_of(id) : -1; };
+  outcome->node = index(outcome_ids_.node);
+  outcome->bearing_node = index(outcome_ids_.bearing_node);
+  outcome->split_from = index(outcome_ids_.split_from);
+  outcome->split_to = index(outcome_ids_.split_to);
+  outcome->split_node = index(outcome_ids_.split_node);
 }
 
 Status MeasurementRegulation::AddPoint(const Eigen::Vector3d& p,
@@ -167,25 +387,59 @@ Status MeasurementRegulation::AddPoint(const Eigen::Vector3d& p,
                                        PressOutcome* outcome) {
   Press press{p, source_line, source_name};
   PressOutcome local;
+  outcome_ids_ = OutcomeIds();
   Status status = Apply(press, outcome ? outcome : &local);
-  if (status.ok()) presses_.push_back(press);
+  if (!status.ok()) return status;
+  presses_.push_back(std::move(press));
+  if (outcome) FillIndices(outcome);
   return status;
 }
 
 Status MeasurementRegulation::Undo() {
   if (presses_.empty()) return Status::InvalidInput("undo: no press to undo");
-  std::vector<Press> keep(presses_.begin(), presses_.end() - 1);
-  Reset();
-  // Replaying is simple and obviously consistent with AddPoint; plants are
-  // small enough (thousands of presses) for this to be instant.
-  for (const Press& press : keep) {
-    PressOutcome ignored;
-    Status status = Apply(press, &ignored);
-    if (!status.ok()) {
-      return Status::Internal("undo: replay failed: " + status.message());
+  const PressRecord record = records_.back();
+  switch (record.kind) {
+    case PressKind::kFirstPoint:
+      Reset();
+      return Status::Ok();
+    case PressKind::kEndOfBranch:
+      state_ = State::kOnBranch;
+      break;
+    case PressKind::kRepeatedTip:
+      break;
+    case PressKind::kInsertion:
+      axes_.pop_back();
+      pending_ = false;
+      state_ = State::kExpectInsertion;
+      break;
+    case PressKind::kNode: {
+      AxisRecord& axis = axes_[axis_of_[record.node.value]];
+      const NodeId parent = graph_.parent(record.node);
+      graph_.RemoveSubtree(record.node);
+      grid_->Remove(record.node.value);
+      if (--axis.num_nodes == 0) {
+        // The first node of a branch: back to the pending insertion.
+        axis.first = axis.tip = NodeId();
+        pending_ = true;
+        if (record.split_node.valid()) {
+          const NodeId child = graph_.successor(record.split_node);
+          AxisRecord& bearing = axes_[axis_of_[child.value]];
+          if (bearing.first == record.split_node) bearing.first = child;
+          --bearing.num_nodes;
+          graph_.MergeIntoParent(record.split_node);
+          grid_->Remove(record.split_node.value);
+          grid_->Set(child.value, graph_.node(graph_.parent(child)).position,
+                     graph_.node(child).position);
+        }
+      } else {
+        axis.tip = parent;
+      }
+      break;
     }
-    presses_.push_back(press);
   }
+  last_press_ = record.previous_last_press;
+  records_.pop_back();
+  presses_.pop_back();
   return Status::Ok();
 }
 
@@ -199,23 +453,25 @@ Status MeasurementRegulation::Apply(const Press& press, PressOutcome* outcome) {
   *outcome = PressOutcome();
   outcome->source_line = press.source_line;
   const double eob = options_.end_of_branch_tolerance;
+  PressRecord record;
+  record.previous_last_press = last_press_;
 
   if (state_ == State::kExpectFirstPoint) {
-    nodes_.push_back({p, press.source_line, false});
-    InternalAxis trunk;
-    trunk.nodes.push_back(0);
+    AxisRecord trunk;
     axes_.push_back(trunk);
-    graph_index_.push_back(graph_.AddRoot(p, 0.0, BranchType::kTrunk));
-    if (press.source_line > 0) {
-      graph_.mutable_node(0).features["digitizer_line"] =
-          std::to_string(press.source_line);
-    }
+    const NodeId root =
+        AddGraphNode(NodeId(), EdgeType::kSuccessor, p, press.source_line, 0);
+    axes_[0].first = axes_[0].tip = root;
+    axes_[0].num_nodes = 1;
     state_ = State::kOnBranch;
     last_press_ = p;
     outcome->kind = PressKind::kFirstPoint;
     outcome->axis = 0;
-    outcome->node = 0;
+    outcome_ids_.node = root;
     outcome->node_in_axis = 0;
+    record.kind = PressKind::kFirstPoint;
+    record.node = root;
+    records_.push_back(record);
     return Status::Ok();
   }
 
@@ -226,181 +482,156 @@ Status MeasurementRegulation::Apply(const Press& press, PressOutcome* outcome) {
     if (to_tip <= eob) {
       outcome->kind = PressKind::kRepeatedTip;
       outcome->axis = current;
-      outcome->node = graph_index_[axes_[current].nodes.back()];
+      outcome_ids_.node = axes_[current].tip;
       outcome->distance = to_tip;
+      record.kind = PressKind::kRepeatedTip;
+      records_.push_back(record);
       return Status::Ok();
     }
-    // Nearest point of every axis polyline.
-    double best_d = std::numeric_limits<double>::infinity();
-    int best_axis = -1;
-    int best_segment = -1;  // -1: the axis is a single point
-    double best_along = 0.0;
-    double best_length = 0.0;
-    Eigen::Vector3d best_foot = Eigen::Vector3d::Zero();
-    for (int a = 0; a < static_cast<int>(axes_.size()); ++a) {
-      const InternalAxis& axis = axes_[a];
-      const int num_points =
-          static_cast<int>(axis.nodes.size()) + (axis.base >= 0 ? 1 : 0);
-      if (num_points == 1) {
-        const Eigen::Vector3d q = AxisPoint(axis, 0);
-        const double d = (p - q).norm();
-        if (d < best_d) {
-          best_d = d;
-          best_axis = a;
-          best_segment = -1;
-          best_foot = q;
-        }
-        continue;
-      }
-      for (int k = 0; k + 1 < num_points; ++k) {
-        const Eigen::Vector3d s0 = AxisPoint(axis, k);
-        const Eigen::Vector3d s1 = AxisPoint(axis, k + 1);
-        const Eigen::Vector3d ab = s1 - s0;
+    const Nearest best = FindNearest(p);
+    if (!(best.d <= options_.insertion_tolerance)) {
+      // The grid only sees what is near; the message gives the true distance
+      // (a scan, on this error path only).
+      double nearest = best.d;
+      for (int c = 0; c < graph_.id_bound(); ++c) {
+        const NodeId child(c);
+        if (!graph_.contains(child) || !graph_.parent(child).valid()) continue;
+        const Eigen::Vector3d& s0 = graph_.node(graph_.parent(child)).position;
+        const Eigen::Vector3d ab = graph_.node(child).position - s0;
         const double length2 = ab.squaredNorm();
         double t = 0.0;
         if (length2 > 0.0) t = std::clamp((p - s0).dot(ab) / length2, 0.0, 1.0);
-        const Eigen::Vector3d foot = s0 + t * ab;
-        const double d = (p - foot).norm();
-        if (d < best_d) {
-          best_d = d;
-          best_axis = a;
-          best_segment = k;
-          best_length = std::sqrt(length2);
-          best_along = t * best_length;
-          best_foot = foot;
-        }
+        nearest = std::min(nearest, (p - (s0 + t * ab)).norm());
       }
-    }
-    if (!(best_d <= options_.insertion_tolerance)) {
       return Status::InvalidInput(
-          where + ": insertion point is " + Centimetres(best_d) +
+          where + ": insertion point is " + Centimetres(nearest) +
           " from the nearest digitized axis (insertion_tolerance " +
           Centimetres(options_.insertion_tolerance) +
           "); after an end of branch the next point must lie on an already "
           "digitized axis");
     }
-    PendingInsertion ins;
-    ins.bearing_axis = best_axis;
-    ins.press = p;
-    const InternalAxis& bearing = axes_[best_axis];
-    if (best_segment < 0) {
-      ins.bearing_node = AxisPointId(bearing, 0);
-      ins.attachment = nodes_[ins.bearing_node].position;
+    AxisRecord branch;
+    branch.parent_axis = best.axis;
+    branch.order = axes_[best.axis].order + 1;
+    branch.press = p;
+    if (!best.child.valid()) {
+      branch.bearing_node = graph_.root();
+      branch.attachment = graph_.node(graph_.root()).position;
     } else {
-      const double from_end = best_length - best_along;
-      if (std::min(best_along, from_end) <= options_.split_min_distance) {
-        const int k = best_along <= from_end ? best_segment : best_segment + 1;
-        ins.bearing_node = AxisPointId(bearing, k);
-        ins.attachment = nodes_[ins.bearing_node].position;
+      const double from_end = best.length - best.along;
+      if (std::min(best.along, from_end) <= options_.split_min_distance) {
+        branch.bearing_node =
+            best.along <= from_end ? graph_.parent(best.child) : best.child;
+        branch.attachment = graph_.node(branch.bearing_node).position;
       } else {
-        ins.split_segment = best_segment;
-        ins.attachment = best_foot;
+        branch.split_child = best.child;
+        branch.attachment = best.foot;
       }
     }
     outcome->kind = PressKind::kInsertion;
     outcome->axis = current + 1;
-    outcome->bearing_axis = best_axis;
-    outcome->distance = best_d;
-    outcome->attachment = ins.attachment;
-    if (ins.split_segment >= 0) {
+    outcome->bearing_axis = best.axis;
+    outcome->distance = best.d;
+    outcome->attachment = branch.attachment;
+    if (branch.split_child.valid()) {
       outcome->splits_internode = true;
-      outcome->split_from =
-          graph_index_[AxisPointId(bearing, ins.split_segment)];
-      outcome->split_to =
-          graph_index_[AxisPointId(bearing, ins.split_segment + 1)];
+      outcome_ids_.split_from = graph_.parent(branch.split_child);
+      outcome_ids_.split_to = branch.split_child;
     } else {
-      outcome->bearing_node = graph_index_[ins.bearing_node];
+      outcome_ids_.bearing_node = branch.bearing_node;
     }
-    InternalAxis branch;
-    branch.parent_axis = best_axis;
-    branch.order = bearing.order + 1;
-    axes_.push_back(branch);  // invalidates `bearing`
+    axes_.push_back(branch);
     pending_ = true;
-    pending_insertion_ = ins;
     state_ = State::kOnBranch;
     last_press_ = p;
+    record.kind = PressKind::kInsertion;
+    records_.push_back(record);
     return Status::Ok();
   }
 
   // State::kOnBranch.
   if (pending_) {
-    if ((p - pending_insertion_.press).norm() <= eob) {
+    AxisRecord& branch = axes_[current];
+    if ((p - branch.press).norm() <= eob) {
       return Status::InvalidInput(
           where +
           ": the branch ends at its insertion point (no node digitized on "
           "it); press the first node of the branch");
     }
-    const PendingInsertion ins = pending_insertion_;
-    int base = ins.bearing_node;
-    if (ins.split_segment >= 0) {
-      base = static_cast<int>(nodes_.size());
-      nodes_.push_back({ins.attachment, 0, true});
-      InternalAxis& bearing = axes_[ins.bearing_axis];
-      // Segment k of a branch polyline ends at nodes[k]; of the trunk, at
-      // nodes[k + 1].
-      const int insert_at = ins.split_segment + (bearing.base >= 0 ? 0 : 1);
-      bearing.nodes.insert(bearing.nodes.begin() + insert_at, base);
-    }
-    const int id = static_cast<int>(nodes_.size());
-    nodes_.push_back({p, press.source_line, false});
-    InternalAxis& branch = axes_[current];
-    branch.base = base;
-    branch.nodes.push_back(id);
-    pending_ = false;
-    if (ins.split_segment >= 0) {
-      RebuildGraph();
-    } else {
-      graph_index_.push_back(
-          graph_.AddNode(graph_index_[base], EdgeType::kBranch, p, 0.0,
-                         DefaultBranchTypeForOrder(branch.order)));
-      if (press.source_line > 0) {
-        graph_.mutable_node(graph_index_[id]).features["digitizer_line"] =
-            std::to_string(press.source_line);
+    NodeId base = branch.bearing_node;
+    if (branch.split_child.valid()) {
+      // Cut the internode in place: the new node takes the child's slot.
+      const NodeId child = branch.split_child;
+      const int bearing_axis = axis_of_[child.value];
+      PlantNode data;
+      data.position = branch.attachment;
+      data.features["digitizer_split"] = "1";
+      base = graph_.SplitInternode(child, data).added.front();
+      if (base.value >= static_cast<int>(axis_of_.size())) {
+        axis_of_.resize(base.value + 1, -1);
       }
+      axis_of_[base.value] = bearing_axis;
+      AxisRecord& bearing = axes_[bearing_axis];
+      if (bearing.first == child) bearing.first = base;
+      ++bearing.num_nodes;
+      grid_->Set(base.value, graph_.node(graph_.parent(base)).position,
+                 branch.attachment);
+      grid_->Set(child.value, branch.attachment, graph_.node(child).position);
+      record.split_node = base;
     }
+    const NodeId id =
+        AddGraphNode(base, EdgeType::kBranch, p, press.source_line, current);
+    AxisRecord& axis = axes_[current];
+    axis.first = axis.tip = id;
+    axis.num_nodes = 1;
+    pending_ = false;
     last_press_ = p;
     outcome->kind = PressKind::kNode;
     outcome->axis = current;
-    outcome->node = graph_index_[id];
+    outcome_ids_.node = id;
     outcome->node_in_axis = 0;
-    outcome->distance = (p - nodes_[base].position).norm();
-    outcome->bearing_axis = ins.bearing_axis;
-    outcome->bearing_node = graph_index_[base];
-    outcome->attachment = nodes_[base].position;
-    if (ins.split_segment >= 0) {
+    const Eigen::Vector3d& base_position = graph_.node(base).position;
+    outcome->distance = (p - base_position).norm();
+    outcome->bearing_axis = axis.parent_axis;
+    outcome_ids_.bearing_node = base;
+    outcome->attachment = base_position;
+    if (record.split_node.valid()) {
       outcome->splits_internode = true;
-      outcome->split_node = graph_index_[base];
+      outcome_ids_.split_node = base;
     }
+    record.kind = PressKind::kNode;
+    record.node = id;
+    records_.push_back(record);
     return Status::Ok();
   }
 
-  InternalAxis& axis = axes_[current];
-  const int tip = axis.nodes.back();
+  AxisRecord& axis = axes_[current];
+  const NodeId tip = axis.tip;
   const double step = (p - last_press_).norm();
   if (step <= eob) {
     state_ = State::kExpectInsertion;
     outcome->kind = PressKind::kEndOfBranch;
     outcome->axis = current;
-    outcome->node = graph_index_[tip];
+    outcome_ids_.node = tip;
     outcome->distance = step;
+    record.kind = PressKind::kEndOfBranch;
+    records_.push_back(record);
     return Status::Ok();
   }
-  const int id = static_cast<int>(nodes_.size());
-  nodes_.push_back({p, press.source_line, false});
-  axis.nodes.push_back(id);
-  graph_index_.push_back(graph_.AddNode(graph_index_[tip], EdgeType::kSuccessor,
-                                        p, 0.0,
-                                        DefaultBranchTypeForOrder(axis.order)));
-  if (press.source_line > 0) {
-    graph_.mutable_node(graph_index_[id]).features["digitizer_line"] =
-        std::to_string(press.source_line);
-  }
+  const NodeId id =
+      AddGraphNode(tip, EdgeType::kSuccessor, p, press.source_line, current);
+  AxisRecord& grown = axes_[current];
+  grown.tip = id;
+  ++grown.num_nodes;
   last_press_ = p;
   outcome->kind = PressKind::kNode;
   outcome->axis = current;
-  outcome->node = graph_index_[id];
-  outcome->node_in_axis = static_cast<int>(axis.nodes.size()) - 1;
-  outcome->distance = (p - nodes_[tip].position).norm();
+  outcome_ids_.node = id;
+  outcome->node_in_axis = grown.num_nodes - 1;
+  outcome->distance = (p - graph_.node(tip).position).norm();
+  record.kind = PressKind::kNode;
+  record.node = id;
+  records_.push_back(record);
   return Status::Ok();
 }
 
@@ -423,7 +654,7 @@ Status PlantGraphFromDigitizer(const DigitizerRecording& recording,
                                         recording.source_name, nullptr);
     if (!status.ok()) return status;
   }
-  *graph = regulation.graph();
+  *graph = regulation.FinishedGraph();
   return Status::Ok();
 }
 

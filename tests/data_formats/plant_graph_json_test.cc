@@ -88,8 +88,8 @@ TEST(PlantGraphJson, ErrorsNameFieldOrLine) {
       {R"({"format": "x", "version": 1, "nodes": []})",
        "p.json: format: must be \"plantkit.plant_graph\" (not a plantkit "
        "plant graph)"},
-      {R"({"format": "plantkit.plant_graph", "version": 2, "nodes": []})",
-       "p.json: version: 2 out of range (this reader reads 1)"},
+      {R"({"format": "plantkit.plant_graph", "version": 3, "nodes": []})",
+       "p.json: version: 3 out of range (this reader reads 1 and 2)"},
       {R"({"format": "plantkit.plant_graph", "version": 1, "nodes": [
         {"position": [0,0,0], "parent": -1}, {"position": [0,0,1], "parent": 1}]})",
        "p.json: nodes[1].parent: 1 is not before node 1"},

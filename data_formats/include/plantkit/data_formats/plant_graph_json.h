@@ -25,8 +25,30 @@
 /// * branch_type: ToString(BranchType) ("trunk", "main_branch", ...,
 ///   "user_<n>");
 /// * label, features (string -> string) are optional when reading;
-/// * a reader rejects another "format", a version above 1, or "units" other
+/// * a reader rejects another "format", a version above 2, or "units" other
 ///   than "m". Numbers are written with round-trip precision.
+///
+/// Version 2 (written only when the graph needs it: ids that differ from the
+/// indices after edits, typed attributes, organs or MTG complexes; a plain
+/// graph is written as version 1, byte for byte as before):
+///
+/// * "id" is the node's stable NodeId (required), "parent" the parent's id;
+///   the nodes are still listed parent first. Ids are below
+///   8 * (number of nodes) + 2^20.
+/// * optional node keys: "radius_source" ("measured" | "derived"),
+///   "measured_length" [m], "inclination" [rad], "azimuth" [rad],
+///   "complex" (index into "complexes").
+/// * "organs": [{"id", "type" (leaf | leaflet | bud | flower | fruit |
+///   inflorescence | other), "node" (node id), "position" [m],
+///   "orientation" [w, x, y, z] (unit quaternion), "length" [m], "width" [m],
+///   optional "template", "size_source", "pose_source", "stage", "label",
+///   "tip" [m], "width_point" [m], "normal", "inclination" [rad],
+///   "azimuth" [rad], "roll" [rad], "features"}]; organ ids are below
+///   4 * (number of organs) + 4097.
+/// * "complexes": [{"scale", "label", "complex", "edge", "parent",
+///   "features"}]: the coarser MTG scales (PlantComplex), by index.
+///
+/// Version 1 files read as before (ids equal the indices).
 
 #include <ostream>
 #include <string>
@@ -38,8 +60,8 @@ namespace plantkit {
 
 /// "plantkit.plant_graph"
 extern const char kPlantGraphJsonFormat[];
-/// 1
-constexpr int kPlantGraphJsonVersion = 1;
+/// The highest version read (2); version 1 is still read and written.
+constexpr int kPlantGraphJsonVersion = 2;
 
 /// The JSON text (pretty-printed with `indent` spaces; -1 for one line).
 /// InvalidInput when the graph is not valid (PlantGraph::IsValid).

@@ -39,8 +39,15 @@
 /// PlantGraph::Axes(); branch types come from the branch order
 /// (DefaultBranchTypeForOrder). Nodes are numbered axis by axis in digitizing
 /// order, each axis base to tip, so a split renumbers the nodes after it.
+///
+/// Cost: each press is amortized constant time for plants of bounded density
+/// (the insertion lookup uses a uniform grid of the internodes with cells of
+/// 2 x insertion_tolerance; a split edits the graph in place). An outcome
+/// (PressOutcome) costs O(n) once after a split, to renumber the indices;
+/// pass a null outcome when replaying.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -136,6 +143,9 @@ class MeasurementRegulation {
   /// Throws std::invalid_argument (PLANTKIT_CHECK) when !options.IsValid().
   explicit MeasurementRegulation(const MeasurementRegulationOptions& options =
                                      MeasurementRegulationOptions());
+  ~MeasurementRegulation();
+  MeasurementRegulation(MeasurementRegulation&&) noexcept;
+  MeasurementRegulation& operator=(MeasurementRegulation&&) noexcept;
 
   /// Takes one press at p [m] (Z up). source_line is carried into the outcome
   /// and messages ("line 17: ..."; 0 for "press 17" numbering by press
@@ -151,12 +161,18 @@ class MeasurementRegulation {
                   PressOutcome* outcome);
 
   /// Cancels the last accepted press (any kind), restoring the state before
-  /// it. kInvalidInput when there is no press to undo.
+  /// it, by the inverse edits (constant time). kInvalidInput when there is no
+  /// press to undo.
   Status Undo();
 
   /// The skeleton so far (axes whose insertion point was pressed but no node
   /// yet are not in it).
+  /// Node ids of graph() are stable while the regulation runs (a split adds a
+  /// node, nothing is rebuilt); indices are renumbered by a split.
   const PlantGraph& graph() const { return graph_; }
+  /// The skeleton as a finished plant: graph() with ids equal to the indices
+  /// (what a reader of the recording gives).
+  PlantGraph FinishedGraph() const;
   State state() const { return state_; }
   /// Number of accepted presses (all kinds).
   int num_presses() const { return static_cast<int>(presses_.size()); }
@@ -172,42 +188,54 @@ class MeasurementRegulation {
   const MeasurementRegulationOptions& options() const { return options_; }
 
  private:
-  struct InternalNode {
-    Eigen::Vector3d position;
-    int source_line;
-    bool split;
-  };
-  struct InternalAxis {
-    std::vector<int> nodes;  // internal node ids, base to tip
-    int base = -1;           // internal id of the bearing node, -1 for trunk
+  // One axis in digitizing order: a chain of successor edges in graph_.
+  struct AxisRecord {
+    NodeId first;  // first node (the root for the trunk); invalid if pending
+    NodeId tip;
+    int num_nodes = 0;
     int parent_axis = -1;
     int order = 0;
-  };
-  // A pending insertion: the next node press creates the branch.
-  struct PendingInsertion {
-    int bearing_axis = -1;
-    int bearing_node = -1;   // internal id, or -1 for a split
-    int split_segment = -1;  // index in the bearing axis polyline
+    // The insertion that started the axis (for Undo of its first node).
+    NodeId bearing_node;  // bearing node, invalid for a split or the trunk
+    NodeId split_child;   // a split: the internode ending here is cut
     Eigen::Vector3d attachment = Eigen::Vector3d::Zero();
     Eigen::Vector3d press = Eigen::Vector3d::Zero();
   };
+  // What an accepted press changed, for Undo.
+  struct PressRecord {
+    PressKind kind;
+    NodeId node;        // kFirstPoint/kNode: the node made
+    NodeId split_node;  // kNode: the node a split made, if any
+    Eigen::Vector3d previous_last_press;
+  };
+  class SegmentGrid;
+  struct Nearest;
 
   Status Apply(const Press& press, PressOutcome* outcome);
   void Reset();
-  void RebuildGraph();
-  Eigen::Vector3d AxisPoint(const InternalAxis& axis, int k) const;
-  int AxisPointId(const InternalAxis& axis, int k) const;
+  Nearest FindNearest(const Eigen::Vector3d& p);
+  NodeId AddGraphNode(NodeId parent,
+                      EdgeType edge,
+                      const Eigen::Vector3d& p,
+                      int source_line,
+                      int axis);
+  void FillIndices(PressOutcome* outcome) const;
+  bool NearerBase(NodeId a, NodeId b) const;
 
   MeasurementRegulationOptions options_;
   std::vector<Press> presses_;
+  std::vector<PressRecord> records_;
   State state_ = State::kExpectFirstPoint;
-  std::vector<InternalNode> nodes_;
-  std::vector<InternalAxis> axes_;
+  std::vector<AxisRecord> axes_;
+  std::vector<int> axis_of_;  // by node id
   bool pending_ = false;
-  PendingInsertion pending_insertion_;
   Eigen::Vector3d last_press_ = Eigen::Vector3d::Zero();
-  std::vector<int> graph_index_;  // internal id -> graph() index
   PlantGraph graph_;
+  std::unique_ptr<SegmentGrid> grid_;
+  // Ids of the last outcome, turned into indices only when asked for.
+  struct OutcomeIds {
+    NodeId node, bearing_node, split_from, split_to, split_node;
+  } outcome_ids_;
 };
 
 /// Runs the regulation over a whole recording. Messages name the recording's
