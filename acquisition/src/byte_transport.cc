@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "plantkit/acquisition/usb_transport.h"
+#include "plantkit/data_formats/atomic_file.h"
 
 namespace plantkit {
 namespace {
@@ -190,12 +191,12 @@ Status OpenTransport(const std::string& spec,
     return OpenSerialTransport(spec.substr(7), SerialOptions(), transport);
   }
   if (spec.rfind("replay:", 0) == 0 && spec.size() > 7) {
-    std::ifstream in(spec.substr(7), std::ios::binary);
-    if (!in)
-      return Status::NotFound(spec.substr(7) + ": cannot open recording");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    transport->reset(new ReplayTransport(ss.str(), 64, spec));
+    // Through the input policy: a FIFO or device named as a recording is
+    // refused instead of blocking.
+    std::string bytes;
+    Status read = ReadFileToString(spec.substr(7), &bytes);
+    if (!read.ok()) return read;
+    transport->reset(new ReplayTransport(std::move(bytes), 64, spec));
     return Status::Ok();
   }
   if (spec == "usb" || spec.rfind("usb:", 0) == 0) {

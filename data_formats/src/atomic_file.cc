@@ -1,7 +1,10 @@
 #include "plantkit/data_formats/atomic_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -9,11 +12,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "plantkit/data_formats/output_path.h"
+
 namespace plantkit {
 namespace {
 
+// Unique per process and call, so two writers in one process never share a
+// temporary file.
 std::string TempPathFor(const std::string& path) {
-  return path + ".tmp." + std::to_string(::getpid());
+  static std::atomic<unsigned> counter{0};
+  return path + ".tmp." + std::to_string(::getpid()) + "." +
+         std::to_string(counter++);
 }
 
 }  // namespace
@@ -21,13 +30,18 @@ std::string TempPathFor(const std::string& path) {
 Status WriteFileAtomicallyVia(
     const std::string& path,
     const std::function<Status(const std::string& tmp_path)>& write) {
-  const std::string tmp = TempPathFor(path);
-  Status status = write(tmp);
+  // The safe-output policy (output_path.h): never replace a device, FIFO,
+  // directory or an input; write through a symlink to its target.
+  std::string target;
+  Status status = ResolveOutputPath(path, &target);
+  if (!status.ok()) return status;
+  const std::string tmp = TempPathFor(target);
+  status = write(tmp);
   if (!status.ok()) {
     std::remove(tmp.c_str());
     return status;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());
     return Status::IoError(path + ": cannot write: " + why);
@@ -54,14 +68,40 @@ Status WriteFileAtomically(const std::string& path,
 }
 
 Status ReadFileToString(const std::string& path, std::string* contents) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return Status::NotFound(path + ": cannot open: " + std::strerror(errno));
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; the fstat below
+  // then refuses anything that is not a regular file.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    if (err == ENOENT || err == ENOTDIR) {
+      return Status::NotFound(path + ": cannot open: " + std::strerror(err));
+    }
+    if (err == ENXIO || err == EISDIR) return CheckInputPath(path);
+    return Status::IoError(path + ": cannot open: " + std::strerror(err));
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return Status::IoError(path + ": read failed");
-  *contents = buffer.str();
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    Status s = CheckInputPath(path);
+    return s.ok() ? Status::InvalidInput(path + ": not a regular file") : s;
+  }
+  RegisterInputFile(path);
+  std::string text;
+  text.reserve(static_cast<size_t>(st.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      return Status::IoError(path + ": read failed: " + why);
+    }
+    text.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  *contents = std::move(text);
   return Status::Ok();
 }
 

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/output_path.h"
 #include "ply_reader_internal.h"
 #include "scene_io_internal.h"
 
@@ -139,6 +140,8 @@ Status ParsePly(const std::string& bytes,
 
 Status ReadPlyHeader(const std::string& path,
                      std::vector<PlyElementInfo>* elements) {
+  Status input = CheckInputPath(path);  // never open a FIFO or a device
+  if (!input.ok()) return input;
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::NotFound(path + ": cannot open");
   // Headers are small: read until end_header, at most 1 MB.
