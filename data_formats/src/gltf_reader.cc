@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/json_depth.h"
+#include "plantkit/data_formats/output_path.h"
 #include "scene_io_internal.h"
 
 namespace plantkit {
@@ -77,7 +79,7 @@ class ModelConverter {
     }
     visited_.assign(model_.nodes.size(), false);
     for (int root : roots) {
-      Status status = VisitNode(root, Eigen::Matrix4d::Identity(), scene);
+      Status status = VisitTree(root, scene);
       if (!status.ok()) return status;
     }
     return Status::Ok();
@@ -127,7 +129,34 @@ class ModelConverter {
     return t.matrix();
   }
 
-  Status VisitNode(int index, const Eigen::Matrix4d& parent, Scene* scene) {
+  // Depth-first, pre-order, with an explicit stack: a hostile file may chain
+  // millions of nodes through "children".
+  Status VisitTree(int root, Scene* scene) {
+    struct Pending {
+      int index;
+      Eigen::Matrix4d parent;
+    };
+    std::vector<Pending> stack;
+    stack.push_back({root, Eigen::Matrix4d::Identity()});
+    while (!stack.empty()) {
+      const Pending top = stack.back();
+      stack.pop_back();
+      Eigen::Matrix4d world;
+      Status status = VisitNode(top.index, top.parent, scene, &world);
+      if (!status.ok()) return status;
+      const std::vector<int>& children = model_.nodes[top.index].children;
+      for (auto it = children.rbegin(); it != children.rend(); ++it) {
+        stack.push_back({*it, world});
+      }
+    }
+    return Status::Ok();
+  }
+
+  // One node (not its children); *world receives its world transform.
+  Status VisitNode(int index,
+                   const Eigen::Matrix4d& parent,
+                   Scene* scene,
+                   Eigen::Matrix4d* world_out) {
     if (index < 0 || index >= static_cast<int>(model_.nodes.size())) {
       return Invalid("node " + std::to_string(index) + " does not exist");
     }
@@ -138,6 +167,7 @@ class ModelConverter {
     visited_[index] = true;
     const tinygltf::Node& node = model_.nodes[index];
     const Eigen::Matrix4d world = parent * LocalTransform(node);
+    *world_out = world;
 
     SceneNode base;
     base.name = node.name;
@@ -178,10 +208,6 @@ class ModelConverter {
     } else if (node.children.empty()) {
       // A leaf without geometry (what the writer makes of an empty SceneNode).
       scene->nodes.push_back(std::move(base));
-    }
-    for (int child : node.children) {
-      Status status = VisitNode(child, world, scene);
-      if (!status.ok()) return status;
     }
     return Status::Ok();
   }
@@ -426,18 +452,70 @@ class ModelConverter {
 
 }  // namespace
 
-Status ReadGltf(const std::string& path, Scene* scene) {
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) return Status::NotFound(path + ": cannot open");
+namespace {
+
+// tinygltf reads buffer and image URIs through this: the same input policy as
+// every reader (a URI naming a FIFO, device or directory is refused instead of
+// blocking or reading forever).
+bool ReadWholeFileChecked(std::vector<unsigned char>* out,
+                          std::string* err,
+                          const std::string& filepath,
+                          void*) {
+  std::string bytes;
+  Status s = ReadFileToString(filepath, &bytes);
+  if (!s.ok()) {
+    if (err) *err += s.message() + "\n";
+    return false;
   }
+  out->assign(bytes.begin(), bytes.end());
+  return true;
+}
+
+// The JSON part of a .gltf text or a GLB container (chunk 0), for the depth
+// check; empty when the container is malformed (tinygltf then says why).
+std::pair<const char*, size_t> GltfJsonPart(const std::string& bytes,
+                                            bool binary) {
+  if (!binary) return {bytes.data(), bytes.size()};
+  if (bytes.size() < 20) return {nullptr, 0};
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  if (length > bytes.size() - 20) return {nullptr, 0};
+  return {bytes.data() + 20, length};
+}
+
+}  // namespace
+
+Status ReadGltf(const std::string& path, Scene* scene) {
+  std::string bytes;
+  Status read = ReadFileToString(path, &bytes);
+  if (!read.ok()) return read;
+  const bool binary = FileExtension(path) == "glb";
+  // tinygltf converts "extras" recursively: bound the nesting first.
+  const auto json_part = GltfJsonPart(bytes, binary);
+  Status depth = CheckJsonDepth(json_part.first, json_part.second, path);
+  if (!depth.ok()) return depth;
   tinygltf::TinyGLTF loader;
+  tinygltf::FsCallbacks fs;
+  fs.FileExists = &tinygltf::FileExists;
+  fs.ExpandFilePath = &tinygltf::ExpandFilePath;
+  fs.ReadWholeFile = &ReadWholeFileChecked;
+  fs.WriteWholeFile = &tinygltf::WriteWholeFile;
+  fs.user_data = nullptr;
+  loader.SetFsCallbacks(fs);
   tinygltf::Model model;
   std::string err;
   std::string warn;
-  const bool ok = FileExtension(path) == "glb"
-                      ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                      : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  const size_t slash = path.find_last_of('/');
+  const std::string base_dir =
+      slash == std::string::npos ? "." : path.substr(0, slash);
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(
+                   &model, &err, &warn,
+                   reinterpret_cast<const unsigned char*>(bytes.data()),
+                   static_cast<unsigned int>(bytes.size()), base_dir)
+             : loader.LoadASCIIFromString(
+                   &model, &err, &warn, bytes.data(),
+                   static_cast<unsigned int>(bytes.size()), base_dir);
   if (!ok) {
     return Status::InvalidInput(path + ": not a readable glTF file: " +
                                 OneLine(err.empty() ? warn : err));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/json_depth.h"
 
 namespace plantkit {
 
@@ -169,7 +170,8 @@ Status PlantGraphToJson(const PlantGraph& graph,
     // replace those bytes rather than fail.
     *text = doc.dump(indent, ' ', false, json::error_handler_t::replace);
   } catch (const json::exception& e) {
-    return Status::InvalidInput(std::string("plant graph JSON: ") + e.what());
+    return Status::InvalidInput(std::string("plant graph JSON: ") +
+                                JsonErrorText(e.what()));
   }
   *text += "\n";
   return Status::Ok();
@@ -404,6 +406,8 @@ Status ParseOrgans(const json& doc, const Bad& bad, PlantGraph* out) {
 Status ParsePlantGraphJson(const std::string& text,
                            const std::string& source_name,
                            PlantGraph* graph) {
+  Status depth = CheckJsonDepth(text, source_name);
+  if (!depth.ok()) return depth;
   json doc;
   try {
     doc = json::parse(text);
@@ -413,7 +417,8 @@ Status ParsePlantGraphJson(const std::string& text,
         "JSON syntax error"));
   } catch (const json::exception& e) {
     // e.g. out_of_range.406: a number too large for a double ("1e999").
-    return Status::InvalidInput(source_name + ": not valid JSON: " + e.what());
+    return Status::InvalidInput(source_name +
+                                ": not valid JSON: " + JsonErrorText(e.what()));
   }
   const Bad bad = [&](const std::string& field, const std::string& why) {
     return Status::InvalidInput(source_name + ": " + field + ": " + why);

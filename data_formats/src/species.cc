@@ -8,6 +8,7 @@
 #include "json_path_reader.h"
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/check.h"
+#include "plantkit/data_formats/json_depth.h"
 
 namespace plantkit {
 
@@ -401,11 +402,16 @@ Status ParseMeshing(const Context& ctx, const json& v, MeshingParameters* m) {
 Status ParseSpecies(const std::string& json_text,
                     const std::string& source,
                     Species* species) {
+  // Bounded nesting before nlohmann-json (its dumps of verbatim sections
+  // recurse once per level).
+  Status depth = CheckJsonDepth(json_text, source);
+  if (!depth.ok()) return depth;
   json doc;
   try {
     doc = json::parse(json_text);
   } catch (const json::exception& e) {
-    return Status::InvalidInput(source + ": not valid JSON: " + e.what());
+    return Status::InvalidInput(source +
+                                ": not valid JSON: " + JsonErrorText(e.what()));
   }
   if (!doc.is_object()) return Bad(source, "/", "must be a JSON object");
   Species out;
@@ -570,7 +576,7 @@ Status WriteSpecies(const std::string& path, const Species& species) {
   } catch (const json::exception& e) {
     // Only the verbatim sections can hold text that is not JSON.
     return Status::InvalidInput(
-        path + ": a verbatim section is not JSON: " + e.what());
+        path + ": a verbatim section is not JSON: " + JsonErrorText(e.what()));
   }
   return WriteFileAtomically(path, [&](std::ostream& out) {
     out << text;

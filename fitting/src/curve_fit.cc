@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "plantkit/data_formats/json_depth.h"
+
 namespace plantkit {
 namespace {
 
@@ -255,8 +257,9 @@ bool FitOptions::IsValid(std::string* error) const {
   if (!(rank_tolerance > 0.0 && rank_tolerance < 1.0))
     return fail("rank_tolerance = " + Fmt(rank_tolerance) +
                 " must be in (0, 1)");
-  if (std::isnan(loss_scale))
-    return fail("loss_scale = nan must be a number (<= 0 for automatic)");
+  if (!std::isfinite(loss_scale))
+    return fail("loss_scale = " + Fmt(loss_scale) +
+                " must be a finite number (<= 0 for automatic)");
   for (size_t k = 0; k < initial_parameters.size(); ++k) {
     if (!std::isfinite(initial_parameters[k]))
       return fail("initial_parameters[" + std::to_string(k) +
@@ -1135,11 +1138,14 @@ std::string GroupedFitToJson(const GroupedFit& fit) {
 Status FitSummaryFromJson(const std::string& json_text,
                           const std::string& source,
                           FitSummary* summary) {
+  Status depth = CheckJsonDepth(json_text, source);
+  if (!depth.ok()) return depth;
   Json j;
   try {
     j = Json::parse(json_text);
   } catch (const std::exception& e) {
-    return Status::InvalidInput(source + ": not JSON: " + e.what());
+    return Status::InvalidInput(source +
+                                ": not JSON: " + JsonErrorText(e.what()));
   }
   if (!j.is_object())
     return Status::InvalidInput(source + ": not a JSON object");
@@ -1181,7 +1187,7 @@ Status FitSummaryFromJson(const std::string& json_text,
       s.residual_std_error = j["residual_std_error"].get<double>();
     if (j.contains("r2") && j["r2"].is_number()) s.r2 = j["r2"].get<double>();
   } catch (const std::exception& e) {
-    return Status::InvalidInput(source + ": " + e.what());
+    return Status::InvalidInput(source + ": " + JsonErrorText(e.what()));
   }
   s.num_parameters = static_cast<int>(s.parameters.size());
   *summary = std::move(s);
