@@ -1,6 +1,7 @@
 #include "plantkit/data_formats/csv_table.h"
 
 #include <ostream>
+#include <unordered_map>
 #include <vector>
 
 #include "plantkit/data_formats/atomic_file.h"
@@ -56,6 +57,7 @@ Status ParseCsvTable(const std::string& text,
   std::vector<std::string> cells;
   std::string cell;
   bool cell_quoted = false;  // the current cell started with a quote
+  bool cell_blank = true;    // the current cell holds only blanks so far
   bool row_has_content = false;
   int row_line = 1;
 
@@ -63,6 +65,7 @@ Status ParseCsvTable(const std::string& text,
     cells.push_back(cell_quoted ? cell : Trim(cell, delimiter));
     cell.clear();
     cell_quoted = false;
+    cell_blank = true;
   };
   auto end_row = [&]() -> Status {
     end_cell();
@@ -71,6 +74,9 @@ Status ParseCsvTable(const std::string& text,
     if (!blank) {
       if (out.columns.empty()) {
         out.columns = cells;
+        // A hash of the names: a header of 10^6 columns stays linear.
+        std::unordered_map<std::string, size_t> seen;
+        seen.reserve(out.columns.size());
         for (size_t c = 0; c < out.columns.size(); ++c) {
           if (out.columns[c].empty()) {
             return Status::InvalidInput(
@@ -78,12 +84,14 @@ Status ParseCsvTable(const std::string& text,
                                 "empty column name in header (column " +
                                     std::to_string(c + 1) + ")"));
           }
-          for (size_t k = 0; k < c; ++k) {
-            if (out.columns[k] == out.columns[c]) {
-              return Status::InvalidInput(FileLineMessage(
-                  where, row_line,
-                  "duplicate column name '" + out.columns[c] + "'"));
-            }
+          if (!seen.emplace(out.columns[c], c).second) {
+            const std::string& name = out.columns[c];
+            return Status::InvalidInput(FileLineMessage(
+                where, row_line,
+                "duplicate column name '" +
+                    (name.size() > 40 ? name.substr(0, 40) + "..." : name) +
+                    "' (columns " + std::to_string(seen[name] + 1) + " and " +
+                    std::to_string(c + 1) + ")"));
           }
         }
       } else if (cells.size() != out.columns.size()) {
@@ -93,6 +101,7 @@ Status ParseCsvTable(const std::string& text,
                 std::to_string(out.columns.size())));
       } else {
         out.rows.push_back(cells);
+        out.row_lines.push_back(row_line);
       }
     }
     cells.clear();
@@ -102,7 +111,7 @@ Status ParseCsvTable(const std::string& text,
 
   while (pos < text.size()) {
     const char c = text[pos];
-    if (c == '"' && Trim(cell, delimiter).empty() && !cell_quoted) {
+    if (c == '"' && cell_blank && !cell_quoted) {
       // Quoted cell: read to the closing quote, "" is a literal quote.
       cell.clear();
       cell_quoted = true;
@@ -164,6 +173,7 @@ Status ParseCsvTable(const std::string& text,
           where, line, "unexpected character after a quoted field"));
     }
     if (!IsBlank(c)) row_has_content = true;
+    if (!(c == ' ' || (c == '\t' && delimiter != '\t'))) cell_blank = false;
     cell.push_back(c);
     ++pos;
   }

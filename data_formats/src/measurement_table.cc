@@ -6,6 +6,16 @@
 #include <sstream>
 
 namespace plantkit {
+namespace {
+
+// A cell or name quoted in a message, cut so a 10 MB cell is not echoed whole.
+std::string Quoted(const std::string& text, size_t max = 40) {
+  if (text.size() <= max) return "'" + text + "'";
+  return "'" + text.substr(0, max) + "...' (" + std::to_string(text.size()) +
+         " characters)";
+}
+
+}  // namespace
 
 int MeasurementTable::ColumnIndex(const std::string& name) const {
   for (size_t i = 0; i < columns.size(); ++i) {
@@ -16,11 +26,18 @@ int MeasurementTable::ColumnIndex(const std::string& name) const {
 
 Status MeasurementTable::RequireColumn(const std::string& name) const {
   if (ColumnIndex(name) >= 0) return Status::Ok();
+  // At most 20 names, each cut, so a header of 10^6 columns stays one line.
+  constexpr size_t kMaxNames = 20;
   std::string have;
-  for (const std::string& col : columns)
-    have += (have.empty() ? "" : ", ") + col;
+  for (size_t i = 0; i < columns.size() && i < kMaxNames; ++i)
+    have += (have.empty() ? "" : ", ") + (columns[i].size() > 30
+                                              ? columns[i].substr(0, 30) + "..."
+                                              : columns[i]);
+  if (columns.size() > kMaxNames)
+    have += ", ... (" + std::to_string(columns.size()) + " columns)";
   return Status::NotFound((source.empty() ? std::string("table") : source) +
-                          ": no column '" + name + "' (columns: " + have + ")");
+                          ": no column " + Quoted(name) + " (columns: " + have +
+                          ")");
 }
 
 Status MeasurementTable::TextColumn(const std::string& name,
@@ -50,9 +67,9 @@ Status MeasurementTable::NumericColumn(const std::string& name,
     in >> v;
     const bool consumed = in && (in >> std::ws).eof();
     if (cell.empty() || !consumed || !std::isfinite(v)) {
-      return Status::InvalidInput(where + ":" + std::to_string(r + 2) +
-                                  ": column '" + name + "': '" + cell +
-                                  "' is not a finite number");
+      return Status::InvalidInput(where + ":" + std::to_string(LineOfRow(r)) +
+                                  ": column " + Quoted(name) + ": " +
+                                  Quoted(cell) + " is not a finite number");
     }
     values->push_back(v);
   }

@@ -1,6 +1,11 @@
 // MTG FORM-A writer for a PlantGraph, laid out as OpenAlea's write_mtg does:
-// one entity per line, an axis in one column with '^<' continuations, a
-// branch of order k in column k.
+// one entity per line, an axis in one column with '^<' continuations, its
+// branches one column to the right. Unlike write_mtg, the columns do not grow
+// with the branch order: of the children of a node, the one whose subtree
+// needs the most columns is written last, in the node's own column ('^<' or
+// '^+'), the others one column to the right. So a plant needs at most
+// log2(tips) + 1 topology columns and the file stays linear in the plant
+// (a branch order of 1000 used to pad every line with 1000 TABs).
 
 #include <algorithm>
 #include <cstdio>
@@ -247,9 +252,32 @@ std::string MtgToString(const PlantGraph& graph,
   out << "\nFEATURES:\nNAME\tTYPE\n";
   for (const auto& f : features) out << f.first << "\t" << f.second << "\n";
 
-  const int max_order =
-      orders.empty() ? 0 : *std::max_element(orders.begin(), orders.end());
-  const int columns = max_order + 1;
+  // Topology columns each subtree needs (see the file comment), bottom-up:
+  // PlantGraph order has parents before children.
+  std::vector<int> need(n, 1);
+  std::vector<int> last_child(n, -1);  // the child written in the same column
+  for (int k = n - 1; k >= 0; --k) {
+    const int successor = graph.Successor(k);
+    int best = -1;
+    for (int c : graph.Children(k)) {
+      // Ties go to the successor: the usual layout (axis in one column).
+      if (best < 0 || need[c] > need[best] ||
+          (need[c] == need[best] && c == successor)) {
+        best = c;
+      }
+    }
+    if (best < 0) continue;
+    last_child[k] = best;
+    int d = need[best];
+    for (int c : graph.Children(k)) {
+      if (c != best) d = std::max(d, need[c] + 1);
+    }
+    need[k] = std::max(1, d);
+  }
+  (void)orders;
+  // The root's children all start in column 0 ('^/'), each its own subtree.
+  int columns = 1;
+  for (int c : graph.Children(0)) columns = std::max(columns, need[c]);
   out << "\nMTG:\nENTITY-CODE";
   for (int c = 1; c < columns; ++c) out << "\t";
   for (const auto& f : features) out << "\t" << f.first;
@@ -299,11 +327,18 @@ std::string MtgToString(const PlantGraph& graph,
     write_line(item.column, item.prefix + symbol[k] + std::to_string(index[k]),
                k);
     const int successor = graph.Successor(k);
-    if (successor >= 0) stack.push_back({successor, item.column, "^<"});
+    auto relation = [&](int child) { return child == successor ? "<" : "+"; };
+    // Popped last: the same column, continuing k with '^'.
+    if (last_child[k] >= 0) {
+      stack.push_back({last_child[k], item.column,
+                       std::string("^") + relation(last_child[k])});
+    }
+    // The others one column right: a code without '^' continues the latest
+    // code of the column to its left, which is k while they are written.
     const std::vector<int> children = graph.Children(k);
     for (auto it = children.rbegin(); it != children.rend(); ++it) {
-      if (*it == successor) continue;
-      stack.push_back({*it, item.column + 1, "+"});
+      if (*it == last_child[k]) continue;
+      stack.push_back({*it, item.column + 1, relation(*it)});
     }
   }
   (void)axis_of;

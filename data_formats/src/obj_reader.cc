@@ -86,10 +86,38 @@ class ObjParser {
       start = end + 1;
     }
     FinishNode();
+    if (positions_.empty() && unknown_statements_ > 0) {
+      return Status::InvalidInput(FileLineMessage(
+          source_, first_unknown_line_,
+          "not an OBJ file: no vertex, and " +
+              std::to_string(unknown_statements_) +
+              " statement(s) that are not OBJ, the first here"));
+    }
     return Status::Ok();
   }
 
  private:
+  static std::string Hex(unsigned char u) {
+    const char* digits = "0123456789abcdef";
+    return std::string{digits[u >> 4], digits[u & 15]};
+  }
+
+  // Every statement of the OBJ and free-form geometry grammar (Wavefront
+  // Appendix B1); others are foreign.
+  static bool IsKnownStatement(string_view key) {
+    static const char* const kKeys[] = {
+        "v",      "vt",         "vn",        "vp",    "f",        "l",
+        "p",      "o",          "g",         "s",     "mg",       "usemtl",
+        "mtllib", "cstype",     "deg",       "bmat",  "step",     "curv",
+        "curv2",  "surf",       "parm",      "trim",  "hole",     "scrv",
+        "sp",     "end",        "con",       "bevel", "c_interp", "d_interp",
+        "lod",    "shadow_obj", "trace_obj", "ctech", "stech",    "maplib",
+        "usemap", "call",       "csh"};
+    for (const char* k : kKeys) {
+      if (key == k) return true;
+    }
+    return false;
+  }
   Status Error(const std::string& message) const {
     return Status::InvalidInput(FileLineMessage(source_, line_, message));
   }
@@ -100,6 +128,14 @@ class ObjParser {
     string_view rest = line;
     const string_view key = NextToken(&rest);
     if (key.empty()) return Status::Ok();
+    // Random bytes named .obj must not read as an empty mesh: a statement
+    // holding a control byte is not OBJ text.
+    for (char c : line) {
+      const unsigned char u = static_cast<unsigned char>(c);
+      if (u < 0x20 && c != '\t' && c != '\r' && c != '\f' && c != '\v') {
+        return Error("control byte 0x" + Hex(u) + ": not an OBJ text file");
+      }
+    }
     if (key == "v" || key == "vn") {
       Eigen::Vector3f p;
       for (int c = 0; c < 3; ++c) {
@@ -149,6 +185,9 @@ class ObjParser {
       for (string_view t = NextToken(&rest); !t.empty(); t = NextToken(&rest)) {
         if (mtllibs) mtllibs->emplace_back(t);
       }
+    } else if (!IsKnownStatement(key)) {
+      if (first_unknown_line_ == 0) first_unknown_line_ = line_;
+      ++unknown_statements_;
     }
     // s, l, p, curves and other statements carry no surface: ignored.
     return Status::Ok();
@@ -293,6 +332,8 @@ class ObjParser {
   const std::string& source_;
   Scene* scene_;
   int line_ = 0;
+  int unknown_statements_ = 0;  // statements outside the OBJ grammar
+  int first_unknown_line_ = 0;
   std::vector<Eigen::Vector3f> positions_;
   std::vector<Eigen::Vector3f> normals_;
   std::vector<Eigen::Vector2f> uvs_;
@@ -405,7 +446,11 @@ Status ReadObj(const std::string& path, Scene* scene) {
   for (const std::string& lib : mtllibs) {
     std::string mtl;
     const std::string mtl_path = DirectoryOf(path) + lib;
-    if (!ReadFileToString(mtl_path, &mtl).ok()) continue;
+    // A missing .mtl is fine; one that is a FIFO, device or directory is
+    // refused (ReadFileToString never blocks on it).
+    const Status read = ReadFileToString(mtl_path, &mtl);
+    if (read.code() == StatusCode::kNotFound) continue;
+    if (!read.ok()) return read;
     status = ParseMtl(mtl, mtl_path, &library);
     if (!status.ok()) return status;
   }

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/coordinate_bounds.h"
 #include "scene_io_internal.h"
 
 namespace plantkit {
@@ -102,6 +103,8 @@ Status ReadScene(const std::string& path, Scene* scene) {
     return Status::InvalidInput(path + ": unknown mesh format '" + ext +
                                 "' (expected .glb, .gltf, .obj or .ply)");
   }
+  // NaN or absurd vertices are bad input in every format (kMaxAbsCoordinate).
+  if (status.ok()) status = CheckSceneCoordinates(*scene, path);
   if (!status.ok()) *scene = Scene();
   return status;
 }

@@ -73,14 +73,19 @@ int UnitFromComments(const MtgDocument& doc, bool diameter, std::string* unit) {
     for (size_t p = text.find("unit"); p != std::string::npos;
          p = text.find("unit", p + 1)) {
       // The word holding "unit" and the word before it say which unit.
+      // Scans are bounded by kMaxKeyWord so a long comment full of "unit"
+      // stays linear: a longer word is neither "diameter" nor "length".
+      constexpr size_t kMaxKeyWord = 12;
       size_t b = p;
-      while (b > 0 && IsWordChar(text[b - 1])) --b;
+      while (b > 0 && p - b <= kMaxKeyWord && IsWordChar(text[b - 1])) --b;
+      if (b > 0 && IsWordChar(text[b - 1])) continue;
       std::string prefix = text.substr(b, p - b);
       if (prefix.empty()) {
         size_t e = b;
         while (e > 0 && text[e - 1] == ' ') --e;
         size_t w = e;
-        while (w > 0 && IsWordChar(text[w - 1])) --w;
+        while (w > 0 && e - w <= kMaxKeyWord && IsWordChar(text[w - 1])) --w;
+        if (w > 0 && IsWordChar(text[w - 1])) continue;
         prefix = text.substr(w, e - w);
       }
       while (!prefix.empty() && prefix.back() == '_') prefix.pop_back();
@@ -96,7 +101,9 @@ int UnitFromComments(const MtgDocument& doc, bool diameter, std::string* unit) {
       ++i;
       while (i < text.size() && text[i] == ' ') ++i;
       size_t j = i;
-      while (j < text.size() && (IsWordChar(text[j]) || text[j] == '.')) ++j;
+      while (j < text.size() && j - i <= kMaxKeyWord &&
+             (IsWordChar(text[j]) || text[j] == '.'))
+        ++j;
       const std::string value = text.substr(i, j - i);
       if (value == "mm" || value == "cm" || value == "m" ||
           (diameter && value == "0.1mm")) {
@@ -794,6 +801,15 @@ Status Builder::Build(PlantGraph* graph) {
       case MtgPlacement::kRoot:
         break;
     }
+  }
+  // Entities without any coordinates used to collapse silently into the root.
+  if (g.size() <= 1 && summary_->vertices_at_scale > 0) {
+    return Status::InvalidInput(
+        doc_.source_name + ": none of the " +
+        std::to_string(summary_->vertices_at_scale) + " entities at scale " +
+        std::to_string(scale_) +
+        " can be placed (no XX YY ZZ coordinates on them or their axes); "
+        "the plant would collapse to its root");
   }
   summary_->nodes = g.size();
   summary_->axes = static_cast<int>(g.Axes().size());

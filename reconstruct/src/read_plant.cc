@@ -3,6 +3,7 @@
 #include <cctype>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/coordinate_bounds.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
 
@@ -100,6 +101,8 @@ Status ReadPlant(const std::string& path,
         (ext.empty() ? std::string("(none)") : "." + ext) + "' (expected " +
         ReadPlantExtensions() + ")");
   }
+  // Every format: no NaN, inf or absurd coordinate (kMaxAbsCoordinate).
+  if (status.ok()) status = CheckPlantCoordinates(result, path);
   if (!status.ok()) return status;
   *graph = std::move(result);
   return Status::Ok();

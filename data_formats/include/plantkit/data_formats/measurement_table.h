@@ -15,12 +15,21 @@ struct MeasurementTable {
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> rows;  ///< each of columns.size() cells
   std::string source;  ///< file name used in messages, may be empty
+  /// Source line of each row (the CSV reader fills it; blank lines make it
+  /// differ from row + 2). Empty: rows are taken to follow the header.
+  std::vector<int> row_lines;
+
+  /// Line of row `r` in the source, for messages.
+  int LineOfRow(size_t r) const {
+    return r < row_lines.size() ? row_lines[r] : static_cast<int>(r) + 2;
+  }
 
   int num_rows() const { return static_cast<int>(rows.size()); }
   /// Column index, -1 when absent.
   int ColumnIndex(const std::string& name) const;
   /// Parses a whole column as numbers (C locale). Errors name the source, the
   /// line (header is line 1) and the column; empty cells and NaN are errors.
+  /// A bad cell is quoted cut to 40 characters.
   Status NumericColumn(const std::string& name,
                        std::vector<double>* values) const;
   /// A whole column as text (group columns: cultivar, plant, shoot). NotFound
