@@ -42,6 +42,8 @@ struct MeshFlags {
   bool merged = false, cap_trunk_base = true, texture_coordinates = true;
   bool cap_branch_bases = true;
   bool json_output = false;
+  long long max_triangles = BranchMeshOptions().max_triangles;
+  long max_nodes = InternodeSegmentationOptions().max_nodes;
   CLI::Option *o_posture, *o_vd, *o_hd, *o_cr, *o_tip, *o_cut, *o_merged,
       *o_cap, *o_uv, *o_radii, *o_taper, *o_segment, *o_cap_branches;
 };
@@ -110,6 +112,12 @@ void AddFlags(CLI::App& app, MeshFlags* f) {
       "--taper", f->taper,
       "[m per m] pipe model: radius growth toward the base along unbranched "
       "stretches, >= 0 [default: 0]");
+  app.add_option("--max-triangles", f->max_triangles,
+                 "output budget: most triangles the mesh may have")
+      ->capture_default_str();
+  app.add_option("--max-nodes", f->max_nodes,
+                 "output budget: most nodes a segmentation may make")
+      ->capture_default_str();
   app.add_flag("--json", f->json_output, "print a JSON summary to stdout");
 }
 
@@ -131,6 +139,8 @@ Status ApplyFlags(const MeshFlags& f,
   if (f.o_uv->count()) m.texture_coordinates = f.texture_coordinates;
   if (f.o_radii->count()) FromString(f.radii, &o->radii);
   if (f.o_taper->count()) o->pipe.taper = f.taper;
+  m.max_triangles = f.max_triangles;
+  o->segmentation.max_nodes = f.max_nodes;
   if (f.o_segment->count()) {
     o->segment = f.segment != "none";
     if (o->segment) FromString(f.segment, &o->segmentation.mode);

@@ -92,6 +92,9 @@ int RunReconstruct(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", seg.seed, "seed of the variation")
       ->capture_default_str();
+  app.add_option("--max-nodes", seg.max_nodes,
+                 "output budget: most nodes a segmentation may make")
+      ->capture_default_str();
   app.add_flag("--no-keep-branch-nodes", no_keep_branch_nodes,
                "allometric: re-attach branches to the nearest new node "
                "instead of keeping their original insertion nodes");

@@ -94,6 +94,11 @@ Status WriteObj(const std::string& path,
         text.reserve(kFlushBytes + 4096);
         text += "# " + options.generator + "\n";
         text += "# plantkit frame: metres, Z up\n";
+        // Georeferenced meshes: vertices are relative to this origin.
+        const auto origin = scene.metadata.find("local_origin_m");
+        if (origin != scene.metadata.end() &&
+            origin->second.find_first_of("\r\n") == std::string::npos)
+          text += "# local_origin_m " + origin->second + "\n";
         if (has_mtl) text += "mtllib " + mtl_file + "\n";
         std::uint64_t base = 1;  // OBJ indices are global and 1-based
         for (size_t k = 0; k < scene.nodes.size(); ++k) {

@@ -44,6 +44,11 @@ Status WritePly(const std::string& path,
         text += ToString(options.ply_encoding);
         text += " 1.0\ncomment generator " + options.generator + "\n";
         text += "comment plantkit frame: metres, Z up\n";
+        // Georeferenced meshes: vertices are relative to this origin.
+        const auto origin = scene.metadata.find("local_origin_m");
+        if (origin != scene.metadata.end() &&
+            origin->second.find_first_of("\r\n") == std::string::npos)
+          text += "comment local_origin_m " + origin->second + "\n";
         text +=
             "element vertex " + std::to_string(mesh.positions.size()) + "\n";
         text += "property float x\nproperty float y\nproperty float z\n";

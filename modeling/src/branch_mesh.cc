@@ -68,6 +68,8 @@ bool BranchMeshOptions::IsValid(std::string* error) const {
   } else if (!(tip_cut_angle_deg >= 0.0 && tip_cut_angle_deg < 80.0)) {
     why << "tip_cut_angle_deg = " << tip_cut_angle_deg
         << " (must be in [0, 80))";
+  } else if (max_triangles < 1) {
+    why << "max_triangles = " << max_triangles << " (must be >= 1)";
   }
   if (why.str().empty()) return true;
   if (error) *error = why.str();
@@ -386,9 +388,53 @@ Status BuildBranchMesh(const PlantGraph& input,
     plant = &filled;
   }
 
+  // Georeferenced plants: mesh relative to a local origin (see the header) so
+  // float32 keeps millimetres (at 5e6 m a float step is 0.5 m).
+  PlantGraph local;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  {
+    const auto it = scene->metadata.find("local_origin_m");
+    if (it != scene->metadata.end()) {
+      std::istringstream in(it->second);
+      in.imbue(std::locale::classic());
+      if (!(in >> origin.x() >> origin.y() >> origin.z()) ||
+          !origin.allFinite()) {
+        return Status::InvalidInput("scene: metadata local_origin_m = '" +
+                                    it->second + "' is not 3 numbers");
+      }
+    } else if (plant->node(0).position.cwiseAbs().maxCoeff() > 1000.0) {
+      origin = plant->node(0).position.array().round();
+    }
+  }
+  if (!origin.isZero()) {
+    local = *plant;
+    for (int i = 0; i < local.size(); ++i)
+      local.mutable_node(i).position -= origin;
+    plant = &local;
+  }
+
   const std::vector<Axis> axes = plant->Axes();
   sum.num_axes = static_cast<int>(axes.size());
   const int h = options.horizon_division;
+  {
+    // The output budget, from node counts (an upper bound), before anything
+    // is allocated.
+    long long triangles = 0;
+    for (const Axis& axis : axes) {
+      const int internodes =
+          static_cast<int>(axis.nodes.size()) - (axis.base_node < 0 ? 1 : 0);
+      if (internodes < 1) continue;
+      triangles += BranchTubeTriangleCount(
+          options, internodes, axis.base_node < 0 && options.cap_trunk_base);
+      if (triangles > options.max_triangles) {
+        return Status::InvalidInput(
+            "plant: the branch mesh would have more than " +
+            std::to_string(options.max_triangles) +
+            " triangles (the output budget; raise it with --max-triangles / "
+            "max_triangles, or lower the divisions)");
+      }
+    }
+  }
 
   Workspace ws;
   const TubeSweeper sweeper(h);
@@ -505,6 +551,13 @@ Status BuildBranchMesh(const PlantGraph& input,
 
   // Commit: materials (possibly extended) and the new nodes.
   scene->materials = std::move(out.materials);
+  if (!origin.isZero() && !scene->metadata.count("local_origin_m")) {
+    std::ostringstream o;
+    o.imbue(std::locale::classic());
+    o.precision(17);
+    o << origin.x() << " " << origin.y() << " " << origin.z();
+    scene->metadata["local_origin_m"] = o.str();
+  }
   sum.num_scene_nodes = static_cast<int>(out.nodes.size());
   scene->nodes.reserve(scene->nodes.size() + out.nodes.size());
   for (SceneNode& n : out.nodes) scene->nodes.push_back(std::move(n));

@@ -8,8 +8,6 @@
 namespace plantkit {
 namespace {
 
-constexpr long kMaxNodes = 10000000;  // guards against absurd options
-
 // Deterministic uniform value in [-1, 1] (independent of the standard
 // library's distribution implementation, so output is identical everywhere).
 double UniformSigned(std::mt19937_64* rng) {
@@ -97,6 +95,8 @@ bool InternodeSegmentationOptions::IsValid(std::string* error) const {
                variation_percent < 100.0)) {
     why << "variation_percent = " << variation_percent
         << " (must be in [0, 100))";
+  } else if (max_nodes < 1) {
+    why << "max_nodes = " << max_nodes << " (must be >= 1)";
   }
   if (why.str().empty()) return true;
   if (error) *error = why.str();
@@ -142,6 +142,13 @@ Status SegmentInternodes(const PlantGraph& input,
   sum = InternodeSegmentationSummary();
   sum.original_nodes = input.size();
 
+  const long max_nodes = options.max_nodes;
+  auto over_budget = [&](const std::string& what) {
+    return Status::InvalidInput(
+        "internode segmentation: " + what + " would make more than " +
+        std::to_string(max_nodes) +
+        " nodes (the output budget; raise it with --max-nodes / max_nodes)");
+  };
   std::mt19937_64 rng(options.seed);
   const std::vector<Axis> axes = input.Axes();
   auto bears_branches = [&](int i) {
@@ -203,20 +210,20 @@ Status SegmentInternodes(const PlantGraph& input,
         for (int k = 0; k < segments; ++k) {
           const double q =
               (poly.s[k + 1] - poly.s[k]) / options.internode_length;
-          if (q > kMaxNodes) {
-            return Status::InvalidInput(
-                "internode segmentation: internode_length = " +
-                std::to_string(options.internode_length) +
-                " m would create too many internodes");
+          if (q > max_nodes) {
+            return over_budget("internode_length = " +
+                               std::to_string(options.internode_length) + " m");
           }
           count[k] = std::max(1L, std::lround(q));
         }
       }
       for (int k = 0; k < segments; ++k) {
         total_nodes += count[k];
-        if (total_nodes > kMaxNodes) {
-          return Status::InvalidInput("internode segmentation: more than " +
-                                      std::to_string(kMaxNodes) + " nodes");
+        if (total_nodes > max_nodes) {
+          return over_budget(options.internode_count > 0
+                                 ? "internode_count = " +
+                                       std::to_string(options.internode_count)
+                                 : "the segmentation");
         }
         const double seg = poly.s[k + 1] - poly.s[k];
         std::vector<double> lengths(count[k], seg / count[k]);
@@ -234,11 +241,7 @@ Status SegmentInternodes(const PlantGraph& input,
       double sum_y = 0.0;
       int best_n = 1;
       for (int x = 1; x <= options.max_internodes_per_axis; ++x) {
-        if (x > kMaxNodes) {
-          return Status::InvalidInput(
-              "internode segmentation: the internode law needs more than " +
-              std::to_string(kMaxNodes) + " internodes to fill an axis");
-        }
+        if (x > max_nodes) return over_budget("the internode law");
         const double y = AllometricInternodeLength(options, x);
         if (!(y > 0.0)) break;
         law.push_back(y);
@@ -291,6 +294,7 @@ Status SegmentInternodes(const PlantGraph& input,
         }
       }
       total_nodes += static_cast<long>(bounds.size());
+      if (total_nodes > max_nodes) return over_budget("the segmentation");
       nodes.insert(nodes.end(), bounds.begin(), bounds.end());
     }
 

@@ -67,6 +67,10 @@ struct BranchMeshOptions {
   /// species' tip radii (measured radii kept) before meshing. When false, a
   /// node without radius is an error.
   bool fill_missing_radii = true;
+  /// Output budget: most triangles the branch mesh may have, checked from
+  /// the node counts before any vertex is allocated. Default 2 x 10^7 (about
+  /// 1 GB of mesh); raise it for really large plants (CLI: --max-triangles).
+  long long max_triangles = 20000000;
   /// Called with the fraction done in [0, 1] between axes; returning false
   /// cancels (summary.cancelled, scene left unchanged). May be empty.
   std::function<bool(double)> progress;
@@ -117,6 +121,13 @@ long long BranchTubeTriangleCount(const BranchMeshOptions& options,
 /// branch_type, order, axis_id, and one material per branch type ("bark_" +
 /// type name, colour from the species); with `merged` there is one node
 /// "branches" with the trunk's material. Output is deterministic.
+///
+/// Georeferenced plants (a root beyond 1 km of the origin, e.g. UTM
+/// coordinates of 5 x 10^6 m) are meshed relative to a local origin, the root
+/// rounded to whole metres, so float32 vertices keep sub-millimetre steps; the
+/// origin is recorded in scene->metadata["local_origin_m"] ("x y z", metres,
+/// written to glTF asset extras and OBJ/PLY comments). A scene that already
+/// has a local origin keeps it.
 ///
 /// Returns kInvalidInput for invalid options (naming the field), an invalid
 /// or empty plant, or a node without radius when fill_missing_radii is off.

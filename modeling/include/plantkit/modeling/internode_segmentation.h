@@ -86,11 +86,16 @@ struct InternodeSegmentationOptions {
   uint64_t seed = 1;
   /// kAllometric: keep the original nodes that bear branches. Default true.
   bool keep_branch_nodes = true;
+  /// Output budget: most nodes the segmented plant may have, checked before
+  /// any node is made (a small plant with internode_count = 10^6 is refused
+  /// in a line instead of exhausting memory). Default 10^6; raise it for
+  /// really large plants (CLI: --max-nodes).
+  long max_nodes = 1000000;
 
   /// False with the bad field and value: internode_length > 0 (kEqual without
   /// a count), internode_count >= 0, finite p's, y(1) > 0 (kAllometric: law(1)
   /// or p1 + p2 + p3), max_internodes_per_axis >= 1, 0 <= variation_percent <
-  /// 100.
+  /// 100, max_nodes >= 1.
   bool IsValid(std::string* error) const;
 };
 
