@@ -1,5 +1,6 @@
 // GLB / glTF reader (tinygltf): glTF Y up back to plantkit Z up, node
 // transforms applied, triangle strips and fans expanded.
+#include <sys/stat.h>
 #include <tiny_gltf.h>
 
 #include <Eigen/Geometry>
@@ -471,6 +472,12 @@ bool ReadWholeFileChecked(std::vector<unsigned char>* out,
   return true;
 }
 
+// tinygltf's own FileExists opens the file, which blocks on a FIFO: stat it.
+bool FileExistsWithoutOpening(const std::string& path, void*) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
 // The JSON part of a .gltf text or a GLB container (chunk 0), for the depth
 // check; empty when the container is malformed (tinygltf then says why).
 std::pair<const char*, size_t> GltfJsonPart(const std::string& bytes,
@@ -496,7 +503,7 @@ Status ReadGltf(const std::string& path, Scene* scene) {
   if (!depth.ok()) return depth;
   tinygltf::TinyGLTF loader;
   tinygltf::FsCallbacks fs;
-  fs.FileExists = &tinygltf::FileExists;
+  fs.FileExists = &FileExistsWithoutOpening;
   fs.ExpandFilePath = &tinygltf::ExpandFilePath;
   fs.ReadWholeFile = &ReadWholeFileChecked;
   fs.WriteWholeFile = &tinygltf::WriteWholeFile;

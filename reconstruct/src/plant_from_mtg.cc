@@ -802,8 +802,9 @@ Status Builder::Build(PlantGraph* graph) {
         break;
     }
   }
-  // Entities without any coordinates used to collapse silently into the root.
-  if (g.size() <= 1 && summary_->vertices_at_scale > 0) {
+  // Entities without any coordinates used to collapse silently onto the root
+  // (every node at the same point).
+  if (summary_->with_coordinates == 0 && summary_->vertices_at_scale > 0) {
     return Status::InvalidInput(
         doc_.source_name + ": none of the " +
         std::to_string(summary_->vertices_at_scale) + " entities at scale " +
