@@ -2,10 +2,13 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "plantkit/data_formats/json_depth.h"
+#include "plantkit/data_formats/output_path.h"
 
 namespace {
 
@@ -45,7 +48,10 @@ void PrintUsage() {
   std::cout << "plantkit: 3D plant models from measurements of real plants\n\n"
                "Usage: plantkit <command> [options]\n\nCommands:\n";
   for (const Command& c : kCommands) {
-    std::cout << "  " << c.name << std::string(std::strlen(c.name) < 14 ? 14 - std::strlen(c.name) : 1, ' ')
+    std::cout << "  " << c.name
+              << std::string(
+                     std::strlen(c.name) < 14 ? 14 - std::strlen(c.name) : 1,
+                     ' ')
               << c.summary << "\n";
   }
   std::cout
@@ -60,14 +66,25 @@ int main(int argc, char** argv) {
     PrintUsage();
     return argc < 2 ? 2 : 0;
   }
+  // No output of a command replaces a file it read (output_path.h).
+  plantkit::SetGuardInputFiles(true);
   for (const Command& c : kCommands) {
     if (std::strcmp(argv[1], c.name) == 0) {
       try {
         return c.run(argc - 1, argv + 1);
+      } catch (const std::bad_alloc&) {
+        // An environment failure (exit 1), said in words rather than as
+        // "std::bad_alloc"; the output budgets (--max-nodes, --max-triangles)
+        // refuse most such requests before they allocate.
+        std::cerr << "plantkit " << c.name
+                  << ": out of memory (the input or the options ask for more "
+                     "memory than this machine has)\n";
+        return 1;
       } catch (const std::exception& e) {
         // Broken preconditions inside the library throw std::invalid_argument;
-        // report, never crash.
-        std::cerr << "plantkit " << c.name << ": " << e.what() << "\n";
+        // report (one line, no library prefix), never crash.
+        std::cerr << "plantkit " << c.name << ": "
+                  << plantkit::JsonErrorText(e.what()) << "\n";
         return 1;
       }
     }

@@ -285,6 +285,15 @@ int RunAcquire(int argc, char** argv) {
     if (!s.ok()) j["error"] = s.message();
     std::cout << j.dump() << std::endl;
   }
+  if (!s.ok() && !resume && journal.num_points() == 0) {
+    // Nothing was measured: remove the header-only session this run created
+    // (O_EXCL above), so a failed start leaves no output.
+    ::unlink(output.c_str());
+    std::cerr << "plantkit acquire: " << s.message() << "\n"
+              << "plantkit acquire: no point was recorded; " << output
+              << " not created\n";
+    return s.code() == StatusCode::kInvalidInput ? kExitBadInput : kExitFailure;
+  }
   if (!s.ok()) {
     std::cerr << "plantkit acquire: " << s.message() << "\n"
               << "plantkit acquire: every confirmed point is saved in "

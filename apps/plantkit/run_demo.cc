@@ -12,6 +12,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "commands.h"
 #include "plantkit/data_formats/csv_table.h"
 #include "plantkit/data_formats/mtg.h"
+#include "plantkit/data_formats/output_staging.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
 #include "plantkit/data_formats/scene_io.h"
@@ -68,8 +70,11 @@ Status MakeDirectories(const std::string& dir) {
 
 // Reads the species file the demo wrote, segments the bundled young apple
 // with its internode law and meshes it; prints one line.
+// `path` gives where to write an output now (its staging place), `out` where
+// it ends up (for the list of outputs).
 Status SegmentYoungApple(
     const std::string& species_path,
+    const std::function<std::string(const std::string&)>& path,
     const std::function<std::string(const std::string&)>& out,
     std::vector<std::pair<std::string, std::string>>* written) {
   const std::string input = FindBundled("young_apple.txt");
@@ -94,11 +99,11 @@ Status SegmentYoungApple(
   if (!(s = BuildPlantModel(plant, species, options, &model, &summary)).ok())
     return s;
   model.scene.metadata["source"] = "young_apple.txt";
-  if (!(s = WritePlantGraphJson(out("young_apple_internodes.json"),
+  if (!(s = WritePlantGraphJson(path("young_apple_internodes.json"),
                                 model.plant))
            .ok())
     return s;
-  if (!(s = WriteScene(out("young_apple.glb"), model.scene,
+  if (!(s = WriteScene(path("young_apple.glb"), model.scene,
                        SceneWriteOptions()))
            .ok())
     return s;
@@ -140,11 +145,34 @@ int RunDemo(int argc, char** argv) {
                               "the folder holding it)"));
     }
   }
+  // An empty -o used to mean "/" (every output written into the root).
+  if (out_dir.find_first_not_of('/') == std::string::npos) {
+    return Fail("demo", Status::InvalidInput(
+                            "-o '" + out_dir +
+                            "': give a directory for the outputs (not empty, "
+                            "not /)"));
+  }
   Status s = MakeDirectories(out_dir);
   if (!s.ok()) return Fail("demo", s);
   std::vector<std::pair<std::string, std::string>> written;
   const std::function<std::string(const std::string&)> out =
       [&](const std::string& name) { return out_dir + "/" + name; };
+  // All outputs or none: each is written into a staging directory and moved
+  // into out_dir only when every step succeeded.
+  OutputStaging staging;
+  std::map<std::string, std::string> staged_paths;
+  for (const char* name :
+       {"skeleton.json", "skeleton.ply", "skeleton.mtg", "internode_fit.json",
+        "internode_fit_report.html", "internode_lengths.csv", "species.json",
+        "branches.glb", "branches.obj", "young_apple_internodes.json",
+        "young_apple.glb"}) {
+    std::string staged_path;
+    s = staging.Stage(out(name), &staged_path, {{}, {input}});
+    if (!s.ok()) return Fail("demo", s);
+    staged_paths[name] = staged_path;
+  }
+  const std::function<std::string(const std::string&)> staged =
+      [&](const std::string& name) { return staged_paths.at(name); };
 
   // 1. Skeleton.
   PlantGraph plant;
@@ -156,11 +184,11 @@ int RunDemo(int argc, char** argv) {
             << plant.Axes().size() << " axes, max branch order "
             << plant.MaxBranchOrder() << ", total length " << std::fixed
             << std::setprecision(2) << plant.TotalLength() << " m\n";
-  if ((s = WritePlantGraphJson(out("skeleton.json"), plant)).ok())
+  if ((s = WritePlantGraphJson(staged("skeleton.json"), plant)).ok())
     written.push_back({out("skeleton.json"), "skeleton (PlantGraph JSON)"});
-  if (s.ok() && (s = WritePlySkeleton(out("skeleton.ply"), plant)).ok())
+  if (s.ok() && (s = WritePlySkeleton(staged("skeleton.ply"), plant)).ok())
     written.push_back({out("skeleton.ply"), "skeleton (PLY vertices + edges)"});
-  if (s.ok() && (s = WriteMtg(out("skeleton.mtg"), plant)).ok())
+  if (s.ok() && (s = WriteMtg(staged("skeleton.mtg"), plant)).ok())
     written.push_back({out("skeleton.mtg"), "skeleton (MTG, XX YY ZZ in mm)"});
   if (!s.ok()) return Fail("demo", s);
 
@@ -168,8 +196,8 @@ int RunDemo(int argc, char** argv) {
   // to them.
   PlantLawFitOptions fit_options;
   fit_options.what = "internode-length";
-  fit_options.report_path = out("internode_fit_report.html");
-  fit_options.fit_json_path = out("internode_fit.json");
+  fit_options.report_path = staged("internode_fit_report.html");
+  fit_options.fit_json_path = staged("internode_fit.json");
   PlantLawFitSummary fitted;
   if (!(s = FitPlantLaw(plant, fit_options, &fitted)).ok())
     return Fail("demo", s);
@@ -178,7 +206,7 @@ int RunDemo(int argc, char** argv) {
     return Fail("demo", Status::Internal("internode law did not converge: " +
                                          fit.message));
   }
-  if (!(s = WriteCsvTable(out("internode_lengths.csv"), fitted.table)).ok())
+  if (!(s = WriteCsvTable(staged("internode_lengths.csv"), fitted.table)).ok())
     return Fail("demo", s);
   written.push_back({out("internode_lengths.csv"), "internode length by rank"});
   written.push_back({out("internode_fit.json"), "fitted internode law"});
@@ -192,7 +220,7 @@ int RunDemo(int argc, char** argv) {
   Species species = DefaultAppleSpecies();
   species.name = "Malus domestica 'Braeburn' (fitted on agraf.mtg)";
   species.laws[fitted.role] = fitted.law;
-  if (!(s = WriteSpecies(out("species.json"), species)).ok())
+  if (!(s = WriteSpecies(staged("species.json"), species)).ok())
     return Fail("demo", s);
   written.push_back({out("species.json"), "species file with the fitted law"});
 
@@ -215,7 +243,7 @@ int RunDemo(int argc, char** argv) {
   scene.metadata["source"] = std::filesystem::path(input).filename().string();
   SceneWriteOptions write_options;
   for (const char* name : {"branches.glb", "branches.obj"}) {
-    if (!(s = WriteScene(out(name), scene, write_options)).ok())
+    if (!(s = WriteScene(staged(name), scene, write_options)).ok())
       return Fail("demo", s);
   }
   written.push_back(
@@ -228,8 +256,10 @@ int RunDemo(int argc, char** argv) {
 
   // 4. The fitted law drives another plant: the young apple's coarse axes
   // are segmented into internodes by the law read back from species.json.
-  if (!(s = SegmentYoungApple(out("species.json"), out, &written)).ok())
+  if (!(s = SegmentYoungApple(staged("species.json"), staged, out, &written))
+           .ok())
     return Fail("demo", s);
+  if (!(s = staging.Commit()).ok()) return Fail("demo", s);
   std::cout << "\nWrote:\n";
   for (const auto& [path, what] : written) {
     std::cout << "  " << path << "  (" << what << ")\n";

@@ -2,6 +2,7 @@
 //   [--loss huber] [--report REPORT.html] [--species S.json]
 #include <sys/stat.h>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "commands.h"
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/csv_table.h"
+#include "plantkit/data_formats/output_staging.h"
 #include "plantkit/data_formats/species.h"
 #include "plantkit/fitting/curve_fit.h"
 #include "plantkit/fitting/fit_report.h"
@@ -129,6 +131,11 @@ int RunFit(int argc, char** argv) {
     return Fail("fit",
                 Status::InvalidInput("--loss: unknown loss '" + loss_name +
                                      "' (none, huber, cauchy, soft-l1)"));
+  if (!(loss_scale >= 0.0 && std::isfinite(loss_scale)))
+    return Fail("fit", Status::InvalidInput(
+                           "--loss-scale: " + std::to_string(loss_scale) +
+                           " (must be a finite residual size >= 0; 0 picks "
+                           "it from the data)"));
   options.loss_scale = loss_scale;
   options.confidence_level = confidence;
   std::string error;
@@ -143,11 +150,23 @@ int RunFit(int argc, char** argv) {
                            "--species: model '" + model_name +
                            "' fills no species law by default; give --role"));
 
+  // All outputs or none: staged beside their final places, checked now
+  // (policy, extension, not the data file) before any work.
+  OutputStaging staging;
+  std::string staged_out, staged_report, staged_species;
+  Status st = staging.Stage(out_path, &staged_out, {{"json"}, {data_path}});
+  if (st.ok() && !report_path.empty())
+    st = staging.Stage(report_path, &staged_report,
+                       {{"html", "htm"}, {data_path}});
+  if (st.ok() && !species_path.empty())
+    st = staging.Stage(species_path, &staged_species, {{"json"}, {data_path}});
+  if (!st.ok()) return Fail("fit", st);
+
   PlantMeasurementOptions measure;
   measure.branch_order = order;
   measure.branch_type = branch_type;
   MeasurementTable table;
-  Status st = LoadTable(data_path, what, measure, &table);
+  st = LoadTable(data_path, what, measure, &table);
   if (!st.ok()) return Fail("fit", st);
   if (!IsTableFile(data_path)) {
     if (x_col.empty()) x_col = "rank";
@@ -201,6 +220,7 @@ int RunFit(int argc, char** argv) {
     if (FileExists(species_path)) {
       st = ReadSpecies(species_path, &species);
       if (!st.ok()) return Fail("fit", st);
+      ForgetInputFile(species_path);  // updated in place on purpose
     } else {
       species = DefaultAppleSpecies();
       std::cerr << "plantkit fit: " << species_path
@@ -212,7 +232,7 @@ int RunFit(int argc, char** argv) {
     if (!st.ok()) return Fail("fit", st);
     species.laws[role] = law;
   }
-  st = WriteFileAtomically(out_path, [&](std::ostream& out) {
+  st = WriteFileAtomically(staged_out, [&](std::ostream& out) {
     out << json_text << "\n";
     return Status::Ok();
   });
@@ -223,13 +243,16 @@ int RunFit(int argc, char** argv) {
     ro.data_source = data_path;
     ro.x_unit = x_col == "rank" ? "rank" : "";
     ro.y_unit = y_unit;
-    st = WriteFitReport(report_path, *model, data, fit.pooled, fit.groups, ro);
+    st =
+        WriteFitReport(staged_report, *model, data, fit.pooled, fit.groups, ro);
     if (!st.ok()) return Fail("fit", st);
   }
   if (!species_path.empty()) {
-    st = WriteSpecies(species_path, species);
+    st = WriteSpecies(staged_species, species);
     if (!st.ok()) return Fail("fit", st);
   }
+  st = staging.Commit();
+  if (!st.ok()) return Fail("fit", st);
   if (json) {
     std::cout << json_text << "\n";
   } else {

@@ -5,6 +5,7 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "plantkit/data_formats/csv_table.h"
+#include "plantkit/data_formats/output_path.h"
 #include "plantkit/fitting/plant_measurements.h"
 #include "plantkit/reconstruct/read_plant.h"
 
@@ -50,6 +51,10 @@ int RunMeasure(int argc, char** argv) {
   options.branch_type = branch_type;
   options.leaf_inclination_feature = leaf_feature;
   options.leaf_inclination_factor = leaf_factor;
+  std::string error;
+  if (!options.IsValid(&error))
+    return Fail("measure",
+                Status::InvalidInput("--leaf-factor / --order: " + error));
   if (unit == "m") {
     options.length_unit = 1.0;
   } else if (unit == "cm") {
@@ -61,12 +66,15 @@ int RunMeasure(int argc, char** argv) {
                 Status::InvalidInput("--unit: '" + unit + "' (m, cm or mm)"));
   }
   options.length_unit_name = unit;
+  // Refuse a bad -o (device, the plant itself, not .csv) before any work.
+  Status st = CheckOutputPath(out_path, {{"csv"}, {plant_path}});
+  if (!st.ok()) return Fail("measure", st);
   PlantGraph plant;
   {
     const Status sketch_status = FinishSketchOptions(sketch_flags, &read_options);
     if (!sketch_status.ok()) return Fail("measure", sketch_status);
   }
-  Status st = ReadPlant(plant_path, read_options, &plant);
+  st = ReadPlant(plant_path, read_options, &plant);
   if (!st.ok()) return Fail("measure", st);
   MeasurementTable table;
   st = what == "leaf-inclination"

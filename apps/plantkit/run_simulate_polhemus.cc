@@ -1,5 +1,6 @@
 // plantkit simulate-polhemus: a PATRIOT on a pseudo-terminal, pressing the
 // stylus at the points of a digitizer text file.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -28,6 +29,24 @@ bool ParseVector(const std::string& text, Eigen::Vector3d* v) {
   if (s >> rest) return false;
   *v = Eigen::Vector3d(x, y, z);
   return true;
+}
+
+// The target of the symlink at `path`, or "" when `path` is not a symlink.
+std::string ReadLink(const std::string& path) {
+  char buffer[4096];
+  const ssize_t n = ::readlink(path.c_str(), buffer, sizeof buffer - 1);
+  return n > 0 ? std::string(buffer, static_cast<size_t>(n)) : std::string();
+}
+
+Status CheckLinkPath(const std::string& link) {
+  struct stat st;
+  if (::lstat(link.c_str(), &st) != 0) return Status::Ok();  // nothing there
+  if (S_ISLNK(st.st_mode) && ReadLink(link).rfind("/dev/pts/", 0) == 0)
+    return Status::Ok();  // a stale link of an earlier simulator
+  return Status::InvalidInput(
+      link +
+      ": --link path exists and is not a simulator's terminal link; "
+      "refusing to remove it");
 }
 
 }  // namespace
@@ -94,16 +113,26 @@ int RunSimulatePolhemus(int argc, char** argv) {
   if (!o.IsValid(&error)) {
     return Fail("simulate-polhemus", Status::InvalidInput(error));
   }
+  // The simulator never removes a file it did not create: an existing --link
+  // path is refused unless it is a stale link of an earlier simulator (a
+  // symlink into /dev/pts/).
+  if (!link.empty()) {
+    Status link_ok = CheckLinkPath(link);
+    if (!link_ok.ok()) return Fail("simulate-polhemus", link_ok);
+  }
+  std::string created_link_target;
   std::signal(SIGPIPE, SIG_IGN);
   PolhemusSimulatorSummary summary;
   s = RunPolhemusSimulatorOnPty(
       o,
       [&](const std::string& path) {
-        if (!link.empty()) {
-          unlink(link.c_str());
+        if (!link.empty() && CheckLinkPath(link).ok()) {
+          if (!ReadLink(link).empty()) unlink(link.c_str());
           if (symlink(path.c_str(), link.c_str()) != 0) {
             std::cerr << "plantkit simulate-polhemus: cannot create " << link
                       << "\n";
+          } else {
+            created_link_target = path;
           }
         }
         std::cout << path << std::endl;
@@ -112,7 +141,9 @@ int RunSimulatePolhemus(int argc, char** argv) {
         std::cerr << "simulate-polhemus: " << line << std::endl;
       },
       &summary);
-  if (!link.empty()) unlink(link.c_str());
+  // Only the link this run made, and only if it still points where we set it.
+  if (!created_link_target.empty() && ReadLink(link) == created_link_target)
+    unlink(link.c_str());
   if (!json_out.empty()) {
     nlohmann::json j;
     j["presses_made"] = summary.presses_made;

@@ -82,8 +82,12 @@ bool PlantMeasurementOptions::IsValid(std::string* error) const {
     if (error) *error = "length_unit = " + Number(length_unit) + " must be > 0";
     return false;
   }
-  if (!std::isfinite(leaf_inclination_factor)) {
-    if (error) *error = "leaf_inclination_factor must be finite";
+  // From tenths of a degree (0.1) to radians (57.3): anything outside
+  // (0, 1000] is a mistake, not a unit.
+  if (!(leaf_inclination_factor > 0.0 && leaf_inclination_factor <= 1000.0)) {
+    if (error)
+      *error = "leaf_inclination_factor = " + Number(leaf_inclination_factor) +
+               " must be in (0, 1000]";
     return false;
   }
   return true;
