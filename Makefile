@@ -32,11 +32,13 @@ bench: build
 asan:
 	@$(MAKE) test BUILD_DIR=build-asan CMAKE_FLAGS="-DPLANTKIT_ENABLE_ASAN=ON -DPLANTKIT_ENABLE_UBSAN=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLANTKIT_BUILD_BENCHMARKS=OFF"
 
-# libFuzzer targets for every reader (clang-14).
+# libFuzzer targets for every reader (clang-14), each run for FUZZ_SECONDS.
+FUZZ_SECONDS ?= 60
 fuzz: deps
 	@cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
 	  -DPLANTKIT_BUILD_FUZZERS=ON -DPLANTKIT_BUILD_TESTS=ON -DPLANTKIT_BUILD_BENCHMARKS=OFF > build-fuzz.configure.log
 	@cmake --build build-fuzz -j$(JOBS) --target fuzzers
+	@bash scripts/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD_DIR) build-asan build-fuzz

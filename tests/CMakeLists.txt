@@ -69,6 +69,11 @@ add_test(NAME module_layers_detects_violations
 set_tests_properties(module_layers_detects_violations PROPERTIES
   PASS_REGULAR_EXPRESSION "data_formats/include/plantkit/data_formats/bad.h:3: public header includes pcl/point_types.h.*tests/geometry/bad_test.cc:1: includes plantkit/modeling/.*modeling/src/bad.cc:2: includes plantkit/reconstruct/.*3 layer violation")
 
+# Hostile inputs: needs the plantkit executable.
+if(TARGET plantkit)
+  add_subdirectory(hostile)
+endif()
+
 if(PLANTKIT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
