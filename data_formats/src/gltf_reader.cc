@@ -24,12 +24,25 @@ Eigen::Vector3f FromGltfFrame(const Eigen::Vector3d& p) {
                          static_cast<float>(p.y()));
 }
 
+// tinygltf's message as one printable line: no "[json.exception...]" prefix
+// (JsonErrorText), no raw bytes of the file echoed, at most 200 characters.
 std::string OneLine(std::string text) {
+  for (size_t at = text.find("[json.exception."); at != std::string::npos;
+       at = text.find("[json.exception.", at)) {
+    const size_t close = text.find("] ", at);
+    if (close == std::string::npos) break;
+    text.erase(at, close + 2 - at);
+  }
   for (char& c : text) {
-    if (c == '\n' || c == '\r') c = ' ';
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n' || c == '\r' || c == '\t') {
+      c = ' ';
+    } else if (u < 0x20 || u >= 0x7f) {
+      c = '?';
+    }
   }
   while (!text.empty() && text.back() == ' ') text.pop_back();
-  return text;
+  return JsonErrorText(text.c_str());
 }
 
 class ModelConverter {

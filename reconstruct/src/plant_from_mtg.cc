@@ -547,6 +547,24 @@ Status Builder::Build(PlantGraph* graph) {
   scale_ = options_.scale > 0 ? options_.scale
                               : (finest_xyz > 0 ? finest_xyz : finest);
   summary_->scale = scale_;
+  if (options_.scale <= 0 && finest_xyz > 0 && finest_xyz < finest) {
+    // Only coarse vertices (e.g. the plant itself) carry coordinates: taking
+    // them would silently collapse the plant to a point or two.
+    int at_scale = 0, at_finest = 0;
+    for (int v = 0; v < n; ++v) {
+      if (!in_plant[v]) continue;
+      at_scale += doc_.vertices[v].scale == scale_;
+      at_finest += doc_.vertices[v].scale == finest;
+    }
+    if (at_scale <= 1) {
+      return Status::InvalidInput(
+          doc_.source_name + ": none of the " + std::to_string(at_finest) +
+          " entities at scale " + std::to_string(finest) +
+          " has XX YY ZZ coordinates (only " + std::to_string(at_scale) +
+          " vertex at scale " + std::to_string(scale_) +
+          " has them); the plant would collapse to its root");
+    }
+  }
 
   selected_.assign(n, 0);
   father_.assign(n, -1);

@@ -34,9 +34,11 @@ PlantGraph Tree(const Eigen::Vector3d& at) {
 }
 
 TEST(BranchMeshBudgetTest, TriangleBudgetIsCheckedBeforeMeshing) {
+  // 8 internodes x 100 x 1000 x 2 = 1.6e6 triangles against a budget of 1e6.
   BranchMeshOptions options;
-  options.vertical_division = 1000;
+  options.vertical_division = 100;
   options.horizon_division = 1000;
+  options.max_triangles = 1000000;
   Scene scene;
   Status s = BuildBranchMesh(Tree({0, 0, 0}), DefaultAppleSpecies(), options,
                              &scene, nullptr);
