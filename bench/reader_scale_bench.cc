@@ -277,6 +277,7 @@ int main(int argc, char** argv) {
     std::printf("%-38s %12.5f %12.5f %12s %8.3f%s\n", c.name, t[0], t[1],
                 quick ? "-" : std::to_string(t[2]).substr(0, 8).c_str(), k,
                 fail ? "  FAIL" : "");
+    std::fflush(stdout);  // one row at a time: a slow reader shows itself
   }
   return failures == 0 ? 0 : 1;
 }
