@@ -1,0 +1,971 @@
+#include "plantkit/reconstruct/cloud_skeleton.h"
+
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <flann/flann.hpp>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+namespace plantkit {
+namespace {
+
+constexpr int kMinPoints = 20;
+constexpr int kMinClusterPoints = 3;
+constexpr int kMinFitPoints = 12;
+constexpr int kMaxFitPoints = 160;
+constexpr double kGeoreferencedBeyond = 1000.0;  // [m]
+constexpr int kBridgeRounds = 4;
+
+std::string Num(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+void Report(const CloudSkeletonOptions& o, double f, const char* stage) {
+  if (o.progress) o.progress(f, stage);
+}
+
+// Union-find with path halving; sizes kept at the roots.
+class UnionFind {
+ public:
+  explicit UnionFind(int n) : parent_(n), size_(n, 1) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
+  int Find(int i) {
+    while (parent_[i] != i) {
+      parent_[i] = parent_[parent_[i]];
+      i = parent_[i];
+    }
+    return i;
+  }
+  void Unite(int a, int b) {
+    a = Find(a);
+    b = Find(b);
+    if (a == b) return;
+    if (size_[a] < size_[b]) std::swap(a, b);
+    parent_[b] = a;
+    size_[a] += size_[b];
+  }
+  int Size(int i) { return size_[Find(i)]; }
+
+ private:
+  std::vector<int> parent_;
+  std::vector<int> size_;
+};
+
+// Exact kd-tree over float points (FLANN single kd-tree, the fastest exact
+// index for 3-D).
+class FlannIndex {
+ public:
+  explicit FlannIndex(const std::vector<Eigen::Vector3f>& points)
+      : points_(points),
+        index_(flann::Matrix<float>(
+                   const_cast<float*>(points_[0].data()), points_.size(), 3),
+               flann::KDTreeSingleIndexParams(12)) {
+    index_.buildIndex();
+  }
+  // k nearest of each query (k <= size), indices into the tree's points,
+  // squared distances; rows of k entries.
+  void Knn(const std::vector<Eigen::Vector3f>& queries,
+           int k,
+           std::vector<int>* indices,
+           std::vector<float>* dist2) const {
+    const size_t n = queries.size();
+    indices->assign(n * k, -1);
+    dist2->assign(n * k, 0.f);
+    flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, 0.0f, true);
+    params.cores = 1;
+    constexpr size_t kChunk = 8192;  // bounds the transient size_t buffers
+    std::vector<size_t> idx(kChunk * k);
+    for (size_t begin = 0; begin < n; begin += kChunk) {
+      const size_t m = std::min(kChunk, n - begin);
+      flann::Matrix<float> q(const_cast<float*>(queries[begin].data()), m, 3);
+      flann::Matrix<size_t> mi(idx.data(), m, k);
+      flann::Matrix<float> md(dist2->data() + begin * k, m, k);
+      index_.knnSearch(q, mi, md, k, params);
+      for (size_t i = 0; i < m * k; ++i) {
+        (*indices)[begin * k + i] = static_cast<int>(idx[i]);
+      }
+    }
+  }
+
+ private:
+  std::vector<Eigen::Vector3f> points_;
+  mutable flann::Index<flann::L2_Simple<float>> index_;
+};
+
+// Symmetric neighbour graph in compressed rows.
+struct Graph {
+  std::vector<int> offsets;  // n + 1
+  std::vector<int> targets;
+  std::vector<float> lengths;
+};
+
+struct Edge {
+  int a, b;
+  float length;
+};
+
+Graph BuildGraph(int n, const std::vector<Edge>& edges) {
+  Graph g;
+  g.offsets.assign(n + 1, 0);
+  for (const Edge& e : edges) {
+    ++g.offsets[e.a + 1];
+    ++g.offsets[e.b + 1];
+  }
+  for (int i = 0; i < n; ++i) g.offsets[i + 1] += g.offsets[i];
+  g.targets.resize(g.offsets[n]);
+  g.lengths.resize(g.offsets[n]);
+  std::vector<int> fill(g.offsets.begin(), g.offsets.end() - 1);
+  for (const Edge& e : edges) {
+    g.targets[fill[e.a]] = e.b;
+    g.lengths[fill[e.a]++] = e.length;
+    g.targets[fill[e.b]] = e.a;
+    g.lengths[fill[e.b]++] = e.length;
+  }
+  return g;
+}
+
+// Bridges separate parts of the cloud to the largest one by their shortest
+// link, up to max_gap. Returns the number of parts bridged; `edges` gains the
+// links, `uf` is updated.
+int BridgeParts(const std::vector<Eigen::Vector3f>& pts,
+                double max_gap,
+                UnionFind* uf,
+                std::vector<Edge>* edges) {
+  const int n = static_cast<int>(pts.size());
+  int bridged = 0;
+  for (int round = 0; round < kBridgeRounds; ++round) {
+    int main_root = -1;
+    for (int i = 0; i < n; ++i) {
+      if (main_root < 0 || uf->Size(i) > uf->Size(main_root)) {
+        main_root = uf->Find(i);
+      }
+    }
+    std::vector<Eigen::Vector3f> main_pts, other_pts;
+    std::vector<int> main_ids, other_ids;
+    for (int i = 0; i < n; ++i) {
+      if (uf->Find(i) == main_root) {
+        main_pts.push_back(pts[i]);
+        main_ids.push_back(i);
+      } else {
+        other_pts.push_back(pts[i]);
+        other_ids.push_back(i);
+      }
+    }
+    if (other_pts.empty()) break;
+    FlannIndex tree(main_pts);
+    std::vector<int> nn;
+    std::vector<float> d2;
+    tree.Knn(other_pts, 1, &nn, &d2);
+    // Shortest link of every part to the main part.
+    struct Link {
+      float d2;
+      int from, to;
+    };
+    std::vector<std::pair<int, Link>> best;  // (part root, link)
+    std::vector<int> slot(n, -1);
+    for (size_t k = 0; k < other_ids.size(); ++k) {
+      const int root = uf->Find(other_ids[k]);
+      if (slot[root] < 0) {
+        slot[root] = static_cast<int>(best.size());
+        best.push_back({root, {d2[k], other_ids[k], main_ids[nn[k]]}});
+      } else if (d2[k] < best[slot[root]].second.d2) {
+        best[slot[root]].second = {d2[k], other_ids[k], main_ids[nn[k]]};
+      }
+    }
+    int joined = 0;
+    const float gap2 = static_cast<float>(max_gap * max_gap);
+    for (const auto& part : best) {
+      if (part.second.d2 > gap2) continue;
+      edges->push_back(
+          {part.second.from, part.second.to, std::sqrt(part.second.d2)});
+      uf->Unite(part.second.from, part.second.to);
+      ++joined;
+    }
+    bridged += joined;
+    if (joined == 0) break;
+  }
+  return bridged;
+}
+
+// Multi-source Dijkstra; geo = +inf where unreachable.
+void ShortestPaths(const Graph& g,
+                   const std::vector<int>& sources,
+                   std::vector<float>* geo,
+                   std::vector<int>* pred) {
+  const int n = static_cast<int>(g.offsets.size()) - 1;
+  geo->assign(n, std::numeric_limits<float>::infinity());
+  pred->assign(n, -1);
+  using Item = std::pair<float, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (int s : sources) {
+    (*geo)[s] = 0.f;
+    heap.push({0.f, s});
+  }
+  while (!heap.empty()) {
+    const auto [d, i] = heap.top();
+    heap.pop();
+    if (d > (*geo)[i]) continue;
+    for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+      const int j = g.targets[e];
+      const float nd = d + g.lengths[e];
+      if (nd < (*geo)[j]) {
+        (*geo)[j] = nd;
+        (*pred)[j] = i;
+        heap.push({nd, j});
+      }
+    }
+  }
+}
+
+// Residuals of points to a cylinder whose axis is parameterized around an
+// initial axis (through the origin, direction d0, orthonormal e1, e2):
+// x = (u, v, a, b, r): axis point u e1 + v e2, direction d0 + a e1 + b e2.
+// Each residual is scaled by the square root of its IRLS weight.
+struct CylinderResiduals {
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 5 };
+  int NumResiduals() const { return static_cast<int>(q.size()); }
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    Eigen::Matrix<T, 3, 1> d =
+        d0.cast<T>() + x[2] * e1.cast<T>() + x[3] * e2.cast<T>();
+    d /= d.norm();
+    const Eigen::Matrix<T, 3, 1> p0 = x[0] * e1.cast<T>() + x[1] * e2.cast<T>();
+    for (size_t i = 0; i < q.size(); ++i) {
+      const Eigen::Matrix<T, 3, 1> c = (q[i].cast<T>() - p0).cross(d);
+      residual[i] = sqrt_w[i] * (sqrt(c.squaredNorm() + T(1e-18)) - x[4]);
+    }
+    return true;
+  }
+  std::vector<Eigen::Vector3d> q;
+  std::vector<double> sqrt_w;
+  Eigen::Vector3d d0, e1, e2;
+};
+
+struct CylinderFit {
+  bool reliable = false;
+  double radius = 0.0;
+};
+
+void Basis(const Eigen::Vector3d& d, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
+  const Eigen::Vector3d helper = std::abs(d.z()) < 0.9
+                                     ? Eigen::Vector3d::UnitZ()
+                                     : Eigen::Vector3d::UnitX();
+  *e1 = d.cross(helper).normalized();
+  *e2 = d.cross(*e1);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  return v[m];
+}
+
+// Robust cylinder around `centre` with initial direction d0; the checks that
+// make a fit reliable are in the header comment.
+CylinderFit FitCylinder(const std::vector<Eigen::Vector3d>& points,
+                        const Eigen::Vector3d& centre,
+                        const Eigen::Vector3d& d0_in,
+                        double spacing) {
+  CylinderFit fit;
+  if (static_cast<int>(points.size()) < kMinFitPoints) return fit;
+  const Eigen::Vector3d d0 = d0_in.normalized();
+  Eigen::Vector3d e1, e2;
+  Basis(d0, &e1, &e2);
+  std::vector<double> perp;
+  perp.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) {
+    perp.push_back((p - centre).cross(d0).norm());
+  }
+  const double r0 = Median(perp);
+  if (!(r0 > 0)) return fit;
+  // Cauchy-robust least squares by iteratively reweighted Gauss-Newton
+  // (Ceres TinySolver: dense, allocation-free, ~100x cheaper per fit than a
+  // Problem with one residual block per point).
+  CylinderResiduals f;
+  f.d0 = d0;
+  f.e1 = e1;
+  f.e2 = e2;
+  for (const Eigen::Vector3d& p : points) f.q.push_back(p - centre);
+  f.sqrt_w.assign(points.size(), 1.0);
+  const double scale = std::max(0.5 * spacing, 0.05 * r0);
+  using AutoDiff =
+      ceres::TinySolverAutoDiffFunction<CylinderResiduals, Eigen::Dynamic, 5>;
+  Eigen::Matrix<double, 5, 1> x;
+  x << 0, 0, 0, 0, r0;
+  bool usable = true;
+  for (int round = 0; round < 4 && usable; ++round) {
+    AutoDiff cost(f);
+    ceres::TinySolver<AutoDiff> solver;
+    solver.options.max_num_iterations = 15;
+    solver.Solve(cost, &x);
+    usable = x.allFinite();
+    const Eigen::Vector3d d = (d0 + x[2] * e1 + x[3] * e2).normalized();
+    const Eigen::Vector3d p0 = x[0] * e1 + x[1] * e2;
+    for (size_t i = 0; i < f.q.size(); ++i) {
+      const double e = ((f.q[i] - p0).cross(d).norm() - x[4]) / scale;
+      f.sqrt_w[i] = 1.0 / std::sqrt(1.0 + e * e);
+    }
+  }
+  if (!usable) return fit;
+  const double r = x[4];
+  if (!(r > 0) || !std::isfinite(r)) return fit;
+  fit.radius = r;
+  Eigen::Vector3d d = (d0 + x[2] * e1 + x[3] * e2).normalized();
+  const Eigen::Vector3d p0 = x[0] * e1 + x[1] * e2;
+  if (std::abs(d.dot(d0)) < std::cos(40.0 * M_PI / 180.0)) return fit;
+  if (p0.norm() > 2.0 * r0 + 2.0 * spacing) return fit;
+  if (r < 1.5 * spacing) return fit;  // cross-section not resolved
+  Eigen::Vector3d f1, f2;
+  Basis(d, &f1, &f2);
+  const double tol = std::max(0.3 * r, spacing);
+  int inliers = 0;
+  unsigned sectors = 0;
+  std::vector<double> abs_res;
+  double max_perp = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d w = p - centre - p0;
+    const double dist = w.cross(d).norm();
+    max_perp = std::max(max_perp, dist);
+    abs_res.push_back(std::abs(dist - r));
+    if (std::abs(dist - r) <= tol) {
+      ++inliers;
+      const double angle = std::atan2(w.dot(f2), w.dot(f1)) + M_PI;
+      sectors |= 1u << std::min(7, static_cast<int>(angle / (M_PI / 4)));
+    }
+  }
+  int covered = 0;
+  for (int s = 0; s < 8; ++s) covered += (sectors >> s) & 1u;
+  if (r > 1.2 * max_perp) return fit;
+  if (inliers < 0.5 * points.size()) return fit;
+  if (covered < 3) return fit;
+  if (Median(abs_res) > 0.25 * r + 0.5 * spacing) return fit;
+  fit.reliable = true;
+  return fit;
+}
+
+// Pool-adjacent-violators: the closest non-increasing sequence (least
+// squares, equal weights).
+void NonIncreasing(std::vector<double>* v) {
+  std::vector<double> value;
+  std::vector<int> count;
+  for (double x : *v) {
+    value.push_back(x);
+    count.push_back(1);
+    while (value.size() > 1 && value[value.size() - 2] < value.back()) {
+      const double merged = (value[value.size() - 2] * count[count.size() - 2] +
+                             value.back() * count.back()) /
+                            (count[count.size() - 2] + count.back());
+      count[count.size() - 2] += count.back();
+      value.pop_back();
+      count.pop_back();
+      value.back() = merged;
+    }
+  }
+  size_t k = 0;
+  for (size_t b = 0; b < value.size(); ++b) {
+    for (int c = 0; c < count[b]; ++c) (*v)[k++] = value[b];
+  }
+}
+
+// The skeleton under construction: one node per kept level-set cluster.
+struct Tree {
+  std::vector<Eigen::Vector3d> position;
+  std::vector<int> parent;
+  std::vector<std::vector<int>> children;
+  std::vector<std::vector<int>> points;  // cloud indices of the cluster
+};
+
+}  // namespace
+
+bool CloudSkeletonOptions::IsValid(std::string* error) const {
+  auto bad = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (neighbours < 3 || neighbours > 64) {
+    return bad("neighbours = " + std::to_string(neighbours) +
+               ": expected 3 to 64");
+  }
+  if (!(bin_width >= 0) || !std::isfinite(bin_width)) {
+    return bad("bin_width = " + Num(bin_width) + ": expected >= 0 m");
+  }
+  if (!(max_gap >= 0) || !std::isfinite(max_gap)) {
+    return bad("max_gap = " + Num(max_gap) + ": expected >= 0 m");
+  }
+  if (!(min_branch_length >= 0) || !std::isfinite(min_branch_length)) {
+    return bad("min_branch_length = " + Num(min_branch_length) +
+               ": expected >= 0 m");
+  }
+  if (!(max_dropped_fraction >= 0 && max_dropped_fraction < 1)) {
+    return bad("max_dropped_fraction = " + Num(max_dropped_fraction) +
+               ": expected in [0, 1)");
+  }
+  if (has_base && !base.allFinite()) return bad("base: not finite");
+  if (max_points < kMinPoints) {
+    return bad("max_points = " + std::to_string(max_points) +
+               ": expected >= " + std::to_string(kMinPoints));
+  }
+  return true;
+}
+
+std::string CloudSkeletonSummary::BriefReport() const {
+  std::ostringstream s;
+  s << used_points << " of " << input_points << " points";
+  if (dropped_points > 0) s << " (" << dropped_points << " dropped)";
+  if (bridged_parts > 0) s << ", " << bridged_parts << " gaps bridged";
+  s << "; spacing " << Num(point_spacing) << " m, bin " << Num(bin_width)
+    << " m; " << nodes << " nodes, " << tips << " tips, " << pruned_branches
+    << " side branches pruned; radii: " << radius_fits_reliable << " of "
+    << radius_fits << " fits reliable, prior r = " << Num(taper_a) << " W^"
+    << Num(taper_b) << "; " << Num(seconds) << " s";
+  return s.str();
+}
+
+Status SkeletonFromCloud(const PointCloud& cloud,
+                         const CloudSkeletonOptions& options,
+                         PlantGraph* graph,
+                         CloudSkeletonSummary* summary_out) {
+  const auto start = std::chrono::steady_clock::now();
+  constexpr char kWhere[] = "cloud skeleton: ";
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidInput(kWhere + error);
+  CloudSkeletonSummary summary;
+  const int n = cloud.size();
+  summary.input_points = n;
+  if (n == 0) return Status::InvalidInput("the point cloud is empty");
+  if (n > options.max_points) {
+    return Status::InvalidInput("the cloud has " + std::to_string(n) +
+                                " points, more than max_points = " +
+                                std::to_string(options.max_points));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!cloud.positions[i].allFinite()) {
+      return Status::InvalidInput("point " + std::to_string(i) +
+                                  " has a non-finite coordinate (NaN or "
+                                  "infinity); clean the cloud first");
+    }
+  }
+  if (n < kMinPoints) {
+    return Status::InvalidInput("the cloud has only " + std::to_string(n) +
+                                " point" + (n == 1 ? "" : "s") +
+                                "; a skeleton needs at least " +
+                                std::to_string(kMinPoints));
+  }
+  Eigen::Vector3d lo, hi;
+  cloud.Bounds(&lo, &hi);
+  const double extent = (hi - lo).maxCoeff();
+  if (!(extent > 0)) {
+    return Status::InvalidInput("all points of the cloud coincide");
+  }
+  if (lo.cwiseAbs().maxCoeff() > kGeoreferencedBeyond ||
+      hi.cwiseAbs().maxCoeff() > kGeoreferencedBeyond) {
+    summary.recentred = true;
+    const Eigen::Vector3d c = 0.5 * (lo + hi);
+    summary.origin = Eigen::Vector3d(std::round(c.x()), std::round(c.y()),
+                                     std::floor(lo.z()));
+  }
+  // Work in float relative to the lower corner (sub-micrometre for a 25 m
+  // tree); add `shift` back at the end.
+  const Eigen::Vector3d shift = lo;
+  std::vector<Eigen::Vector3f> pts(n);
+  for (int i = 0; i < n; ++i)
+    pts[i] = (cloud.positions[i] - shift).cast<float>();
+
+  // Flatness: a plant is not a plane (nor a line of coincident scan rows).
+  {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) mean += p.cast<double>();
+    mean /= n;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : pts) {
+      const Eigen::Vector3d d = p.cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+    cov /= n;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);
+    if (std::sqrt(ev(0)) < 1e-4 * std::sqrt(ev(2)) &&
+        std::sqrt(ev(1)) > 1e-2 * std::sqrt(ev(2))) {
+      return Status::InvalidInput(
+          "the points lie on a plane (thickness " + Num(std::sqrt(ev(0))) +
+          " m over " + Num(std::sqrt(ev(2))) +
+          " m): not a plant; is this a ground or a wall scan?");
+    }
+  }
+  Report(options, 0.05, "neighbour graph");
+
+  // k nearest neighbours (the first is the point itself or a duplicate).
+  const int k = std::min(options.neighbours + 1, n);
+  std::vector<int> knn;
+  std::vector<float> knn_d2;
+  {
+    FlannIndex tree(pts);
+    tree.Knn(pts, k, &knn, &knn_d2);
+  }
+  {
+    std::vector<double> nearest;
+    nearest.reserve(n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 1; j < k; ++j) {
+        if (knn_d2[i * k + j] > 0) {
+          nearest.push_back(std::sqrt(knn_d2[i * k + j]));
+          break;
+        }
+      }
+    }
+    summary.point_spacing = Median(nearest);
+  }
+  const double s = summary.point_spacing;
+  if (!(s > 0)) return Status::InvalidInput("all points of the cloud coincide");
+  const double w = options.bin_width > 0 ? options.bin_width
+                                         : std::max(5.0 * s, extent / 250);
+  const double gap = options.max_gap > 0 ? options.max_gap : 3.0 * w;
+  const double min_branch =
+      options.min_branch_length > 0 ? options.min_branch_length : 4.0 * w;
+  summary.bin_width = w;
+  summary.max_gap = gap;
+  summary.min_branch_length = min_branch;
+
+  std::vector<Edge> edges;
+  edges.reserve(static_cast<size_t>(n) * (k - 1));
+  UnionFind uf(n);
+  const float gap2 = static_cast<float>(gap * gap);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 1; j < k; ++j) {
+      const int t = knn[i * k + j];
+      if (t < 0 || t == i || knn_d2[i * k + j] > gap2) continue;
+      // Keep one copy of a mutual pair.
+      if (t < i) {
+        bool mutual = false;
+        for (int m = 1; m < k; ++m) mutual |= knn[t * k + m] == i;
+        if (mutual) continue;
+      }
+      edges.push_back({i, t, std::sqrt(knn_d2[i * k + j])});
+      uf.Unite(i, t);
+    }
+  }
+  std::vector<int>().swap(knn);
+  std::vector<float>().swap(knn_d2);
+  Report(options, 0.35, "bridging gaps");
+  summary.bridged_parts = BridgeParts(pts, gap, &uf, &edges);
+
+  int main_root = uf.Find(0);
+  for (int i = 0; i < n; ++i) {
+    if (uf.Size(i) > uf.Size(main_root)) main_root = uf.Find(i);
+  }
+  const int main_size = uf.Size(main_root);
+  const int dropped = n - main_size;
+  if (dropped > options.max_dropped_fraction * n) {
+    int second = 0;
+    for (int i = 0; i < n; ++i) {
+      if (uf.Find(i) != main_root) second = std::max(second, uf.Size(i));
+    }
+    return Status::InvalidInput(
+        "the cloud holds separate parts more than max_gap = " + Num(gap) +
+        " m apart: the largest has " + std::to_string(main_size) +
+        " points, the next " + std::to_string(second) +
+        " (two plants? segment the cloud into single plants, or raise "
+        "max_gap)");
+  }
+  summary.dropped_points = dropped;
+  const Graph g = BuildGraph(n, edges);
+  std::vector<Edge>().swap(edges);
+
+  // Base: the largest connected cluster of the lowest slab, or near `base`.
+  std::vector<int> sources;
+  if (options.has_base) {
+    const Eigen::Vector3f b = (options.base - shift).cast<float>();
+    int nearest = -1;
+    for (int i = 0; i < n; ++i) {
+      if (uf.Find(i) != main_root) continue;
+      const float d = (pts[i] - b).norm();
+      if (d <= w) sources.push_back(i);
+      if (nearest < 0 || d < (pts[nearest] - b).norm()) nearest = i;
+    }
+    if (sources.empty()) sources.push_back(nearest);
+  } else {
+    float zmin = std::numeric_limits<float>::infinity();
+    for (int i = 0; i < n; ++i) {
+      if (uf.Find(i) == main_root) zmin = std::min(zmin, pts[i].z());
+    }
+    const float top = zmin + static_cast<float>(w);
+    UnionFind slab(n);
+    for (int i = 0; i < n; ++i) {
+      if (pts[i].z() > top || uf.Find(i) != main_root) continue;
+      for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+        if (pts[g.targets[e]].z() <= top) slab.Unite(i, g.targets[e]);
+      }
+    }
+    int best = -1;
+    for (int i = 0; i < n; ++i) {
+      if (pts[i].z() > top || uf.Find(i) != main_root) continue;
+      if (best < 0 || slab.Size(i) > slab.Size(best)) best = i;
+    }
+    for (int i = 0; i < n; ++i) {
+      if (pts[i].z() <= top && uf.Find(i) == main_root &&
+          slab.Find(i) == slab.Find(best)) {
+        sources.push_back(i);
+      }
+    }
+  }
+  Report(options, 0.45, "geodesic distances");
+  std::vector<float> geo;
+  std::vector<int> pred;
+  ShortestPaths(g, sources, &geo, &pred);
+
+  // Level sets split into connected clusters.
+  Report(options, 0.6, "level sets");
+  std::vector<int> bin(n, -1);
+  for (int i = 0; i < n; ++i) {
+    if (std::isfinite(geo[i])) {
+      bin[i] = static_cast<int>(geo[i] / w);
+      ++summary.used_points;
+    }
+  }
+  UnionFind level(n);
+  for (int i = 0; i < n; ++i) {
+    if (bin[i] < 0) continue;
+    for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+      if (bin[g.targets[e]] == bin[i]) level.Unite(i, g.targets[e]);
+    }
+  }
+  std::vector<int> cluster_of(n, -1);
+  std::vector<int> cluster_bin;
+  std::vector<int> cluster_entry;  // point of least geodesic distance
+  std::vector<std::vector<int>> members;
+  for (int i = 0; i < n; ++i) {
+    if (bin[i] < 0) continue;
+    const int r = level.Find(i);
+    if (cluster_of[r] < 0) {
+      cluster_of[r] = static_cast<int>(members.size());
+      members.emplace_back();
+      cluster_bin.push_back(bin[i]);
+      cluster_entry.push_back(i);
+    }
+    const int c = cluster_of[r];
+    cluster_of[i] = c;
+    members[c].push_back(i);
+    if (geo[i] < geo[cluster_entry[c]]) cluster_entry[c] = i;
+  }
+  const int nc = static_cast<int>(members.size());
+  summary.clusters = nc;
+  const int root_cluster = cluster_of[sources.front()];
+  std::vector<int> cparent(nc, -1);
+  for (int c = 0; c < nc; ++c) {
+    if (c == root_cluster) continue;
+    int q = pred[cluster_entry[c]];
+    while (q >= 0 && bin[q] == cluster_bin[c]) q = pred[q];
+    cparent[c] = q >= 0 ? cluster_of[q] : root_cluster;
+  }
+  // Clusters in increasing bin order: parents come first.
+  std::vector<int> order(nc);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return cluster_bin[a] < cluster_bin[b];
+  });
+  std::swap(order[0], *std::find(order.begin(), order.end(), root_cluster));
+  std::stable_sort(order.begin() + 1, order.end(), [&](int a, int b) {
+    return cluster_bin[a] < cluster_bin[b];
+  });
+  // Tiny clusters (stray points) hand their children to their parent.
+  std::vector<char> kept(nc, 1);
+  std::vector<int> kparent(nc, -1);
+  for (int c : order) {
+    if (c == root_cluster) continue;
+    int p = cparent[c];
+    kparent[c] = kept[p] ? p : kparent[p];
+    if (static_cast<int>(members[c].size()) < kMinClusterPoints) kept[c] = 0;
+  }
+  std::vector<Eigen::Vector3d> centroid(nc, Eigen::Vector3d::Zero());
+  for (int c = 0; c < nc; ++c) {
+    for (int i : members[c]) centroid[c] += pts[i].cast<double>();
+    centroid[c] /= static_cast<double>(members[c].size());
+  }
+  // Reach of every cluster beyond itself, then scale-aware pruning.
+  Report(options, 0.7, "pruning");
+  std::vector<std::vector<int>> kchildren(nc);
+  for (int c : order) {
+    if (kept[c] && c != root_cluster) kchildren[kparent[c]].push_back(c);
+  }
+  std::vector<double> reach(nc, 0.0);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    const int c = *it;
+    if (!kept[c] || c == root_cluster) continue;
+    const int p = kparent[c];
+    reach[p] =
+        std::max(reach[p], reach[c] + (centroid[c] - centroid[p]).norm());
+  }
+  std::vector<char> alive(nc, 0);
+  alive[root_cluster] = 1;
+  for (int c : order) {
+    if (!alive[c]) continue;
+    int main_child = -1;
+    double main_reach = -1;
+    for (int ch : kchildren[c]) {
+      const double r = reach[ch] + (centroid[ch] - centroid[c]).norm();
+      if (r > main_reach) {
+        main_reach = r;
+        main_child = ch;
+      }
+    }
+    for (int ch : kchildren[c]) {
+      const double r = reach[ch] + (centroid[ch] - centroid[c]).norm();
+      if (ch == main_child || r >= min_branch) {
+        alive[ch] = 1;
+      } else {
+        ++summary.pruned_branches;
+      }
+    }
+  }
+
+  // The tree of alive clusters, depth first with the longest child as the
+  // successor (so an axis follows the most carried skeleton).
+  Report(options, 0.75, "skeleton");
+  Tree tree;
+  std::vector<int> node_of(nc, -1);
+  {
+    std::vector<std::pair<int, int>> stack{{root_cluster, -1}};
+    while (!stack.empty()) {
+      const auto [c, parent] = stack.back();
+      stack.pop_back();
+      const int id = static_cast<int>(tree.position.size());
+      node_of[c] = id;
+      tree.position.push_back(centroid[c]);
+      tree.parent.push_back(parent);
+      tree.children.emplace_back();
+      tree.points.push_back(members[c]);
+      if (parent >= 0) tree.children[parent].push_back(id);
+      std::vector<std::pair<double, int>> kids;
+      for (int ch : kchildren[c]) {
+        if (alive[ch]) {
+          kids.push_back({reach[ch] + (centroid[ch] - centroid[c]).norm(), ch});
+        }
+      }
+      // Ascending reach: the longest is pushed last, popped first.
+      std::sort(kids.begin(), kids.end());
+      for (const auto& kid : kids) stack.push_back({kid.second, id});
+    }
+  }
+  const int nn = static_cast<int>(tree.position.size());
+  // children[i].front() is the successor (the first popped child).
+  // Root at the foot of the base cluster.
+  {
+    float zmin = std::numeric_limits<float>::infinity();
+    for (int i : tree.points[0]) zmin = std::min(zmin, pts[i].z());
+    if (!options.has_base) tree.position[0].z() = zmin;
+  }
+  // Light smoothing of axis interiors (level-set centroids zigzag by a
+  // fraction of a bin).
+  for (int iter = 0; iter < 2; ++iter) {
+    std::vector<Eigen::Vector3d> next = tree.position;
+    for (int i = 1; i < nn; ++i) {
+      if (tree.children[i].size() != 1) continue;
+      next[i] = 0.25 * tree.position[tree.parent[i]] + 0.5 * tree.position[i] +
+                0.25 * tree.position[tree.children[i][0]];
+    }
+    tree.position.swap(next);
+  }
+
+  // Radii.
+  Report(options, 0.8, "radii");
+  std::vector<double> carried(nn, 0.0);  // [m] skeleton length above a node
+  for (int i = nn - 1; i > 0; --i) {
+    carried[tree.parent[i]] +=
+        carried[i] + (tree.position[i] - tree.position[tree.parent[i]]).norm();
+  }
+  std::vector<CylinderFit> fits(nn);
+  std::vector<double> spread(nn, 0.0);
+  for (int i = 0; i < nn; ++i) {
+    std::vector<int> window = tree.points[i];
+    const int succ = tree.children[i].empty() ? -1 : tree.children[i][0];
+    const int par = tree.parent[i];
+    if (succ >= 0) {
+      window.insert(window.end(), tree.points[succ].begin(),
+                    tree.points[succ].end());
+    }
+    if (par >= 0 && tree.children[par][0] == i) {
+      window.insert(window.end(), tree.points[par].begin(),
+                    tree.points[par].end());
+    }
+    const int stride =
+        std::max(1, static_cast<int>(window.size()) / kMaxFitPoints);
+    std::vector<Eigen::Vector3d> wp;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (size_t m = 0; m < window.size(); m += stride) {
+      wp.push_back(pts[window[m]].cast<double>());
+      centre += wp.back();
+    }
+    centre /= static_cast<double>(wp.size());
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d a = par >= 0 ? tree.position[par] : tree.position[i];
+    const Eigen::Vector3d b =
+        succ >= 0 ? tree.position[succ] : tree.position[i];
+    if ((b - a).norm() > 1e-9) axis = (b - a).normalized();
+    std::vector<double> perp;
+    for (const auto& p : wp) perp.push_back((p - centre).cross(axis).norm());
+    spread[i] = Median(perp);
+    if (options.fit_radii) {
+      ++summary.radius_fits;
+      fits[i] = FitCylinder(wp, centre, axis, s);
+    }
+    if (options.progress && i % 256 == 0) {
+      Report(options, 0.8 + 0.18 * i / nn, "radii");
+    }
+  }
+  // Pipe-model prior r = a W^b through the reliable fits (least squares in
+  // log-log, two rounds of outlier trimming).
+  std::vector<double> lw(nn), lr(nn);
+  std::vector<int> use;
+  for (int i = 0; i < nn; ++i) {
+    lw[i] = std::log(carried[i] + w);
+    if (fits[i].reliable) {
+      lr[i] = std::log(fits[i].radius);
+      use.push_back(i);
+    }
+  }
+  double b_exp = 0.5, log_a = 0.0;
+  bool have_prior = false;
+  for (int round = 0; round < 3 && use.size() >= 6; ++round) {
+    double mx = 0, my = 0;
+    for (int i : use) {
+      mx += lw[i];
+      my += lr[i];
+    }
+    mx /= use.size();
+    my /= use.size();
+    double sxx = 0, sxy = 0;
+    for (int i : use) {
+      sxx += (lw[i] - mx) * (lw[i] - mx);
+      sxy += (lw[i] - mx) * (lr[i] - my);
+    }
+    b_exp = sxx > 0.25 * use.size() ? std::clamp(sxy / sxx, 0.35, 0.75) : 0.5;
+    // Scale from the fits that carry the most skeleton (stem, main
+    // branches): weighted median, weight W, so many poorly resolved twig fits
+    // cannot inflate the whole tree.
+    std::vector<std::pair<double, double>> la;
+    double total = 0;
+    for (int i : use) {
+      la.push_back({lr[i] - b_exp * lw[i], std::exp(lw[i])});
+      total += la.back().second;
+    }
+    std::sort(la.begin(), la.end());
+    double acc = 0;
+    for (const auto& v : la) {
+      acc += v.second;
+      log_a = v.first;
+      if (acc >= 0.5 * total) break;
+    }
+    have_prior = true;
+    std::vector<double> res;
+    for (int i : use) res.push_back(std::abs(lr[i] - log_a - b_exp * lw[i]));
+    const double mad = Median(res);
+    std::vector<int> next;
+    for (int i : use) {
+      if (std::abs(lr[i] - log_a - b_exp * lw[i]) <= 3.0 * mad + 1e-9) {
+        next.push_back(i);
+      }
+    }
+    use.swap(next);
+  }
+  if (!have_prior) {
+    // Few fits: scale the square-root pipe model by the reliable fits, else
+    // by the base cluster's spread.
+    std::vector<double> la;
+    for (int i : use) la.push_back(lr[i] - b_exp * lw[i]);
+    if (la.empty()) {
+      la.push_back(std::log(std::max(spread[0], 0.5 * s)) - b_exp * lw[0]);
+    }
+    log_a = Median(la);
+  }
+  summary.taper_a = std::exp(log_a);
+  summary.taper_b = b_exp;
+  std::vector<double> radius(nn);
+  for (int i = 0; i < nn; ++i) {
+    const double prior = std::exp(log_a + b_exp * lw[i]);
+    const bool use_fit = fits[i].reliable && fits[i].radius <= 2.0 * prior &&
+                         fits[i].radius >= 0.33 * prior;
+    radius[i] = use_fit ? fits[i].radius : prior;
+    summary.radius_fits_reliable += use_fit;
+  }
+  // Non-increasing toward the tips: along each axis a running median of 5
+  // (an isolated bad fit must not lift a whole stem), then isotonic; a branch
+  // never thicker than its bearing node.
+  std::vector<char> done(nn, 0);
+  for (int i = 0; i < nn; ++i) {
+    if (done[i]) continue;
+    std::vector<int> axis_nodes;
+    for (int j = i; j >= 0;
+         j = tree.children[j].empty() ? -1 : tree.children[j][0]) {
+      axis_nodes.push_back(j);
+      done[j] = 1;
+    }
+    std::vector<double> r;
+    for (size_t m = 0; m < axis_nodes.size(); ++m) {
+      std::vector<double> around;
+      for (size_t q = m >= 2 ? m - 2 : 0;
+           q < std::min(axis_nodes.size(), m + 3); ++q) {
+        around.push_back(radius[axis_nodes[q]]);
+      }
+      r.push_back(Median(around));
+    }
+    NonIncreasing(&r);
+    for (size_t m = 0; m < axis_nodes.size(); ++m) radius[axis_nodes[m]] = r[m];
+  }
+  for (int i = 1; i < nn; ++i) {
+    radius[i] = std::min(radius[i], radius[tree.parent[i]]);
+  }
+
+  // PlantGraph: depth-first ids are already topological.
+  PlantGraph out;
+  std::vector<int> order_of(nn, 0);
+  const auto type_of = [](int o) {
+    return o == 0   ? BranchType::kTrunk
+           : o == 1 ? BranchType::kMainBranch
+                    : BranchType::kLateralBranch;
+  };
+  const Eigen::Vector3d to_output = shift - summary.origin;
+  for (int i = 0; i < nn; ++i) {
+    const Eigen::Vector3d p = tree.position[i] + to_output;
+    const double r = std::max(radius[i], 1e-6);
+    if (i == 0) {
+      out.AddRoot(p, r, BranchType::kTrunk);
+      continue;
+    }
+    const int par = tree.parent[i];
+    const bool succ = tree.children[par][0] == i;
+    order_of[i] = order_of[par] + (succ ? 0 : 1);
+    out.AddNode(par, succ ? EdgeType::kSuccessor : EdgeType::kBranch, p, r,
+                type_of(order_of[i]));
+  }
+  if (summary.recentred) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "%.3f %.3f %.3f", summary.origin.x(),
+                  summary.origin.y(), summary.origin.z());
+    out.mutable_node(0).features["local_origin_m"] = buf;
+  }
+  summary.nodes = nn;
+  for (int i = 0; i < nn; ++i) summary.tips += tree.children[i].empty();
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  Report(options, 1.0, "done");
+  *graph = std::move(out);
+  if (summary_out) *summary_out = summary;
+  return Status::Ok();
+}
+
+}  // namespace plantkit

@@ -1,0 +1,192 @@
+#include "plantkit/reconstruct/cloud_skeleton.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "plantkit/reconstruct/skeleton_metrics.h"
+#include "synthetic_tree.h"
+
+namespace plantkit {
+namespace {
+
+using testing::SyntheticScanOptions;
+using testing::SyntheticTreeScan;
+using testing::SyntheticTreeSkeleton;
+
+// One connected tree with positive radii that never grow toward the tips.
+void ExpectInvariants(const PlantGraph& g) {
+  std::string error;
+  ASSERT_TRUE(g.IsValid(&error)) << error;
+  ASSERT_FALSE(g.empty());
+  EXPECT_EQ(g.node(0).parent, -1);
+  for (int i = 1; i < g.size(); ++i) {
+    ASSERT_GE(g.node(i).parent, 0);
+    ASSERT_LT(g.node(i).parent, i);
+    EXPECT_GT(g.node(i).radius, 0.0) << "node " << i;
+    EXPECT_LE(g.node(i).radius, g.node(g.node(i).parent).radius + 1e-12)
+        << "node " << i;
+  }
+  EXPECT_GT(g.node(0).radius, 0.0);
+}
+
+struct Scores {
+  SkeletonMetrics found, truth;
+  NodeDistances to_truth, from_truth;
+};
+
+Scores Score(const PlantGraph& found, const PlantGraph& truth) {
+  return {ComputeSkeletonMetrics(found), ComputeSkeletonMetrics(truth),
+          NodeToSkeletonDistances(found, truth),
+          NodeToSkeletonDistances(truth, found)};
+}
+
+// Tolerances at scale 1 (a 5 m tree, 14k points, spacing 8 mm, bin 4 cm):
+// every true branch found (18 of 18, at most 2 spurious), node RMSD to the
+// true axes <= 4 cm both ways, total length within 10 %, DBH within 10 %.
+void ExpectMatchesTruth(const Scores& s, double scale) {
+  EXPECT_GE(s.found.branches, s.truth.branches);
+  EXPECT_LE(s.found.branches, s.truth.branches + 2);
+  EXPECT_NEAR(s.found.tips, s.truth.tips, 2);
+  EXPECT_LE(s.to_truth.rmsd, 0.04 * scale);
+  EXPECT_LE(s.from_truth.rmsd, 0.04 * scale);
+  EXPECT_NEAR(s.found.total_length / s.truth.total_length, 1.0, 0.10);
+}
+
+TEST(CloudSkeletonTest, SyntheticTreeWithNoiseGapsAndUnevenDensity) {
+  const PlantGraph truth = SyntheticTreeSkeleton();
+  const PointCloud cloud = SyntheticTreeScan(SyntheticScanOptions());
+  PlantGraph g;
+  CloudSkeletonSummary summary;
+  ASSERT_TRUE(
+      SkeletonFromCloud(cloud, CloudSkeletonOptions(), &g, &summary).ok());
+  ExpectInvariants(g);
+  EXPECT_GE(summary.bridged_parts, 1);  // the trunk gap
+  const Scores s = Score(g, truth);
+  ExpectMatchesTruth(s, 1.0);
+  ASSERT_TRUE(s.found.has_dbh);
+  EXPECT_NEAR(s.found.dbh / s.truth.dbh, 1.0, 0.10)
+      << "true " << s.truth.dbh << " found " << s.found.dbh;
+  EXPECT_NEAR(s.found.volume / s.truth.volume, 1.0, 0.25)
+      << "true " << s.truth.volume << " found " << s.found.volume;
+  EXPECT_EQ(g.node(0).branch_type, BranchType::kTrunk);
+  EXPECT_GE(s.found.max_order, 2);
+  std::cerr << summary.BriefReport() << "\n";
+}
+
+TEST(CloudSkeletonTest, SameTopologyFromSeedlingToTallTree) {
+  for (double scale : {0.006, 5.0}) {  // 3 cm and 25 m
+    SCOPED_TRACE(scale);
+    SyntheticScanOptions o;
+    o.scale = scale;
+    o.offset = Eigen::Vector3d(0.3, -0.2, 0.1) * scale;
+    const PlantGraph truth = SyntheticTreeSkeleton(scale);
+    PlantGraph g;
+    CloudSkeletonSummary summary;
+    ASSERT_TRUE(SkeletonFromCloud(SyntheticTreeScan(o), CloudSkeletonOptions(),
+                                  &g, &summary)
+                    .ok());
+    ExpectInvariants(g);
+    PlantGraph shifted = truth;
+    for (int i = 0; i < shifted.size(); ++i) {
+      shifted.mutable_node(i).position += o.offset;
+    }
+    ExpectMatchesTruth(Score(g, shifted), scale);
+    EXPECT_NEAR(summary.bin_width / scale, 0.04, 0.01);
+  }
+}
+
+TEST(CloudSkeletonTest, GeoreferencedCloudIsRecentredAndOriginRecorded) {
+  SyntheticScanOptions o;
+  o.offset = Eigen::Vector3d(512345.25, 5412345.5, 231.0);
+  PlantGraph g;
+  CloudSkeletonSummary summary;
+  ASSERT_TRUE(SkeletonFromCloud(SyntheticTreeScan(o), CloudSkeletonOptions(),
+                                &g, &summary)
+                  .ok());
+  ASSERT_TRUE(summary.recentred);
+  EXPECT_NEAR(summary.origin.x(), 512345.0, 1.0);
+  EXPECT_NEAR(summary.origin.y(), 5412346.0, 1.0);
+  EXPECT_EQ(summary.origin.z(), std::floor(summary.origin.z()));
+  EXPECT_NEAR(summary.origin.z(), 230.5, 1.0);
+  EXPECT_LT(g.node(0).position.norm(), 5.0);
+  ASSERT_EQ(g.node(0).features.count("local_origin_m"), 1u);
+  PlantGraph back = g;
+  for (int i = 0; i < back.size(); ++i) {
+    back.mutable_node(i).position += summary.origin - o.offset;
+  }
+  ExpectMatchesTruth(Score(back, SyntheticTreeSkeleton()), 1.0);
+}
+
+TEST(CloudSkeletonTest, GivenBaseAndDeterministic) {
+  const PointCloud cloud = SyntheticTreeScan(SyntheticScanOptions());
+  CloudSkeletonOptions o;
+  PlantGraph a, b;
+  ASSERT_TRUE(SkeletonFromCloud(cloud, o, &a).ok());
+  ASSERT_TRUE(SkeletonFromCloud(cloud, o, &b).ok());
+  ASSERT_EQ(a.size(), b.size());
+  for (int i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.node(i).position, b.node(i).position);
+    EXPECT_EQ(a.node(i).radius, b.node(i).radius);
+  }
+  o.has_base = true;
+  o.base = Eigen::Vector3d(0, 0, 0);
+  PlantGraph c;
+  ASSERT_TRUE(SkeletonFromCloud(cloud, o, &c).ok());
+  EXPECT_LT(c.node(0).position.norm(), 0.1);
+}
+
+TEST(CloudSkeletonTest, DegenerateCloudsGiveClearErrors) {
+  PlantGraph g;
+  g.AddRoot(Eigen::Vector3d::Zero());
+  PointCloud empty;
+  Status s = SkeletonFromCloud(empty, CloudSkeletonOptions(), &g);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(s.message().find("empty"), std::string::npos) << s.message();
+
+  PointCloud one;
+  one.positions.push_back(Eigen::Vector3d(1, 2, 3));
+  s = SkeletonFromCloud(one, CloudSkeletonOptions(), &g);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(s.message().find("only 1 point;"), std::string::npos)
+      << s.message();
+
+  PointCloud plane;
+  for (int i = 0; i < 60; ++i) {
+    for (int j = 0; j < 60; ++j) {
+      plane.positions.push_back(Eigen::Vector3d(0.02 * i, 0.02 * j, 0.01 * i));
+    }
+  }
+  s = SkeletonFromCloud(plane, CloudSkeletonOptions(), &g);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(s.message().find("plane"), std::string::npos) << s.message();
+
+  PointCloud nan = SyntheticTreeScan(SyntheticScanOptions());
+  nan.positions[17].y() = std::numeric_limits<double>::quiet_NaN();
+  s = SkeletonFromCloud(nan, CloudSkeletonOptions(), &g);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(s.message().find("point 17 has a non-finite"), std::string::npos)
+      << s.message();
+
+  PointCloud two = SyntheticTreeScan(SyntheticScanOptions());
+  SyntheticScanOptions other;
+  other.offset = Eigen::Vector3d(8, 0, 0);
+  other.seed = 9;
+  for (const auto& p : SyntheticTreeScan(other).positions) {
+    two.positions.push_back(p);
+  }
+  s = SkeletonFromCloud(two, CloudSkeletonOptions(), &g);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(s.message().find("two plants?"), std::string::npos) << s.message();
+  // Nothing written on error.
+  EXPECT_EQ(g.size(), 1);
+
+  CloudSkeletonOptions bad;
+  bad.bin_width = -1;
+  s = SkeletonFromCloud(one, bad, &g);
+  EXPECT_NE(s.message().find("bin_width"), std::string::npos) << s.message();
+}
+
+}  // namespace
+}  // namespace plantkit
