@@ -6,3 +6,7 @@ foreach(_b ${_benches})
          plantkit::modeling
          plantkit::acquisition)
 endforeach()
+if(TARGET cloud_skeleton_bench)
+  # Reads the fixtures from tests/data/clouds.
+  target_compile_definitions(cloud_skeleton_bench PRIVATE PLANTKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

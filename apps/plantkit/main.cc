@@ -22,6 +22,8 @@ struct Command {
 const Command kCommands[] = {
     {"acquire", plantkit::cli::RunAcquire,
      "digitize a plant with a Polhemus stylus into a journaled session file"},
+    {"compare", plantkit::cli::RunCompare,
+     "compare two skeletons or a skeleton and a QSM cylinder table"},
     {"demo", plantkit::cli::RunDemo,
      "run the main job on the bundled digitized apple tree"},
     {"fit", plantkit::cli::RunFit,
@@ -37,7 +39,7 @@ const Command kCommands[] = {
     {"mesh", plantkit::cli::RunMesh,
      "turn a skeleton into branch geometry (GLB, glTF, OBJ, PLY)"},
     {"reconstruct", plantkit::cli::RunReconstruct,
-     "build a skeleton from a digitizer export or an MTG file"},
+     "build a skeleton from a digitizer export, an MTG file or a point cloud"},
     {"simulate-polhemus", plantkit::cli::RunSimulatePolhemus,
      "simulate a Polhemus PATRIOT on a pseudo-terminal (tests, training)"},
     {"validate", plantkit::cli::RunValidate,

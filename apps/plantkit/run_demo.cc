@@ -19,6 +19,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "demo_cloud.h"
 #include "plantkit/data_formats/csv_table.h"
 #include "plantkit/data_formats/mtg.h"
 #include "plantkit/data_formats/output_staging.h"
@@ -165,7 +166,8 @@ int RunDemo(int argc, char** argv) {
        {"skeleton.json", "skeleton.ply", "skeleton.mtg", "internode_fit.json",
         "internode_fit_report.html", "internode_lengths.csv", "species.json",
         "branches.glb", "branches.obj", "young_apple_internodes.json",
-        "young_apple.glb"}) {
+        "young_apple.glb", "cloud_skeleton.json", "cloud_cylinders.txt",
+        "cloud_branches.glb"}) {
     std::string staged_path;
     s = staging.Stage(out(name), &staged_path, {{}, {input}});
     if (!s.ok()) return Fail("demo", s);
@@ -258,6 +260,10 @@ int RunDemo(int argc, char** argv) {
   // are segmented into internodes by the law read back from species.json.
   if (!(s = SegmentYoungApple(staged("species.json"), staged, out, &written))
            .ok())
+    return Fail("demo", s);
+
+  // 5. The point-cloud path: a laser-scanned tree to the same skeleton type.
+  if (!(s = DemoCloudStep(staged, out, std::cout, &written)).ok())
     return Fail("demo", s);
   if (!(s = staging.Commit()).ok()) return Fail("demo", s);
   std::cout << "\nWrote:\n";

@@ -18,6 +18,7 @@
 #include "plantkit/data_formats/scene.h"
 #include "plantkit/data_formats/scene_io.h"
 #include "plantkit/reconstruct/read_plant.h"
+#include "plantkit/reconstruct/skeleton_metrics.h"
 
 namespace plantkit {
 namespace cli {
@@ -91,6 +92,9 @@ int InfoPlant(const std::string& path, bool json, const ReadPlantOptions& read_o
   const int axes = graph.empty() ? 0 : static_cast<int>(graph.Axes().size());
   const int max_order = graph.empty() ? 0 : graph.MaxBranchOrder();
   const double length = graph.TotalLength();
+  // Forestry figures: tips, branches (axes but the trunk), DBH at 1.3 m above
+  // the root (absent below), frustum volume.
+  const SkeletonMetrics metrics = ComputeSkeletonMetrics(graph);
   if (json) {
     nlohmann::json out;
     out["file"] = path;
@@ -100,14 +104,24 @@ int InfoPlant(const std::string& path, bool json, const ReadPlantOptions& read_o
     out["axes"] = axes;
     out["max_order"] = max_order;
     out["total_length_m"] = length;
+    out["tips"] = metrics.tips;
+    out["branches"] = metrics.branches;
+    if (metrics.has_dbh) out["dbh_m"] = metrics.dbh;
+    out["volume_m3"] = metrics.volume;
     std::cout << out.dump() << "\n";
   } else {
-    PrintTable({{"file", path},
-                {"kind", "plant (" + summary.format + ")"},
-                {"nodes", std::to_string(nodes)},
-                {"axes", std::to_string(axes)},
-                {"max_order", std::to_string(max_order)},
-                {"total_length_m", Fixed(length, 4)}});
+    std::vector<std::pair<std::string, std::string>> rows = {
+        {"file", path},
+        {"kind", "plant (" + summary.format + ")"},
+        {"nodes", std::to_string(nodes)},
+        {"axes", std::to_string(axes)},
+        {"max_order", std::to_string(max_order)},
+        {"total_length_m", Fixed(length, 4)},
+        {"tips", std::to_string(metrics.tips)},
+        {"branches", std::to_string(metrics.branches)}};
+    if (metrics.has_dbh) rows.push_back({"dbh_m", Fixed(metrics.dbh, 4)});
+    rows.push_back({"volume_m3", Fixed(metrics.volume, 6)});
+    PrintTable(rows);
   }
   return kExitOk;
 }

@@ -14,6 +14,7 @@
 #include "plantkit/data_formats/ply_skeleton.h"
 #include "plantkit/modeling/internode_segmentation.h"
 #include "plantkit/reconstruct/read_plant.h"
+#include "reconstruct_cloud.h"
 
 namespace plantkit {
 namespace cli {
@@ -44,7 +45,9 @@ int RunReconstruct(int argc, char** argv) {
       "Build a plant skeleton from a digitizer export (.txt, measurement "
       "regulation, see docs/digitizer_format.md), an MTG file (.mtg), a "
       "PlantGraph JSON (.json) or a PLY skeleton (.ply); optionally segment "
-      "its axes into internodes; write .json, .mtg or .ply.",
+      "its axes into internodes; or extract the skeleton of a point cloud "
+      "(.xyz .pts .asc .ply .pcd .las, or a .txt with --cloud); write .json, "
+      ".mtg or .ply.",
       kCommand);
   std::string input;
   std::string output;
@@ -102,9 +105,15 @@ int RunReconstruct(int argc, char** argv) {
                "write PLY as binary_little_endian (default ascii)");
   app.add_flag("--json", json_output, "print a JSON summary to stdout");
   AddSketchOptions(app, &read_options, &sketch_flags);
+  CloudCliOptions cloud_options;
+  AddCloudOptions(app, &cloud_options);
 
   int exit_code = kExitOk;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
+  if (IsCloudInput(input, cloud_options)) {
+    return ReconstructCloud(kCommand, input, output, cloud_options, ply_binary,
+                            json_output);
+  }
 
   const std::string out_ext = FileExtension(output);
   if (out_ext != "json" && out_ext != "mtg" && out_ext != "ply") {

@@ -514,15 +514,23 @@ Status ReadPointCloud(const std::string& path,
                       PointCloud* cloud) {
   const std::string ext = FileExtension(path);
   std::string bytes;
+  if (ext == "laz") {
+    return Status::InvalidInput(
+        path +
+        ": compressed LAS (LAZ) is not supported; decompress it with laszip "
+        "(laszip -i cloud.laz -o cloud.las)");
+  }
   if (ext != "ply" && ext != "pcd" && ext != "xyz" && ext != "txt" &&
-      ext != "csv" && ext != "pts" && ext != "asc") {
+      ext != "csv" && ext != "pts" && ext != "asc" && ext != "las") {
     return Status::InvalidInput(path + ": unknown point-cloud extension '" +
-                                ext + "' (xyz, txt, csv, pts, asc, ply, pcd)");
+                                ext +
+                                "' (xyz, txt, csv, pts, asc, ply, pcd, las)");
   }
   Status s = ReadFileToString(path, &bytes);
   if (!s.ok()) return s;
   if (ext == "ply") return ParsePlyCloud(bytes, path, options, cloud);
   if (ext == "pcd") return ParsePcdCloud(bytes, path, options, cloud);
+  if (ext == "las") return ParseLasCloud(bytes, path, options, cloud);
   return ParseXyzCloud(bytes, path, options, cloud);
 }
 

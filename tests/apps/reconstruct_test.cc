@@ -139,10 +139,10 @@ TEST(ReconstructCommand, BadArgumentsExitTwo) {
   r = RunCommand(Plantkit() + " reconstruct " + dir + "/missing.txt -o " + dir +
                  "/out.json");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  r = RunCommand(Plantkit() + " reconstruct " + dir + "/tree.xyz -o " + dir +
+  r = RunCommand(Plantkit() + " reconstruct " + dir + "/tree.abc -o " + dir +
                  "/out.json");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("tree.xyz: unknown plant file extension"),
+  EXPECT_NE(r.output.find("tree.abc: unknown plant file extension"),
             std::string::npos);
   r = RunCommand(Plantkit() + " reconstruct " + YoungApple() + " -o " + dir +
                  "/out.json --insertion-tolerance -1");

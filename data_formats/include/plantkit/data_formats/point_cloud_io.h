@@ -47,7 +47,21 @@ Status ParsePcdCloud(const std::string& bytes,
                      const PointCloudReadOptions& options,
                      PointCloud* cloud);
 
-/// Reads a cloud by extension: .xyz .txt .csv .pts .asc, .ply, .pcd.
+/// ASPRS LAS 1.0-1.4, uncompressed point data formats 0-10 (the format must be
+/// defined for the file's minor version; longer records with extra bytes are
+/// accepted). Positions = integer * scale + offset, then `unit` to metres
+/// (georeferenced offsets kept; the skeleton recentres). Scalars "intensity"
+/// and "classification"; colours of formats 2, 3, 5, 7, 8, 10 (16-bit, or
+/// 8-bit values stored in 16 bits). Compressed LAZ (point format bit 7 or 6)
+/// is refused: "compressed LAS (LAZ) is not supported; decompress it with
+/// laszip". Variable-length records are skipped (no CRS is interpreted).
+Status ParseLasCloud(const std::string& bytes,
+                     const std::string& source_name,
+                     const PointCloudReadOptions& options,
+                     PointCloud* cloud);
+
+/// Reads a cloud by extension: .xyz .txt .csv .pts .asc, .ply, .pcd, .las
+/// (.laz is refused with the laszip hint).
 Status ReadPointCloud(const std::string& path,
                       const PointCloudReadOptions& options,
                       PointCloud* cloud);
