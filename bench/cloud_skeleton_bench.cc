@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
       log_n.push_back(std::log(c.cloud.size()));
       log_t.push_back(std::log(ours.cpu));
     }
-    if (!adtree.empty()) {
+    // AdTree at 1e6 points takes minutes and gigabytes on 2 cores: skipped.
+    if (!adtree.empty() && c.cloud.size() <= 200000) {
       Print("AdTree", c.name, c.cloud.size(),
             RunAdTree(adtree, c.cloud, c.name));
     }
