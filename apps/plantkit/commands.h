@@ -10,6 +10,7 @@ namespace cli {
 int RunAcquire(int argc, char** argv);
 int RunCompare(int argc, char** argv);
 int RunDemo(int argc, char** argv);
+int RunEdit(int argc, char** argv);
 int RunFit(int argc, char** argv);
 int RunFlower(int argc, char** argv);
 int RunInflorescence(int argc, char** argv);

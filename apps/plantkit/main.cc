@@ -26,6 +26,8 @@ const Command kCommands[] = {
      "compare two skeletons or a skeleton and a QSM cylinder table"},
     {"demo", plantkit::cli::RunDemo,
      "run the main job on the bundled digitized apple tree"},
+    {"edit", plantkit::cli::RunEdit,
+     "apply a JSON edit script (node, line, group, batch edits) to a skeleton"},
     {"fit", plantkit::cli::RunFit,
      "fit a law (internode length, leaf inclination) to measurements"},
     {"flower", plantkit::cli::RunFlower,
