@@ -9,6 +9,7 @@
 //
 // Columns: points, wall s, CPU s, peak RSS MB (the child, input cloud
 // included), nodes, tips, total length m, DBH m, volume m3.
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/time.h>
 #include <sys/wait.h>
