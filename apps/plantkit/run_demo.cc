@@ -20,6 +20,7 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "demo_cloud.h"
+#include "demo_sketch.h"
 #include "plantkit/data_formats/csv_table.h"
 #include "plantkit/data_formats/mtg.h"
 #include "plantkit/data_formats/output_staging.h"
@@ -167,7 +168,7 @@ int RunDemo(int argc, char** argv) {
         "internode_fit_report.html", "internode_lengths.csv", "species.json",
         "branches.glb", "branches.obj", "young_apple_internodes.json",
         "young_apple.glb", "cloud_skeleton.json", "cloud_cylinders.txt",
-        "cloud_branches.glb"}) {
+        "cloud_branches.glb", "sketch_tree.json", "sketch_tree.glb"}) {
     std::string staged_path;
     s = staging.Stage(out(name), &staged_path, {{}, {input}});
     if (!s.ok()) return Fail("demo", s);
@@ -264,6 +265,9 @@ int RunDemo(int argc, char** argv) {
 
   // 5. The point-cloud path: a laser-scanned tree to the same skeleton type.
   if (!(s = DemoCloudStep(staged, out, std::cout, &written)).ok())
+    return Fail("demo", s);
+  // 6. The sketch path: strokes drawn in Inkscape to the same skeleton type.
+  if (!(s = DemoSketchStep(staged, out, std::cout, &written)).ok())
     return Fail("demo", s);
   if (!(s = staging.Commit()).ok()) return Fail("demo", s);
   std::cout << "\nWrote:\n";

@@ -39,6 +39,15 @@ TEST(Demo, WritesValidOutputsForTheBundledAppleTree) {
 
   const testing::CommandResult valid = ValidateGltf(dir + "/branches.glb");
   EXPECT_EQ(valid.exit_code, 0) << valid.output;
+  // The sketch step: the bundled Inkscape sketch lifted and meshed.
+  ASSERT_TRUE(std::filesystem::exists(dir + "/sketch_tree.glb")) << run.output;
+  const testing::CommandResult sketch_valid =
+      ValidateGltf(dir + "/sketch_tree.glb");
+  EXPECT_EQ(sketch_valid.exit_code, 0) << sketch_valid.output;
+  PlantGraph sketched;
+  ASSERT_TRUE(
+      ReadPlant(dir + "/sketch_tree.json", ReadPlantOptions(), &sketched).ok());
+  EXPECT_EQ(sketched.Axes().size(), 25u);
 
   PlantGraph original;
   ASSERT_TRUE(

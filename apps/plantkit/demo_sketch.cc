@@ -1,0 +1,73 @@
+#include "demo_sketch.h"
+
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <iomanip>
+
+#include "plantkit/data_formats/plant_graph_json.h"
+#include "plantkit/data_formats/scene_io.h"
+#include "plantkit/data_formats/species.h"
+#include "plantkit/pipeline/plant_model.h"
+#include "plantkit/reconstruct/read_plant.h"
+
+namespace plantkit {
+namespace cli {
+
+Status DemoSketchStep(
+    const std::function<std::string(const std::string&)>& staged,
+    const std::function<std::string(const std::string&)>& out,
+    std::ostream& log,
+    std::vector<std::pair<std::string, std::string>>* written) {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("PLANTKIT_DATA_DIR")) dirs.push_back(env);
+  dirs.push_back(PLANTKIT_SOURCE_DATA_DIR);
+  dirs.push_back(PLANTKIT_INSTALL_DATA_DIR);
+  std::string sketch_path;
+  for (const std::string& dir : dirs) {
+    struct stat st;
+    if (::stat((dir + "/young_apple_sketch.svg").c_str(), &st) == 0) {
+      sketch_path = dir + "/young_apple_sketch.svg";
+      break;
+    }
+  }
+  if (sketch_path.empty()) {
+    log << "  sketch: young_apple_sketch.svg not found, step skipped\n";
+    return Status::Ok();
+  }
+  PlantGraph tree;
+  ReadPlantSummary read;
+  Status s = ReadPlant(sketch_path, ReadPlantOptions(), &tree, &read);
+  if (!s.ok()) return s;
+  const Species species = DefaultAppleSpecies();
+  PlantModelOptions options;
+  if (!(s = PlantModelOptionsFromSpecies(species, "default species", &options))
+           .ok())
+    return s;
+  options.segment = false;
+  PlantModel model;
+  PlantModelSummary summary;
+  if (!(s = BuildPlantModel(tree, species, options, &model, &summary)).ok())
+    return s;
+  log << "  sketch young_apple_sketch.svg: " << read.sketch.strokes
+      << " strokes -> " << tree.Axes().size() << " axes, "
+      << read.lift.rotated_branches << " branches spread around their bearers, "
+      << std::fixed << std::setprecision(2) << tree.TotalLength()
+      << " m of skeleton, " << model.scene.num_triangles() << " triangles\n"
+      << std::defaultfloat;
+  if (!(s = WritePlantGraphJson(staged("sketch_tree.json"), tree)).ok())
+    return s;
+  written->push_back(
+      {out("sketch_tree.json"), "3D skeleton lifted from the sketch"});
+  model.scene.metadata["source"] = "young_apple_sketch.svg";
+  if (!(s = WriteScene(staged("sketch_tree.glb"), model.scene,
+                       SceneWriteOptions()))
+           .ok())
+    return s;
+  written->push_back(
+      {out("sketch_tree.glb"), "branch mesh of the sketched tree"});
+  return Status::Ok();
+}
+
+}  // namespace cli
+}  // namespace plantkit
