@@ -815,6 +815,10 @@ Status ParseJsonSketch(const std::string& text,
   } catch (const nlohmann::json::parse_error& e) {
     return Status::InvalidInput(source_name + ": not valid JSON at byte " +
                                 std::to_string(e.byte));
+  } catch (const nlohmann::json::exception&) {
+    // e.g. a number overflowing a double (found by the sketch fuzzer).
+    return Status::InvalidInput(source_name +
+                                ": not valid JSON (a number out of range)");
   }
   if (depth_error)
     return Status::InvalidInput(source_name +

@@ -220,6 +220,10 @@ TEST(SketchStrokesTest, JsonPolylines) {
       R"({"scale": 1, "strokes": [{"type": "twig", "points": [[0, 0], [1, 1]]}]})",
       "s.json", o, &s);
   EXPECT_NE(type.message().find("strokes[0].type"), std::string::npos);
+  // A number overflowing a double is bad input, not an exception.
+  const Status overflow = ParseJsonSketch(R"({"scale": 1e999, "strokes": []})",
+                                          "o.json", SketchReadOptions(), &s);
+  EXPECT_EQ(overflow.code(), StatusCode::kInvalidInput);
 }
 
 }  // namespace

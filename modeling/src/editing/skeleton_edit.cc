@@ -397,6 +397,8 @@ Status ParseSkeletonEditScript(const std::string& text,
     j = nlohmann::json::parse(text, guard);
   } catch (const nlohmann::json::parse_error& ex) {
     return Bad(source + ": not valid JSON at byte " + std::to_string(ex.byte));
+  } catch (const nlohmann::json::exception&) {
+    return Bad(source + ": not valid JSON (a number out of range)");
   }
   if (too_deep) return Bad(source + ": nested deeper than an edit script");
   if (!j.is_object() || !j.contains("steps") || !j["steps"].is_array()) {
