@@ -4,8 +4,8 @@
 // with --adtree PATH, AdTree (Du et al. 2019) on the same clouds in the same
 // run. Each case runs in a forked child so its peak RSS is its own.
 //
-//   build/bench/cloud_skeleton_bench [--adtree
-//   /work/peers/AdTree/build/bin/AdTree]
+//   build/bench/cloud_skeleton_bench [--adtree PATH]
+//   (PATH: an AdTree binary built outside the project tree)
 //
 // Columns: points, wall s, CPU s, peak RSS MB (the child, input cloud
 // included), nodes, tips, total length m, DBH m, volume m3.

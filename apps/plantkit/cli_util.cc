@@ -1,5 +1,8 @@
 #include "cli_util.h"
 
+#include <sys/stat.h>
+
+#include <cstdlib>
 #include <iostream>
 
 namespace plantkit {
@@ -33,6 +36,18 @@ int Fail(const std::string& command, const Status& status) {
     default:
       return kExitFailure;
   }
+}
+
+std::string FindBundledData(const std::string& name) {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("PLANTKIT_DATA_DIR")) dirs.push_back(env);
+  dirs.push_back(PLANTKIT_SOURCE_DATA_DIR);
+  dirs.push_back(PLANTKIT_INSTALL_DATA_DIR);
+  for (const std::string& dir : dirs) {
+    struct stat st;
+    if (::stat((dir + "/" + name).c_str(), &st) == 0) return dir + "/" + name;
+  }
+  return "";
 }
 
 void AddSketchOptions(CLI::App& app, ReadPlantOptions* o, SketchFlags* flags) {

@@ -23,6 +23,11 @@ bool ParseArgs(CLI::App& app, int argc, char** argv, int* exit_code);
 /// for the status: 2 for bad input or a missing file, 1 otherwise, 0 when ok.
 int Fail(const std::string& command, const Status& status);
 
+/// Path of a file bundled with plantkit (examples/data): looked up in
+/// $PLANTKIT_DATA_DIR, the source tree, then the install prefix; empty when
+/// none has it.
+std::string FindBundledData(const std::string& name);
+
 /// The options of sketch inputs (.svg, .sketch.json) shared by every command
 /// that reads a plant: --scale, --flat, --sketch-seed, --random-share,
 /// --random-bound-deg, --attach-tolerance, --colour-type. Call

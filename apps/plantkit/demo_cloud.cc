@@ -1,10 +1,8 @@
 #include "demo_cloud.h"
 
-#include <sys/stat.h>
-
-#include <cstdlib>
 #include <iomanip>
 
+#include "cli_util.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/point_cloud_io.h"
 #include "plantkit/data_formats/qsm_cylinders.h"
@@ -22,18 +20,7 @@ Status DemoCloudStep(
     const std::function<std::string(const std::string&)>& out,
     std::ostream& log,
     std::vector<std::pair<std::string, std::string>>* written) {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("PLANTKIT_DATA_DIR")) dirs.push_back(env);
-  dirs.push_back(PLANTKIT_SOURCE_DATA_DIR);
-  dirs.push_back(PLANTKIT_INSTALL_DATA_DIR);
-  std::string cloud_path;
-  for (const std::string& dir : dirs) {
-    struct stat st;
-    if (::stat((dir + "/adtree_tree1.xyz").c_str(), &st) == 0) {
-      cloud_path = dir + "/adtree_tree1.xyz";
-      break;
-    }
-  }
+  const std::string cloud_path = FindBundledData("adtree_tree1.xyz");
   if (cloud_path.empty()) {
     log << "  point cloud: adtree_tree1.xyz not found, step skipped\n";
     return Status::Ok();

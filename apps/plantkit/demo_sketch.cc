@@ -1,10 +1,8 @@
 #include "demo_sketch.h"
 
-#include <sys/stat.h>
-
-#include <cstdlib>
 #include <iomanip>
 
+#include "cli_util.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/scene_io.h"
 #include "plantkit/data_formats/species.h"
@@ -19,18 +17,7 @@ Status DemoSketchStep(
     const std::function<std::string(const std::string&)>& out,
     std::ostream& log,
     std::vector<std::pair<std::string, std::string>>* written) {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("PLANTKIT_DATA_DIR")) dirs.push_back(env);
-  dirs.push_back(PLANTKIT_SOURCE_DATA_DIR);
-  dirs.push_back(PLANTKIT_INSTALL_DATA_DIR);
-  std::string sketch_path;
-  for (const std::string& dir : dirs) {
-    struct stat st;
-    if (::stat((dir + "/young_apple_sketch.svg").c_str(), &st) == 0) {
-      sketch_path = dir + "/young_apple_sketch.svg";
-      break;
-    }
-  }
+  const std::string sketch_path = FindBundledData("young_apple_sketch.svg");
   if (sketch_path.empty()) {
     log << "  sketch: young_apple_sketch.svg not found, step skipped\n";
     return Status::Ok();

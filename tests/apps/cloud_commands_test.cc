@@ -40,8 +40,8 @@ TEST(CloudCommands, AdtreeTreeToSkeletonMeshAndInfo) {
   EXPECT_EQ(j["points"], 11855);
   EXPECT_FALSE(j["recentred"].get<bool>());
   // AdTree on this cloud: 2,509 tips, 320.8 m; RayExtract 29 tips, 42.9 m
-  // (../shared/reference/skeleton.md). Ours lies between, far from AdTree's
-  // over-fragmentation.
+  // (both measured on this cloud, see docs/point_clouds.md). Ours lies
+  // between, far from AdTree's over-fragmentation.
   EXPECT_GT(j["tips"].get<int>(), 29);
   EXPECT_LT(j["tips"].get<int>(), 250);
   EXPECT_GT(j["total_length_m"].get<double>(), 42.9);
