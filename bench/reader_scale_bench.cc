@@ -4,13 +4,15 @@
 // 1 for a linear reader. The hostile-input review found quadratic scans (MTG
 // comments holding "unit", CSV headers of many columns) and an MTG writer whose
 // output grew as nodes x branch order; this table keeps them linear. A row is
-// marked FAIL above k = 1.15. Usage: reader_scale_bench [--quick] (--quick
+// marked FAIL above k = 1.15. Usage: reader_scale_bench [--quick] [--only
+// TEXT] (--only runs the readers whose name contains TEXT; --quick
 // stops at 10^5).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <functional>
 #include <random>
 #include <string>
@@ -62,13 +64,34 @@ PlantGraph RandomPlant(int n, unsigned seed) {
   return g;
 }
 
+// Every timed run starts with cold caches: at 10^4 elements the input and
+// the reader's tables would otherwise stay in cache from the previous run
+// while at 10^6 they cannot, and the exponent would measure the cache
+// hierarchy instead of the reader's growth.
+void EvictCaches() {
+  static std::vector<unsigned char> buffer(std::size_t{64} << 20);
+  static unsigned char round = 0;
+  ++round;
+  for (std::size_t i = 0; i < buffer.size(); i += 64) buffer[i] = round;
+}
+
+// CPU time of this thread: on a machine shared with other jobs a 0.5 s run
+// is always preempted while a 2 ms one often is not, and wall time would
+// charge the scheduler to the large sizes.
+double ThreadSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) +
+         1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double Seconds(const std::function<void()>& f, int repeats) {
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    EvictCaches();
+    const double t0 = ThreadSeconds();
     f();
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+    best = std::min(best, ThreadSeconds() - t0);
   }
   return best;
 }
@@ -93,7 +116,11 @@ void Check(const Status& s, const char* what) {
 int main(int argc, char** argv) {
   using namespace plantkit;
   bool quick = false;
-  for (int i = 1; i < argc; ++i) quick |= std::strcmp(argv[i], "--quick") == 0;
+  std::string only;  // --only TEXT: run the readers whose name contains TEXT
+  for (int i = 1; i < argc; ++i) {
+    quick |= std::strcmp(argv[i], "--quick") == 0;
+    if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
+  }
   std::string text;
   PlantGraph plant;
 
@@ -258,12 +285,14 @@ int main(int argc, char** argv) {
   std::vector<int> sizes = {10000, 100000, 1000000};
   if (quick) sizes.pop_back();
   std::printf(
-      "reader scale run, 2-core machine shared with other jobs; best of "
-      "3 (10^6: best of 2)\n");
+      "reader scale run, 2-core machine shared with other jobs; thread CPU "
+      "time, cold caches, best of 3 (10^6: best of 2)\n");
   std::printf("%-38s %12s %12s %12s %8s\n", "reader (elements)", "t(1e4) s",
               "t(1e5) s", quick ? "-" : "t(1e6) s", "exponent");
   int failures = 0;
   for (const Case& c : cases) {
+    if (!only.empty() && std::string(c.name).find(only) == std::string::npos)
+      continue;
     std::vector<double> t;
     for (int n : sizes) {
       c.make(n);

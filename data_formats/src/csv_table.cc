@@ -1,7 +1,8 @@
 #include "plantkit/data_formats/csv_table.h"
 
+#include <functional>
 #include <ostream>
-#include <unordered_map>
+#include <string_view>
 #include <vector>
 
 #include "plantkit/data_formats/atomic_file.h"
@@ -23,8 +24,9 @@ std::string Trim(const std::string& s, char delimiter) {
 }
 
 // Picks the delimiter from the first line: the most frequent of , ; TAB
-// outside quotes; ',' when none occurs (a one-column table).
-char DetectDelimiter(const std::string& text, size_t begin) {
+// outside quotes; ',' when none occurs (a one-column table). *cells gets the
+// number of cells of that line, so the header's cell list is allocated once.
+char DetectDelimiter(const std::string& text, size_t begin, size_t* cells) {
   int commas = 0, semicolons = 0, tabs = 0;
   bool quoted = false;
   for (size_t i = begin; i < text.size(); ++i) {
@@ -36,9 +38,46 @@ char DetectDelimiter(const std::string& text, size_t begin) {
     if (c == ';') ++semicolons;
     if (c == '\t') ++tabs;
   }
-  if (semicolons > commas && semicolons >= tabs) return ';';
-  if (tabs > commas && tabs > semicolons) return '\t';
-  return ',';
+  char delimiter = ',';
+  if (semicolons > commas && semicolons >= tabs) delimiter = ';';
+  if (tabs > commas && tabs > semicolons) delimiter = '\t';
+  *cells = 1 + static_cast<size_t>(delimiter == ','   ? commas
+                                   : delimiter == ';' ? semicolons
+                                                      : tabs);
+  return delimiter;
+}
+
+// Finds the first name that repeats an earlier one (0-based *first < *second).
+// An open-addressing table of indices, not a node-based map: one allocation,
+// so a header of 10^6 columns costs the same per column as one of 10^4.
+bool FindRepeatedName(const std::vector<std::string>& names,
+                      size_t* first,
+                      size_t* second) {
+  // Each slot keeps the name's full hash beside its index, so a probe reads
+  // a name only when the hashes agree.
+  struct Slot {
+    size_t hash;
+    size_t index;
+  };
+  constexpr size_t kEmpty = static_cast<size_t>(-1);
+  size_t capacity = 16;
+  while (capacity < 2 * names.size()) capacity <<= 1;
+  std::vector<Slot> slots(capacity, Slot{0, kEmpty});
+  const std::hash<std::string_view> hasher;
+  for (size_t c = 0; c < names.size(); ++c) {
+    const size_t h = hasher(names[c]);
+    size_t i = h & (capacity - 1);
+    while (slots[i].index != kEmpty) {
+      if (slots[i].hash == h && names[slots[i].index] == names[c]) {
+        *first = slots[i].index;
+        *second = c;
+        return true;
+      }
+      i = (i + 1) & (capacity - 1);
+    }
+    slots[i] = Slot{h, c};
+  }
+  return false;
 }
 
 }  // namespace
@@ -51,10 +90,12 @@ Status ParseCsvTable(const std::string& text,
   out.source = source_name;
   size_t pos = 0;
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;
-  const char delimiter = DetectDelimiter(text, pos);
+  size_t header_cells = 0;
+  const char delimiter = DetectDelimiter(text, pos, &header_cells);
 
   int line = 1;  // line of the current character (1-based)
   std::vector<std::string> cells;
+  cells.reserve(header_cells);
   std::string cell;
   bool cell_quoted = false;  // the current cell started with a quote
   bool cell_blank = true;    // the current cell holds only blanks so far
@@ -73,10 +114,7 @@ Status ParseCsvTable(const std::string& text,
         !row_has_content && cells.size() == 1 && cells[0].empty();
     if (!blank) {
       if (out.columns.empty()) {
-        out.columns = cells;
-        // A hash of the names: a header of 10^6 columns stays linear.
-        std::unordered_map<std::string, size_t> seen;
-        seen.reserve(out.columns.size());
+        out.columns = std::move(cells);
         for (size_t c = 0; c < out.columns.size(); ++c) {
           if (out.columns[c].empty()) {
             return Status::InvalidInput(
@@ -84,15 +122,16 @@ Status ParseCsvTable(const std::string& text,
                                 "empty column name in header (column " +
                                     std::to_string(c + 1) + ")"));
           }
-          if (!seen.emplace(out.columns[c], c).second) {
-            const std::string& name = out.columns[c];
-            return Status::InvalidInput(FileLineMessage(
-                where, row_line,
-                "duplicate column name '" +
-                    (name.size() > 40 ? name.substr(0, 40) + "..." : name) +
-                    "' (columns " + std::to_string(seen[name] + 1) + " and " +
-                    std::to_string(c + 1) + ")"));
-          }
+        }
+        size_t first = 0, second = 0;
+        if (FindRepeatedName(out.columns, &first, &second)) {
+          const std::string& name = out.columns[second];
+          return Status::InvalidInput(FileLineMessage(
+              where, row_line,
+              "duplicate column name '" +
+                  (name.size() > 40 ? name.substr(0, 40) + "..." : name) +
+                  "' (columns " + std::to_string(first + 1) + " and " +
+                  std::to_string(second + 1) + ")"));
         }
       } else if (cells.size() != out.columns.size()) {
         return Status::InvalidInput(FileLineMessage(

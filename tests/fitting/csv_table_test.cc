@@ -51,6 +51,29 @@ TEST(CsvTableTest, ErrorsNameFileAndLine) {
   EXPECT_FALSE(st.ok());
 }
 
+TEST(CsvTableTest, DuplicateColumnNamedWithBothPositions) {
+  // 5000 distinct names, then column 4001 repeats column 1234: the message
+  // names the first repetition and both 1-based columns.
+  std::string header;
+  for (int c = 0; c < 5000; ++c) {
+    header += (c ? "," : "") + std::string("c") +
+              std::to_string(c == 4000 ? 1233 : c);
+  }
+  header += ",c1233\n";  // a second, later repetition is not the one named
+  MeasurementTable t;
+  Status st = ParseCsvTable(header, "wide.csv", &t);
+  ASSERT_EQ(st.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(st.message().find("wide.csv:1"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("'c1233' (columns 1234 and 4001)"),
+            std::string::npos)
+      << st.message();
+  // Distinct names that collide in few hash bits still all read.
+  header.clear();
+  for (int c = 0; c < 5000; ++c) header += (c ? "," : "") + std::to_string(c);
+  ASSERT_TRUE(ParseCsvTable(header + "\n", "ok.csv", &t).ok());
+  EXPECT_EQ(t.columns.size(), 5000u);
+}
+
 TEST(CsvTableTest, WriteReadRoundTrip) {
   MeasurementTable t;
   t.columns = {"rank", "note", "x"};
