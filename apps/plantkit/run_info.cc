@@ -35,7 +35,8 @@ Status Classify(const std::string& path, FileKind* kind) {
     *kind = FileKind::kMesh;
     return Status::Ok();
   }
-  if (ext == "txt" || ext == "mtg" || ext == "json" || ext == "svg") {
+  if (ext == "txt" || ext == "mtg" || ext == "json" || ext == "svg" ||
+      ext == "csv") {
     *kind = FileKind::kPlant;
     return Status::Ok();
   }

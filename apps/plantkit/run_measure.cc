@@ -1,9 +1,11 @@
-// plantkit measure PLANT -o TABLE.csv --what internode-length|leaf-inclination
+// plantkit measure PLANT -o TABLE.csv --what
+// internode-length|leaf-inclination|leaf-length|leaf-width
 #include <iostream>
 #include <string>
 
 #include "cli_util.h"
 #include "commands.h"
+#include "organ_class_option.h"
 #include "plantkit/data_formats/csv_table.h"
 #include "plantkit/data_formats/output_path.h"
 #include "plantkit/fitting/plant_measurements.h"
@@ -26,7 +28,9 @@ int RunMeasure(int argc, char** argv) {
                  "plant file (" + ReadPlantExtensions() + ")")
       ->required();
   app.add_option("-o,--output", out_path, "TABLE.csv to write")->required();
-  app.add_option("--what", what, "internode-length or leaf-inclination");
+  app.add_option("--what", what,
+                 "internode-length, leaf-inclination, leaf-length or "
+                 "leaf-width (leaves: by leaf rank from the shoot top)");
   app.add_option("--order", order,
                  "branch order of the axes to measure (-1: all)");
   app.add_option("--branch-type", branch_type,
@@ -37,15 +41,22 @@ int RunMeasure(int argc, char** argv) {
                  "node feature holding the leaf inclination");
   app.add_option("--leaf-factor", leaf_factor,
                  "factor from the feature to degrees (0.1 for tenths)");
+  std::vector<std::string> organ_class_specs;
+  app.add_option("--organ-class", organ_class_specs, kOrganClassHelp);
   int exit_code = 0;
   ReadPlantOptions read_options;
   SketchFlags sketch_flags;
   AddSketchOptions(app, &read_options, &sketch_flags);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
-  if (what != "internode-length" && what != "leaf-inclination")
-    return Fail("measure", Status::InvalidInput(
-                               "--what: '" + what +
-                               "' (internode-length or leaf-inclination)"));
+  Status organ_status =
+      ParseOrganClasses(organ_class_specs, &read_options.mtg.organ_classes);
+  if (!organ_status.ok()) return Fail("measure", organ_status);
+  if (what != "internode-length" && what != "leaf-inclination" &&
+      what != "leaf-length" && what != "leaf-width")
+    return Fail("measure",
+                Status::InvalidInput("--what: '" + what +
+                                     "' (internode-length, leaf-inclination, "
+                                     "leaf-length or leaf-width)"));
   PlantMeasurementOptions options;
   options.branch_order = order;
   options.branch_type = branch_type;
@@ -77,9 +88,22 @@ int RunMeasure(int argc, char** argv) {
   st = ReadPlant(plant_path, read_options, &plant);
   if (!st.ok()) return Fail("measure", st);
   MeasurementTable table;
-  st = what == "leaf-inclination"
-           ? MeasureLeafInclinations(plant, options, &table)
-           : MeasureInternodeLengths(plant, options, &table);
+  // Leaf organs when the plant has them; the older node feature otherwise.
+  bool has_leaves = false;
+  for (OrganId id : plant.organ_ids()) {
+    has_leaves |= plant.organ(id).type == OrganType::kLeaf;
+  }
+  if (what == "internode-length") {
+    st = MeasureInternodeLengths(plant, options, &table);
+  } else if (what == "leaf-inclination" && !has_leaves) {
+    st = MeasureLeafInclinations(plant, options, &table);
+  } else {
+    st = MeasureLeaves(plant, options,
+                       what == "leaf-inclination" ? LeafQuantity::kInclination
+                       : what == "leaf-length"    ? LeafQuantity::kLength
+                                                  : LeafQuantity::kWidth,
+                       &table);
+  }
   if (!st.ok())
     return Fail("measure", Status(st.code(), plant_path + ": " + st.message()));
   st = WriteCsvTable(out_path, table);

@@ -8,6 +8,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "organ_class_option.h"
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/mtg.h"
 #include "plantkit/data_formats/plant_graph_json.h"
@@ -107,6 +108,8 @@ int RunReconstruct(int argc, char** argv) {
   AddSketchOptions(app, &read_options, &sketch_flags);
   CloudCliOptions cloud_options;
   AddCloudOptions(app, &cloud_options);
+  std::vector<std::string> organ_class_specs;
+  app.add_option("--organ-class", organ_class_specs, kOrganClassHelp);
 
   int exit_code = kExitOk;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
@@ -121,6 +124,9 @@ int RunReconstruct(int argc, char** argv) {
                               output + ": unknown output extension (expected "
                                        ".json, .mtg or .ply)"));
   }
+  Status organ_status =
+      ParseOrganClasses(organ_class_specs, &read_options.mtg.organ_classes);
+  if (!organ_status.ok()) return Fail(kCommand, organ_status);
   std::string error;
   if (!read_options.regulation.IsValid(&error)) {
     return Fail(kCommand, Status::InvalidInput("--" + error));

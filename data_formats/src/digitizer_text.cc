@@ -109,6 +109,22 @@ Status ParseDigitizerText(const std::string& text,
         continue;
       }
       if (comment_only && Lower(Trim(comment)) == "undo") {
+        std::vector<DigitizerLeaf>& leaves = recording->leaves;
+        if (!leaves.empty() && leaves.back().after_points ==
+                                   static_cast<int>(recording->points.size())) {
+          // The latest record is a leaf record: cancel its last line.
+          DigitizerLeaf& leaf = leaves.back();
+          if (leaf.has_width_point) {
+            leaf.has_width_point = false;
+            leaf.width_line = 0;
+          } else if (leaf.has_tip) {
+            leaf.has_tip = false;
+            leaf.tip_line = 0;
+          } else {
+            leaves.pop_back();
+          }
+          continue;
+        }
         if (recording->points.empty()) {
           return Status::InvalidInput(FileLineMessage(
               source_name, line_number, "'# undo' with no point to cancel"));
@@ -119,9 +135,28 @@ Status ParseDigitizerText(const std::string& text,
       }
     }
 
+    // A leaf record starts with its keyword.
+    enum class Record {
+      kPoint,
+      kLeaf,
+      kLeafTip,
+      kLeafWidth
+    } record = Record::kPoint;
+    size_t i = 0;
+    {
+      size_t k = 0;
+      while (k < data.size() && (data[k] == ' ' || data[k] == '\t')) ++k;
+      size_t e = k;
+      while (e < data.size() && data[e] != ' ' && data[e] != '\t') ++e;
+      const std::string word = Lower(data.substr(k, e - k));
+      if (word == "leaf") record = Record::kLeaf;
+      if (word == "leaf_tip") record = Record::kLeafTip;
+      if (word == "leaf_width") record = Record::kLeafWidth;
+      if (record != Record::kPoint) i = e;
+    }
     double values[6];
     int count = 0;
-    for (std::string_view token : text::Tokens(data)) {
+    for (std::string_view token : text::Tokens(data.substr(i))) {
       if (count >= 6) {
         ++count;
         continue;  // counted for the message below
@@ -142,6 +177,69 @@ Status ParseDigitizerText(const std::string& text,
               source_name, line_number, "non-finite number " + Quote(token)));
       }
       values[count++] = v;
+    }
+    if (record != Record::kPoint) {
+      const char* keyword = record == Record::kLeaf      ? "leaf"
+                            : record == Record::kLeafTip ? "leaf_tip"
+                                                         : "leaf_width";
+      auto bad = [&](const std::string& why) {
+        return Status::InvalidInput(
+            FileLineMessage(source_name, line_number, why));
+      };
+      if (record == Record::kLeaf ? (count != 3 && count != 6) : count != 3) {
+        return bad(std::string(keyword) + ": expected " +
+                   (record == Record::kLeaf ? "3 or 6" : "3") +
+                   " numbers, got " + std::to_string(count));
+      }
+      const Eigen::Vector3d q =
+          Eigen::Vector3d(values[0], values[1], values[2]) * scale;
+      if (!q.allFinite()) return bad("coordinate out of range");
+      const int after = static_cast<int>(recording->points.size());
+      std::vector<DigitizerLeaf>& leaves = recording->leaves;
+      const bool open = !leaves.empty() && leaves.back().after_points == after;
+      if (record == Record::kLeaf) {
+        if (after == 0) {
+          return bad(
+              "a leaf before any node (digitize the node that bears "
+              "it first)");
+        }
+        DigitizerLeaf leaf;
+        leaf.base = q;
+        leaf.line = line_number;
+        leaf.after_points = after;
+        if (count == 6) {
+          leaf.has_angles = true;
+          leaf.angles_deg = Eigen::Vector3d(values[3], values[4], values[5]);
+        }
+        leaves.push_back(leaf);
+        continue;
+      }
+      if (!open) {
+        return bad(std::string(keyword) +
+                   " without a leaf before it (a 'leaf' line gives the base "
+                   "first)");
+      }
+      DigitizerLeaf& leaf = leaves.back();
+      if (record == Record::kLeafTip) {
+        if (leaf.has_tip)
+          return bad("leaf_tip twice for the leaf of line " +
+                     std::to_string(leaf.line));
+        if (leaf.has_width_point)
+          return bad(
+              "leaf_tip after leaf_width (order: leaf, leaf_tip, "
+              "leaf_width)");
+        leaf.has_tip = true;
+        leaf.tip = q;
+        leaf.tip_line = line_number;
+      } else {
+        if (leaf.has_width_point)
+          return bad("leaf_width twice for the leaf of line " +
+                     std::to_string(leaf.line));
+        leaf.has_width_point = true;
+        leaf.width_point = q;
+        leaf.width_line = line_number;
+      }
+      continue;
     }
     if (count == 0) continue;  // blank or comment line
     if (count != 3 && count != 6) {
@@ -194,9 +292,45 @@ std::string FormatDigitizerLine(const DigitizerPoint& point) {
   return line;
 }
 
+std::string FormatDigitizerLeafLines(const DigitizerLeaf& leaf) {
+  auto line = [](const char* keyword, const Eigen::Vector3d& p,
+                 const Eigen::Vector3d* angles) {
+    DigitizerPoint point;
+    point.position = p;
+    if (angles) {
+      point.has_angles = true;
+      point.angles_deg = *angles;
+    }
+    return std::string(keyword) + " " + FormatDigitizerLine(point);
+  };
+  std::string out =
+      line("leaf", leaf.base, leaf.has_angles ? &leaf.angles_deg : nullptr);
+  if (leaf.has_tip) out += line("leaf_tip", leaf.tip, nullptr);
+  if (leaf.has_width_point)
+    out += line("leaf_width", leaf.width_point, nullptr);
+  return out;
+}
+
 Status WriteDigitizerText(std::ostream& out,
                           const DigitizerRecording& recording) {
   out << DigitizerTextHeader();
+  size_t next_leaf = 0;
+  int written = 0;
+  auto write_leaves = [&]() -> Status {
+    for (; next_leaf < recording.leaves.size() &&
+           recording.leaves[next_leaf].after_points <= written;
+         ++next_leaf) {
+      const DigitizerLeaf& leaf = recording.leaves[next_leaf];
+      if (!leaf.base.allFinite() || !leaf.tip.allFinite() ||
+          !leaf.width_point.allFinite() || !leaf.angles_deg.allFinite()) {
+        return Status::InvalidInput("digitizer leaf from line " +
+                                    std::to_string(leaf.line) +
+                                    " is not finite; cannot write it");
+      }
+      out << FormatDigitizerLeafLines(leaf);
+    }
+    return Status::Ok();
+  };
   for (const DigitizerPoint& p : recording.points) {
     if (!p.position.allFinite() ||
         (p.has_angles && !p.angles_deg.allFinite())) {
@@ -205,6 +339,9 @@ Status WriteDigitizerText(std::ostream& out,
                                   " is not finite; cannot write it");
     }
     out << FormatDigitizerLine(p);
+    ++written;
+    Status s = write_leaves();
+    if (!s.ok()) return s;
   }
   if (!out) return Status::IoError("digitizer text: write failed");
   return Status::Ok();

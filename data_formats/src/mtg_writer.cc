@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -103,6 +104,40 @@ bool SplitLabel(const std::string& label, std::string* symbol, int* index) {
   *symbol = label.substr(0, i);
   *index = std::stoi(label.substr(i));
   return true;
+}
+
+std::string OrganClassSymbol(OrganType type) {
+  switch (type) {
+    case OrganType::kLeaf:
+      return "L";
+    case OrganType::kLeaflet:
+      return "Lf";
+    case OrganType::kBud:
+      return "Bd";
+    case OrganType::kFlower:
+      return "Fl";
+    case OrganType::kFruit:
+      return "Fr";
+    case OrganType::kInflorescence:
+      return "In";
+    case OrganType::kOther:
+      return "Or";
+  }
+  return "Or";
+}
+
+// "# plantkit: organ_classes=L:leaf,Fl:flower\n" (empty without organs):
+// the reader maps these classes back to organs.
+std::string OrganClassesComment(
+    const std::map<OrganType, std::string>& symbols) {
+  if (symbols.empty()) return "";
+  std::string out = "# plantkit: organ_classes=";
+  bool first = true;
+  for (const auto& [type, symbol] : symbols) {
+    out += (first ? "" : ",") + symbol + ":" + ToString(type);
+    first = false;
+  }
+  return out + "\n";
 }
 
 Status CheckWritable(const PlantGraph& graph, const MtgWriteOptions& options) {
@@ -200,6 +235,24 @@ std::string MtgToString(const PlantGraph& graph,
   }
   if (classes.empty()) classes.push_back(options.node_symbol);
 
+  // Organs: one class per organ type present (L leaf, Lf leaflet, Bd bud,
+  // Fl flower, Fr fruit, In inflorescence, Or other), each organ an entity
+  // borne ('+') by its node. Written only when the plant has organs.
+  const std::vector<OrganId> organ_ids = graph.organ_ids();
+  std::vector<std::string> organ_classes;
+  std::map<OrganType, std::string> organ_symbol;
+  for (OrganId id : organ_ids) {
+    const OrganType type = graph.organ(id).type;
+    if (organ_symbol.count(type)) continue;
+    std::string sym = OrganClassSymbol(type);
+    while (std::find(classes.begin(), classes.end(), sym) != classes.end() ||
+           sym == options.plant_symbol) {
+      sym = "O" + sym;  // a node class already has this symbol
+    }
+    organ_symbol[type] = sym;
+    organ_classes.push_back(sym);
+  }
+
   // Node features: union of names, typed INT/REAL/STRING by their values.
   std::map<std::string, std::string> node_feature_type;
   if (options.write_node_features) {
@@ -228,6 +281,13 @@ std::string MtgToString(const PlantGraph& graph,
       {"BottomDiameter", "REAL"},
       {"BranchType", "STRING"}};
   for (const auto& kv : node_feature_type) features.push_back(kv);
+  const size_t first_organ_feature = features.size();
+  if (!organ_ids.empty()) {
+    for (const char* name : {"BaseXX", "BaseYY", "BaseZZ", "Length", "Width",
+                             "Inclination", "Azimuth", "Roll"}) {
+      features.push_back({name, "REAL"});
+    }
+  }
 
   std::ostringstream out;
   out << "# plantkit MTG export: length_unit=" << options.length_unit
@@ -235,7 +295,7 @@ std::string MtgToString(const PlantGraph& graph,
       << " diameter_feature=Diameter\n"
       << "# XX YY ZZ = top of each internode (PlantFrame); the plant's XX YY "
          "ZZ and BottomDiameter = base of the trunk\n"
-      << "CODE:\tFORM-A\n\n"
+      << OrganClassesComment(organ_symbol) << "CODE:\tFORM-A\n\n"
       << "CLASSES:\n"
       << "SYMBOL\tSCALE\tDECOMPOSITION\tINDEXATION\tDEFINITION\n"
       << "$\t0\tFREE\tFREE\tIMPLICIT\n"
@@ -243,11 +303,17 @@ std::string MtgToString(const PlantGraph& graph,
   for (const std::string& c : classes) {
     out << c << "\t2\tNONE\tFREE\tEXPLICIT\n";
   }
+  for (const std::string& c : organ_classes) {
+    out << c << "\t2\tNONE\tFREE\tEXPLICIT\n";
+  }
   std::string all;
   for (const std::string& c : classes) all += (all.empty() ? "" : ",") + c;
+  std::string all_plus = all;
+  for (const std::string& c : organ_classes) all_plus += "," + c;
   out << "\nDESCRIPTION:\nLEFT\tRIGHT\tRELTYPE\tMAX\n";
   for (const std::string& c : classes) {
-    out << c << "\t" << all << "\t<\t1\n" << c << "\t" << all << "\t+\t?\n";
+    out << c << "\t" << all << "\t<\t1\n"
+        << c << "\t" << all_plus << "\t+\t?\n";
   }
   out << "\nFEATURES:\nNAME\tTYPE\n";
   for (const auto& f : features) out << f.first << "\t" << f.second << "\n";
@@ -278,11 +344,14 @@ std::string MtgToString(const PlantGraph& graph,
   // The root's children all start in column 0 ('^/'), each its own subtree.
   int columns = 1;
   for (int c : graph.Children(0)) columns = std::max(columns, need[c]);
+  // Organs go one column right of the node bearing them.
+  if (!organ_ids.empty()) ++columns;
   out << "\nMTG:\nENTITY-CODE";
   for (int c = 1; c < columns; ++c) out << "\t";
   for (const auto& f : features) out << "\t" << f.first;
   out << "\n";
 
+  std::map<OrganType, int> organ_count;
   auto write_line = [&](int column, const std::string& code, int node) {
     for (int c = 0; c < column; ++c) out << "\t";
     out << code;
@@ -304,7 +373,36 @@ std::string MtgToString(const PlantGraph& graph,
       const auto it = nd.features.find(kv.first);
       if (it != nd.features.end()) out << Sanitize(it->second);
     }
+    for (size_t f = first_organ_feature; f < features.size(); ++f) out << "\t";
     out << "\n";
+    // The node's organs, each borne by it, one column to the right.
+    if (organ_ids.empty()) return;
+    for (int o : graph.organs_of(graph.id_of(node))) {
+      const Organ& organ = graph.organ(OrganId(o));
+      const int c = column + 1;
+      for (int k = 0; k < c; ++k) out << "\t";
+      out << "+" << organ_symbol[organ.type] << ++organ_count[organ.type];
+      for (int k = c + 1; k < columns; ++k) out << "\t";
+      const Eigen::Vector3d top = organ.tip ? *organ.tip : organ.position;
+      out << "\t" << FormatNumber(top.x() * scale, precision) << "\t"
+          << FormatNumber(top.y() * scale, precision) << "\t"
+          << FormatNumber(top.z() * scale, precision) << "\t\t\t";
+      for (size_t f = 6; f < first_organ_feature; ++f) out << "\t";
+      constexpr double kDeg = 180.0 / 3.14159265358979323846;
+      auto angle = [&](const std::optional<double>& a) {
+        return a ? FormatNumber(*a * kDeg, 6) : std::string();
+      };
+      out << "\t" << FormatNumber(organ.position.x() * scale, precision) << "\t"
+          << FormatNumber(organ.position.y() * scale, precision) << "\t"
+          << FormatNumber(organ.position.z() * scale, precision) << "\t"
+          << (organ.length > 0 ? FormatNumber(organ.length * scale, precision)
+                               : "")
+          << "\t"
+          << (organ.width > 0 ? FormatNumber(organ.width * scale, precision)
+                              : "")
+          << "\t" << angle(organ.inclination) << "\t" << angle(organ.azimuth)
+          << "\t" << angle(organ.roll) << "\n";
+    }
   };
 
   write_line(0, "/" + options.plant_symbol + "1", 0);

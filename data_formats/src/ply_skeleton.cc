@@ -72,6 +72,17 @@ Status PlySkeletonToString(const PlantGraph& graph,
   out += "element edge " + std::to_string(graph.size() - 1) + "\n";
   out +=
       "property int vertex1\nproperty int vertex2\nproperty uchar edge_type\n";
+  const std::vector<OrganId> organs = graph.organ_ids();
+  if (!organs.empty()) {
+    // Only when there are organs, so a plain skeleton is written as before.
+    out += "element organ " + std::to_string(organs.size()) + "\n";
+    out += "property int vertex\nproperty uchar organ_type\n";
+    out += "property double x\nproperty double y\nproperty double z\n";
+    out +=
+        "property double qw\nproperty double qx\nproperty double qy\n"
+        "property double qz\n";
+    out += "property double length\nproperty double width\n";
+  }
   out += "end_header\n";
   for (const PlantNode& n : graph.nodes()) {
     const int type = static_cast<int>(n.branch_type);
@@ -97,6 +108,24 @@ Status PlySkeletonToString(const PlantGraph& graph,
       AppendLittleEndian(static_cast<int32_t>(n.parent), &out);
       AppendLittleEndian(static_cast<int32_t>(i), &out);
       AppendLittleEndian(static_cast<uint8_t>(edge_type), &out);
+    }
+  }
+  for (OrganId id : organs) {
+    const Organ& o = graph.organ(id);
+    const double values[] = {
+        o.position.x(),    o.position.y(),    o.position.z(),
+        o.orientation.w(), o.orientation.x(), o.orientation.y(),
+        o.orientation.z(), o.length,          o.width};
+    const int vertex = graph.index_of(o.node);
+    const int type = static_cast<int>(o.type);
+    if (encoding == PlyEncoding::kAscii) {
+      out += std::to_string(vertex) + " " + std::to_string(type);
+      for (double v : values) out += " " + FormatDouble(v);
+      out += "\n";
+    } else {
+      AppendLittleEndian(static_cast<int32_t>(vertex), &out);
+      AppendLittleEndian(static_cast<uint8_t>(type), &out);
+      for (double v : values) AppendLittleEndian(v, &out);
     }
   }
   *contents = std::move(out);
@@ -139,9 +168,26 @@ Status ParsePlySkeleton(const std::string& contents,
 
   const PlyElement* vertex = nullptr;
   const PlyElement* edge = nullptr;
+  const PlyElement* organ = nullptr;
   for (const PlyElement& e : elements) {
     if (e.name == "vertex" && !vertex) vertex = &e;
     if (e.name == "edge" && !edge) edge = &e;
+    if (e.name == "organ" && !organ) organ = &e;
+  }
+  static const char* const kOrganProperties[] = {
+      "vertex", "organ_type", "x",  "y",      "z",    "qw",
+      "qx",     "qy",         "qz", "length", "width"};
+  int organ_column[11];
+  if (organ) {
+    for (int k = 0; k < 11; ++k) {
+      organ_column[k] = organ->Find(kOrganProperties[k]);
+      if (organ_column[k] < 0 || organ->properties[organ_column[k]].is_list) {
+        return Status::InvalidInput(
+            FileLineMessage(source_name, organ->header_line,
+                            std::string("element organ needs the property ") +
+                                kOrganProperties[k]));
+      }
+    }
   }
   if (!vertex)
     return Status::InvalidInput(source_name + ": no 'element vertex'");
@@ -173,15 +219,49 @@ Status ParsePlySkeleton(const std::string& contents,
   std::vector<double> types;
   std::vector<std::pair<int, int>> edges;
   std::vector<int> edge_types;
+  std::vector<std::pair<int, Organ>> organ_records;  // file vertex, organ
   internal::PlyBodyDecoder decoder(contents, header, source_name);
   PlyElementData data;
   for (const PlyElement& e : elements) {
-    const bool keep = &e == vertex || &e == edge;
+    const bool keep = &e == vertex || &e == edge || &e == organ;
     Status s = decoder.Decode(e, keep ? &data : nullptr);
     if (!s.ok()) return s;
     if (!keep) continue;
     const auto& c = data.columns;
     for (int64_t r = 0; r < e.count; ++r) {
+      if (&e == organ) {
+        double v[11];
+        for (int k = 0; k < 11; ++k) v[k] = c[organ_column[k]][r];
+        const std::string where = source_name + ": organ " + std::to_string(r);
+        if (!(v[0] >= 0 && v[0] < static_cast<double>(vertex->count)) ||
+            v[0] != std::floor(v[0])) {
+          return Status::InvalidInput(where + " has a bad vertex index " +
+                                      FormatDouble(v[0]));
+        }
+        if (!(v[1] >= 0 && v[1] <= static_cast<int>(OrganType::kOther)) ||
+            v[1] != std::floor(v[1])) {
+          return Status::InvalidInput(where + " has an unknown organ_type " +
+                                      FormatDouble(v[1]));
+        }
+        Organ o;
+        o.type = static_cast<OrganType>(static_cast<int>(v[1]));
+        o.position = Eigen::Vector3d(v[2], v[3], v[4]);
+        o.orientation = Eigen::Quaterniond(v[5], v[6], v[7], v[8]);
+        o.length = v[9];
+        o.width = v[10];
+        bool finite = o.position.allFinite() &&
+                      o.orientation.coeffs().allFinite() &&
+                      std::isfinite(o.length) && std::isfinite(o.width);
+        if (!finite || o.length < 0 || o.width < 0 ||
+            std::abs(o.orientation.norm() - 1.0) > 1e-6) {
+          return Status::InvalidInput(
+              where +
+              " has a non-finite value, a negative size or a non-unit "
+              "quaternion");
+        }
+        organ_records.emplace_back(static_cast<int>(v[0]), o);
+        continue;
+      }
       if (&e == vertex) {
         Eigen::Vector3d p(c[ix][r], c[iy][r], c[iz][r]);
         if (!p.allFinite()) {
@@ -332,6 +412,10 @@ Status ParsePlySkeleton(const std::string& contents,
     for (int i = 0; i < out.size(); ++i) {
       out.mutable_node(i).branch_type = DefaultBranchTypeForOrder(orders[i]);
     }
+  }
+  for (auto& [v, o] : organ_records) {
+    o.node = out.id_of(new_index[v]);
+    out.AddOrgan(o);
   }
   *graph = std::move(out);
   return Status::Ok();

@@ -156,4 +156,77 @@ Status MeasureLeafInclinations(const PlantGraph& plant,
   return Status::Ok();
 }
 
+Status MeasureLeaves(const PlantGraph& plant,
+                     const PlantMeasurementOptions& options,
+                     LeafQuantity quantity,
+                     MeasurementTable* table) {
+  MeasurementTable out;
+  const std::string value_column =
+      quantity == LeafQuantity::kInclination ? "leaf_inclination_deg"
+      : quantity == LeafQuantity::kLength
+          ? "leaf_length_" + options.length_unit_name
+          : "leaf_width_" + options.length_unit_name;
+  out.columns = {"shoot", "order", "branch_type", "node",
+                 "leaf",  "label", "rank",        value_column};
+  // Leaves of each axis in node order, base to tip.
+  std::vector<std::vector<std::pair<int, OrganId>>> leaves_of_axis;
+  std::vector<const Axis*> axis_of_index;
+  const std::vector<Axis> axes = plant.Axes();
+  Status st = ForSelectedNodes(
+      plant, options, [&](int, const Axis&, int, int) {});  // validates
+  if (!st.ok()) return st;
+  BranchType wanted = BranchType::kTrunk;
+  if (!options.branch_type.empty()) FromString(options.branch_type, &wanted);
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  for (size_t a = 0; a < axes.size(); ++a) {
+    const Axis& axis = axes[a];
+    if (options.branch_order >= 0 && axis.order != options.branch_order)
+      continue;
+    if (!options.branch_type.empty() && axis.branch_type != wanted) continue;
+    std::vector<std::pair<int, OrganId>> leaves;
+    for (int node : axis.nodes) {
+      for (int o : plant.organs_of(plant.id_of(node))) {
+        if (plant.organ(OrganId(o)).type == OrganType::kLeaf)
+          leaves.emplace_back(node, OrganId(o));
+      }
+    }
+    const int count = static_cast<int>(leaves.size());
+    for (int k = 0; k < count; ++k) {
+      const auto [node, id] = leaves[k];
+      const Organ& leaf = plant.organ(id);
+      double value = 0.0;
+      bool known = false;
+      if (quantity == LeafQuantity::kInclination) {
+        if (leaf.inclination) {
+          value = *leaf.inclination * kDeg;
+          known = true;
+        } else if (leaf.tip && (*leaf.tip - leaf.position).norm() > 0.0) {
+          const Eigen::Vector3d d = (*leaf.tip - leaf.position).normalized();
+          value = std::asin(std::max(-1.0, std::min(1.0, d.z()))) * kDeg;
+          known = true;
+        }
+      } else {
+        const double v =
+            quantity == LeafQuantity::kLength ? leaf.length : leaf.width;
+        known = v > 0.0;
+        value = v / options.length_unit;
+      }
+      if (!known) continue;
+      out.rows.push_back({std::to_string(a), std::to_string(axis.order),
+                          ToString(axis.branch_type), std::to_string(node),
+                          std::to_string(id.value), leaf.label,
+                          std::to_string(count - k), Number(value)});
+    }
+  }
+  if (out.rows.empty()) {
+    return Status::InvalidInput("plant: no leaf with a " + value_column +
+                                (Selection(options).empty()
+                                     ? std::string()
+                                     : " on an axis" + Selection(options)) +
+                                " (were the leaves digitized?)");
+  }
+  *table = std::move(out);
+  return Status::Ok();
+}
+
 }  // namespace plantkit

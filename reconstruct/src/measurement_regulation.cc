@@ -22,6 +22,43 @@ std::string Where(const std::string& source_name, int line, int press_number) {
   return source_name.empty() ? press : source_name + ": " + press;
 }
 
+// Length, inclination, azimuth, width and pose of a digitized leaf from its
+// points (see AddLeafPoint).
+void UpdateLeafGeometry(Organ* leaf) {
+  leaf->length = 0.0;
+  leaf->width = 0.0;
+  leaf->inclination.reset();
+  leaf->azimuth.reset();
+  leaf->normal.reset();
+  leaf->size_source = ValueSource::kUnknown;
+  leaf->pose_source = ValueSource::kUnknown;
+  leaf->orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  if (leaf->tip) {
+    const Eigen::Vector3d midrib = *leaf->tip - leaf->position;
+    leaf->length = midrib.norm();
+    axis = midrib / leaf->length;
+    leaf->inclination = std::asin(std::clamp(axis.z(), -1.0, 1.0));
+    leaf->azimuth = std::atan2(axis.y(), axis.x());
+    leaf->size_source = ValueSource::kMeasured;
+  }
+  if (leaf->width_point) {
+    const Eigen::Vector3d w = *leaf->width_point - leaf->position;
+    const Eigen::Vector3d across = leaf->tip ? w - w.dot(axis) * axis : w;
+    leaf->width = 2.0 * across.norm();
+    leaf->size_source = ValueSource::kMeasured;
+    if (leaf->tip && across.norm() > 0.0) {
+      Eigen::Vector3d normal = axis.cross(across).normalized();
+      if (normal.z() < 0.0) normal = -normal;
+      leaf->normal = normal;
+      Eigen::Matrix3d frame;
+      frame << axis, normal.cross(axis), normal;
+      leaf->orientation = Eigen::Quaterniond(frame);
+      leaf->pose_source = ValueSource::kMeasured;
+    }
+  }
+}
+
 std::string Centimetres(double metres) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.2f cm", metres * 100.0);
@@ -61,6 +98,12 @@ const char* ToString(PressKind kind) {
       return "repeated_tip";
     case PressKind::kInsertion:
       return "insertion";
+    case PressKind::kLeafBase:
+      return "leaf";
+    case PressKind::kLeafTip:
+      return "leaf_tip";
+    case PressKind::kLeafWidth:
+      return "leaf_width";
   }
   return "unknown";
 }
@@ -92,6 +135,19 @@ std::string PressOutcome::ToString() const {
         out << " at node " << bearing_node;
       }
       out << " (" << Centimetres(distance) << " from the axis)";
+      break;
+    case PressKind::kLeafBase:
+      out << "leaf " << organ << " on node " << node << " of axis " << axis;
+      break;
+    case PressKind::kLeafTip: {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%.1f", inclination_deg);
+      out << "tip of leaf " << organ << ", midrib " << Centimetres(distance)
+          << ", inclination " << buf << " deg";
+      break;
+    }
+    case PressKind::kLeafWidth:
+      out << "width of leaf " << organ << ": " << Centimetres(distance);
       break;
   }
   return out.str();
@@ -279,6 +335,8 @@ void MeasurementRegulation::Reset() {
   axis_of_.clear();
   pending_ = false;
   last_press_.setZero();
+  last_node_ = NodeId();
+  last_leaf_ = OrganId();
   graph_ = PlantGraph();
   grid_ = std::make_unique<SegmentGrid>(options_.insertion_tolerance);
 }
@@ -391,6 +449,7 @@ Status MeasurementRegulation::AddPoint(const Eigen::Vector3d& p,
   Status status = Apply(press, outcome ? outcome : &local);
   if (!status.ok()) return status;
   presses_.push_back(std::move(press));
+  last_leaf_ = OrganId();  // a tip or width press follows its leaf
   if (outcome) FillIndices(outcome);
   return status;
 }
@@ -407,6 +466,17 @@ Status MeasurementRegulation::Undo() {
       break;
     case PressKind::kRepeatedTip:
       break;
+    case PressKind::kLeafBase:
+      graph_.RemoveOrgan(record.organ);
+      break;
+    case PressKind::kLeafTip:
+    case PressKind::kLeafWidth: {
+      Organ& leaf = graph_.mutable_organ(record.organ);
+      (record.kind == PressKind::kLeafTip ? leaf.tip : leaf.width_point)
+          .reset();
+      UpdateLeafGeometry(&leaf);
+      break;
+    }
     case PressKind::kInsertion:
       axes_.pop_back();
       pending_ = false;
@@ -438,6 +508,8 @@ Status MeasurementRegulation::Undo() {
     }
   }
   last_press_ = record.previous_last_press;
+  last_node_ = record.previous_last_node;
+  last_leaf_ = record.previous_last_leaf;
   records_.pop_back();
   presses_.pop_back();
   return Status::Ok();
@@ -455,6 +527,8 @@ Status MeasurementRegulation::Apply(const Press& press, PressOutcome* outcome) {
   const double eob = options_.end_of_branch_tolerance;
   PressRecord record;
   record.previous_last_press = last_press_;
+  record.previous_last_node = last_node_;
+  record.previous_last_leaf = last_leaf_;
 
   if (state_ == State::kExpectFirstPoint) {
     AxisRecord trunk;
@@ -472,6 +546,7 @@ Status MeasurementRegulation::Apply(const Press& press, PressOutcome* outcome) {
     record.kind = PressKind::kFirstPoint;
     record.node = root;
     records_.push_back(record);
+    last_node_ = root;
     return Status::Ok();
   }
 
@@ -602,6 +677,7 @@ Status MeasurementRegulation::Apply(const Press& press, PressOutcome* outcome) {
     record.kind = PressKind::kNode;
     record.node = id;
     records_.push_back(record);
+    last_node_ = id;
     return Status::Ok();
   }
 
@@ -632,6 +708,92 @@ Status MeasurementRegulation::Apply(const Press& press, PressOutcome* outcome) {
   record.kind = PressKind::kNode;
   record.node = id;
   records_.push_back(record);
+  last_node_ = id;
+  return Status::Ok();
+}
+
+Status MeasurementRegulation::AddLeafPoint(PressKind part,
+                                           const Eigen::Vector3d& p,
+                                           const Eigen::Vector3d* angles_deg,
+                                           int source_line,
+                                           const std::string& source_name,
+                                           PressOutcome* outcome) {
+  const std::string where = Where(source_name, source_line, num_presses() + 1);
+  auto bad = [&](const std::string& why) {
+    return Status::InvalidInput(where + ": " + why);
+  };
+  if (!p.allFinite() || (angles_deg && !angles_deg->allFinite())) {
+    return bad("non-finite leaf point");
+  }
+  PressRecord record;
+  record.kind = part;
+  record.previous_last_press = last_press_;
+  record.previous_last_node = last_node_;
+  record.previous_last_leaf = last_leaf_;
+  PressOutcome local;
+  PressOutcome* out = outcome ? outcome : &local;
+  *out = PressOutcome();
+  out->kind = part;
+  out->source_line = source_line;
+  if (part == PressKind::kLeafBase) {
+    if (!last_node_.valid()) {
+      return bad(
+          "a leaf before any node (digitize the node that bears it "
+          "first)");
+    }
+    Organ leaf;
+    leaf.type = OrganType::kLeaf;
+    leaf.node = last_node_;
+    leaf.position = p;
+    if (source_line > 0)
+      leaf.features["digitizer_line"] = std::to_string(source_line);
+    if (angles_deg) {
+      constexpr double kRad = 3.14159265358979323846 / 180.0;
+      leaf.roll = (*angles_deg)[2] * kRad;
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "%.3f %.3f %.3f", (*angles_deg)[0],
+                    (*angles_deg)[1], (*angles_deg)[2]);
+      leaf.features["stylus_angles_deg"] = buf;
+    }
+    record.organ = graph_.AddOrgan(leaf);
+    last_leaf_ = record.organ;
+  } else {
+    if (!last_leaf_.valid() || !graph_.contains(last_leaf_)) {
+      return bad(
+          std::string(part == PressKind::kLeafTip ? "leaf tip" : "leaf width") +
+          " without a leaf (press the leaf's base first)");
+    }
+    Organ& leaf = graph_.mutable_organ(last_leaf_);
+    if (part == PressKind::kLeafTip) {
+      if (leaf.tip)
+        return bad("a second tip for leaf " + std::to_string(last_leaf_.value));
+      if (leaf.width_point)
+        return bad("the leaf tip after its width (order: base, tip, width)");
+      if (!((p - leaf.position).norm() > 0.0))
+        return bad("the leaf tip is on its base");
+      leaf.tip = p;
+    } else {
+      if (leaf.width_point)
+        return bad("a second width for leaf " +
+                   std::to_string(last_leaf_.value));
+      leaf.width_point = p;
+    }
+    UpdateLeafGeometry(&leaf);
+    record.organ = last_leaf_;
+    out->distance = part == PressKind::kLeafTip ? leaf.length : leaf.width;
+    if (leaf.inclination)
+      out->inclination_deg = *leaf.inclination * 180.0 / 3.14159265358979323846;
+  }
+  const Organ& leaf = graph_.organ(record.organ);
+  out->organ = record.organ.value;
+  out->axis = leaf.node.value < static_cast<int>(axis_of_.size())
+                  ? axis_of_[leaf.node.value]
+                  : -1;
+  outcome_ids_ = OutcomeIds();
+  outcome_ids_.node = leaf.node;
+  records_.push_back(record);
+  presses_.push_back(Press{p, source_line, source_name});
+  if (outcome) FillIndices(outcome);
   return Status::Ok();
 }
 
@@ -649,10 +811,32 @@ Status PlantGraphFromDigitizer(const DigitizerRecording& recording,
                                 ": no points");
   }
   MeasurementRegulation regulation(options);
-  for (const DigitizerPoint& point : recording.points) {
+  size_t next_leaf = 0;
+  for (size_t k = 0; k < recording.points.size(); ++k) {
+    const DigitizerPoint& point = recording.points[k];
     Status status = regulation.AddPoint(point.position, point.line,
                                         recording.source_name, nullptr);
     if (!status.ok()) return status;
+    for (; next_leaf < recording.leaves.size() &&
+           recording.leaves[next_leaf].after_points <= static_cast<int>(k + 1);
+         ++next_leaf) {
+      const DigitizerLeaf& leaf = recording.leaves[next_leaf];
+      status =
+          regulation.AddLeafPoint(PressKind::kLeafBase, leaf.base,
+                                  leaf.has_angles ? &leaf.angles_deg : nullptr,
+                                  leaf.line, recording.source_name, nullptr);
+      if (status.ok() && leaf.has_tip) {
+        status = regulation.AddLeafPoint(PressKind::kLeafTip, leaf.tip, nullptr,
+                                         leaf.tip_line, recording.source_name,
+                                         nullptr);
+      }
+      if (status.ok() && leaf.has_width_point) {
+        status = regulation.AddLeafPoint(
+            PressKind::kLeafWidth, leaf.width_point, nullptr, leaf.width_line,
+            recording.source_name, nullptr);
+      }
+      if (!status.ok()) return status;
+    }
   }
   *graph = regulation.FinishedGraph();
   return Status::Ok();

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <iterator>
+#include <optional>
 #include <sstream>
 
 #include "plantkit/data_formats/branch_type.h"
@@ -566,12 +568,41 @@ Status Builder::Build(PlantGraph* graph) {
     }
   }
 
+  // Organ classes: the file's own declaration, then the options.
+  std::map<std::string, OrganType> organ_classes;
+  for (const auto& comment : doc_.comments) {
+    const std::string key = "plantkit: organ_classes=";
+    const size_t at = comment.second.find(key);
+    if (at == std::string::npos) continue;
+    std::string list = comment.second.substr(at + key.size());
+    list = list.substr(0, list.find_first_of(" \t\r"));
+    size_t start = 0;
+    while (start <= list.size()) {
+      const size_t comma = std::min(list.find(',', start), list.size());
+      const std::string item = list.substr(start, comma - start);
+      const size_t colon = item.find(':');
+      OrganType type;
+      if (colon != std::string::npos &&
+          FromString(item.substr(colon + 1), &type)) {
+        organ_classes[item.substr(0, colon)] = type;
+      }
+      start = comma + 1;
+    }
+  }
+  for (const auto& kv : options_.organ_classes)
+    organ_classes[kv.first] = kv.second;
+  std::vector<int> organ_vertices;
+
   selected_.assign(n, 0);
   father_.assign(n, -1);
   edge_.assign(n, MtgEdge::kNone);
   for (int v = 0; v < n; ++v) {
     const MtgVertex& vertex = doc_.vertices[v];
     if (!in_plant[v] || vertex.scale != scale_) continue;
+    if (organ_classes.count(vertex.symbol)) {
+      organ_vertices.push_back(v);
+      continue;
+    }
     ++summary_->vertices_at_scale;
     if (!options_.classes.empty() &&
         std::find(options_.classes.begin(), options_.classes.end(),
@@ -829,6 +860,82 @@ Status Builder::Build(PlantGraph* graph) {
         std::to_string(scale_) +
         " can be placed (no XX YY ZZ coordinates on them or their axes); "
         "the plant would collapse to its root");
+  }
+  // Organs on the nodes of their bearers.
+  for (int v : organ_vertices) {
+    const MtgVertex& vertex = doc_.vertices[v];
+    const int bearer = vertex.parent;
+    if (bearer < 0 || node_of[bearer] < 0) {
+      ++summary_->unplaced_organs;
+      continue;
+    }
+    Organ organ;
+    organ.type = organ_classes.at(vertex.symbol);
+    organ.node = g.id_of(node_of[bearer]);
+    organ.label = vertex.label;
+    organ.position = g.node(node_of[bearer]).position;
+    bool known = false;
+    Eigen::Vector3d top;
+    Status st = ReadPoint(v, &known, &top);
+    if (!st.ok()) return st;
+    if (known) organ.tip = top;
+    // A numeric feature of the organ entity; *present false when absent.
+    bool present = false;
+    auto number = [&](const char* name, double* out) -> Status {
+      present = false;
+      const auto it = vertex.features.find(name);
+      if (it == vertex.features.end() || it->second.empty())
+        return Status::Ok();
+      if (!ParseNumber(it->second, out)) {
+        return Error(vertex.line, std::string(name) + " of " + vertex.label +
+                                      " is not a number: '" + it->second + "'");
+      }
+      present = true;
+      return Status::Ok();
+    };
+    double b[3];
+    int base_known = 0;
+    const char* const kBase[3] = {"BaseXX", "BaseYY", "BaseZZ"};
+    for (int k = 0; k < 3; ++k) {
+      st = number(kBase[k], &b[k]);
+      if (!st.ok()) return st;
+      base_known += present;
+    }
+    if (base_known == 3) {
+      organ.position = Eigen::Vector3d(b[0], b[1], b[2]) * length_factor_;
+    }
+    double value = 0.0;
+    st = number("Length", &value);
+    if (!st.ok()) return st;
+    if (present && value >= 0) organ.length = value * length_factor_;
+    st = number("Width", &value);
+    if (!st.ok()) return st;
+    if (present && value >= 0) organ.width = value * length_factor_;
+    if (organ.length > 0 || organ.width > 0)
+      organ.size_source = ValueSource::kMeasured;
+    constexpr double kRad = 3.14159265358979323846 / 180.0;
+    struct Angle {
+      const char* name;
+      std::optional<double>* out;
+    };
+    for (const Angle& a :
+         {Angle{"Inclination", &organ.inclination},
+          Angle{"Azimuth", &organ.azimuth}, Angle{"Roll", &organ.roll}}) {
+      st = number(a.name, &value);
+      if (!st.ok()) return st;
+      if (present) *a.out = value * kRad;
+    }
+    for (const auto& kv : vertex.features) {
+      static const char* const kOwn[] = {
+          "XX",     "YY",    "ZZ",          "BaseXX",  "BaseYY", "BaseZZ",
+          "Length", "Width", "Inclination", "Azimuth", "Roll"};
+      if (std::find(std::begin(kOwn), std::end(kOwn), kv.first) !=
+          std::end(kOwn))
+        continue;
+      organ.features[kv.first] = kv.second;
+    }
+    g.AddOrgan(organ);
+    ++summary_->organs;
   }
   summary_->nodes = g.size();
   summary_->axes = static_cast<int>(g.Axes().size());

@@ -6,6 +6,7 @@
 #include "plantkit/data_formats/coordinate_bounds.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
+#include "plantkit/reconstruct/plant_from_hydroshoot.h"
 
 namespace plantkit {
 
@@ -35,7 +36,7 @@ bool ReadPlantOptions::IsValid(std::string* error) const {
 }
 
 std::string ReadPlantExtensions() {
-  return ".txt, .mtg, .json, .ply, .svg, .sketch.json";
+  return ".txt, .mtg, .json, .ply, .svg, .sketch.json, .csv (HydroShoot)";
 }
 
 namespace {
@@ -95,6 +96,20 @@ Status ReadPlant(const std::string& path,
   } else if (ext == "ply") {
     s->format = "ply_skeleton";
     status = ReadPlySkeleton(path, &result);
+  } else if (ext == "csv") {
+    s->format = "hydroshoot_csv";
+    std::string text;
+    status = ReadFileToString(path, &text);
+    if (status.ok() && !LooksLikeHydroShootCsv(text)) {
+      return Status::InvalidInput(
+          path +
+          ": a .csv plant must be a HydroShoot digitizing file (header "
+          "Plant;TRONC;ELMNT;SAR;RAM;RANG;Xabs;Yabs;Zabs;DIAM)");
+    }
+    if (status.ok()) {
+      status =
+          ParseHydroShootCsv(text, path, PlantFromHydroShootOptions(), &result);
+    }
   } else {
     return Status::InvalidInput(
         path + ": unknown plant file extension '" +

@@ -63,7 +63,7 @@ TEST(ReadPlant, UnknownExtensionNamesTheFile) {
   EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
   EXPECT_EQ(s.message(),
             "/data/tree.xyz: unknown plant file extension '.xyz' (expected "
-            ".txt, .mtg, .json, .ply, .svg, .sketch.json)");
+            ".txt, .mtg, .json, .ply, .svg, .sketch.json, .csv (HydroShoot))");
   s = ReadPlant("/data/tree", ReadPlantOptions(), &g);
   EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
   EXPECT_NE(s.message().find("'(none)'"), std::string::npos);

@@ -47,6 +47,22 @@
 ///   0.012000 -0.003500 0.450000 12.500 -3.250 0.000
 /// A digitizing session appends one such line per accepted press, in press
 /// order.
+///
+/// Leaf records (files without them read exactly as before): a line whose
+/// first word is a keyword (case-insensitive) instead of a number:
+///   leaf x y z [azimuth elevation roll]   the leaf's base (petiole insertion
+///                                         or blade base), with the stylus
+///                                         orientation when it has 6 numbers
+///   leaf_tip x y z                        the blade tip (end of the midrib)
+///   leaf_width x y z                      a point of the blade margin at its
+///                                         widest
+/// in this order; leaf_tip and leaf_width are optional. A leaf belongs to the
+/// node pressed last before it (the regulation decides which press was a
+/// node). `# undo` cancels the latest record still in effect, leaf records
+/// included (leaf_width, then leaf_tip, then the leaf). Errors name the line:
+/// a leaf before any point, leaf_tip or leaf_width without a leaf before it,
+/// a second tip or width, a tip after the width, 3 numbers expected.
+/// Writers put the leaf lines after the point they follow, same number format.
 
 #include <Eigen/Core>
 #include <ostream>
@@ -77,6 +93,23 @@ struct DigitizerPoint {
   Eigen::Vector3d angles_deg = Eigen::Vector3d::Zero();
 };
 
+/// One leaf record (the `leaf`, `leaf_tip`, `leaf_width` lines), in metres.
+struct DigitizerLeaf {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  ///< [m] Z up
+  bool has_angles = false;
+  Eigen::Vector3d angles_deg = Eigen::Vector3d::Zero();  ///< [deg] az el roll
+  bool has_tip = false;
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();  ///< [m]
+  bool has_width_point = false;
+  Eigen::Vector3d width_point = Eigen::Vector3d::Zero();  ///< [m]
+  int line = 0;        ///< line of the `leaf` record (0: not from text)
+  int tip_line = 0;    ///< line of `leaf_tip`
+  int width_line = 0;  ///< line of `leaf_width`
+  /// Number of points before it in the file (>= 1): the leaf comes after
+  /// points[after_points - 1].
+  int after_points = 0;
+};
+
 /// The points of a digitizer text file, in file order, converted to metres.
 struct DigitizerRecording {
   std::string source_name;  ///< file name used in messages
@@ -85,6 +118,8 @@ struct DigitizerRecording {
   bool unit_declared = false;
   std::vector<DigitizerPoint> points;
   int undone_points = 0;  ///< points cancelled by `# undo` lines
+  /// Leaf records in file order (after_points non-decreasing).
+  std::vector<DigitizerLeaf> leaves;
 };
 
 /// Parses digitizer text. source_name is used in the messages
@@ -105,7 +140,12 @@ std::string DigitizerTextHeader();
 /// including the final "\n".
 std::string FormatDigitizerLine(const DigitizerPoint& point);
 
-/// Writes the header and one line per point (positions in metres).
+/// The lines of one leaf record (`leaf ...`, then `leaf_tip`, `leaf_width`
+/// when present), each ending in "\n".
+std::string FormatDigitizerLeafLines(const DigitizerLeaf& leaf);
+
+/// Writes the header and one line per point (positions in metres), each
+/// leaf record after the point it follows.
 Status WriteDigitizerText(std::ostream& out,
                           const DigitizerRecording& recording);
 /// Same, to a file, all or nothing (WriteFileAtomically).

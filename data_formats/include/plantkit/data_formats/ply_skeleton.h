@@ -18,6 +18,12 @@
 ///   property int vertex1            parent index
 ///   property int vertex2            child index
 ///   property uchar edge_type        0 = successor ('<'), 1 = branch ('+')
+///   element organ K                 only when the plant has organs
+///   property int vertex             bearing node (vertex index)
+///   property uchar organ_type       static_cast<int>(OrganType) (0 = leaf)
+///   property double x, y, z         [m] insertion point
+///   property double qw, qx, qy, qz  orientation (unit quaternion)
+///   property double length, width   [m], 0 = unknown
 ///   end_header
 ///
 /// Reading accepts any property order, the PLY scalar types (char/int8 ...
@@ -29,17 +35,20 @@
 /// a vertex is its successor and further ones are branches. The vertices may
 /// be in any order (they are renumbered parent-first from the root, the one
 /// vertex without an incoming edge); the graph must be a tree.
-/// Labels and features are not stored (use PlantGraph JSON for those).
+/// Labels and features are not stored, nor the organs' measured points and
+/// angles (use PlantGraph JSON for those). Readers that do not know the organ
+/// element (MeshLab, CloudCompare) skip it.
 
 #include <string>
 
-#include "plantkit/data_formats/ply_encoding.h"
 #include "plantkit/data_formats/plant_graph.h"
+#include "plantkit/data_formats/ply_encoding.h"
 #include "plantkit/data_formats/status.h"
 
 namespace plantkit {
 
-// PlyEncoding: plantkit/data_formats/ply_encoding.h (shared with the other PLY writer).
+// PlyEncoding: plantkit/data_formats/ply_encoding.h (shared with the other PLY
+// writer).
 
 /// All or nothing (WriteFileAtomically). InvalidInput for an empty or invalid
 /// graph. ASCII numbers are written with 17 significant digits (exact).

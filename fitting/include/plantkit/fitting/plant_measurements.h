@@ -47,6 +47,28 @@ Status MeasureLeafInclinations(const PlantGraph& plant,
                                const PlantMeasurementOptions& options,
                                MeasurementTable* table);
 
+/// What MeasureLeaves measures on each leaf (Organ of type kLeaf).
+enum class LeafQuantity {
+  kInclination,  ///< leaf_inclination_deg: midrib angle to the horizontal
+  kLength,       ///< leaf_length_<unit>: midrib length
+  kWidth,        ///< leaf_width_<unit>: blade width
+};
+
+/// Leaves by leaf rank from the shoot top, from the plant's leaf organs: one
+/// row per leaf of every selected axis with the quantity known, columns
+/// shoot (axis index, for grouped fits), order, branch_type, node, leaf
+/// (organ id), label, rank, then the quantity. The leaf rank counts the
+/// leaves borne by the nodes of one axis from its top: the leaf of the
+/// topmost node is 1 (the seed counts from the youngest leaf); leaves on one
+/// node follow the order they were recorded in. The inclination is the
+/// organ's measured one, else the angle of tip - position; a leaf without
+/// either (or without a length / width for those) is left out.
+/// InvalidInput when no selected leaf has the quantity.
+Status MeasureLeaves(const PlantGraph& plant,
+                     const PlantMeasurementOptions& options,
+                     LeafQuantity quantity,
+                     MeasurementTable* table);
+
 }  // namespace plantkit
 
 #endif  // PLANTKIT_FITTING_PLANT_MEASUREMENTS_H_

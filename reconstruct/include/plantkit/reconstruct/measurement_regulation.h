@@ -84,9 +84,13 @@ enum class PressKind {
   kEndOfBranch,  ///< second press on the tip: the branch is complete
   kRepeatedTip,  ///< one more press on the just-ended tip; ignored
   kInsertion,    ///< insertion point of the next branch on a digitized axis
+  kLeafBase,     ///< a leaf's base: a new leaf on the node pressed last
+  kLeafTip,      ///< the blade tip of the leaf pressed last
+  kLeafWidth,    ///< a blade margin point of the leaf pressed last
 };
 
-/// "first_point", "node", "end_of_branch", "repeated_tip", "insertion".
+/// "first_point", "node", "end_of_branch", "repeated_tip", "insertion",
+/// "leaf", "leaf_tip", "leaf_width".
 const char* ToString(PressKind kind);
 
 /// The result of one accepted press. Node indices refer to graph() right after
@@ -125,6 +129,11 @@ struct PressOutcome {
   int split_node = -1;
   Eigen::Vector3d attachment = Eigen::Vector3d::Zero();  ///< [m] on the axis
 
+  /// Leaf presses: the leaf (organ id in graph()); `node` is its bearing
+  /// node, `distance` the midrib length (kLeafTip) or the width (kLeafWidth).
+  int organ = -1;
+  double inclination_deg = 0.0;  ///< kLeafTip: midrib angle to horizontal
+
   /// One line for an operator ("line 17: node 3 of axis 2, internode 4.1 cm").
   std::string ToString() const;
 };
@@ -159,6 +168,23 @@ class MeasurementRegulation {
                   int source_line,
                   const std::string& source_name,
                   PressOutcome* outcome);
+
+  /// Takes one leaf press (docs/digitizer_format.md, leaf records): kLeafBase
+  /// starts a leaf on the node pressed last (angles_deg, the stylus
+  /// azimuth/elevation/roll, may be null); kLeafTip and kLeafWidth complete
+  /// the leaf pressed last. The leaf's length is |tip - base|, its
+  /// inclination the midrib angle to the horizontal (positive upward), its
+  /// width twice the distance of the margin point from the midrib line (from
+  /// the base without a tip), its normal midrib x (margin - base), upward.
+  /// kInvalidInput naming the line, nothing changed: a leaf before any node,
+  /// a tip or width with no leaf, a second tip or width, a tip after the
+  /// width, a tip on the base.
+  Status AddLeafPoint(PressKind part,
+                      const Eigen::Vector3d& p,
+                      const Eigen::Vector3d* angles_deg,
+                      int source_line,
+                      const std::string& source_name,
+                      PressOutcome* outcome);
 
   /// Cancels the last accepted press (any kind), restoring the state before
   /// it, by the inverse edits (constant time). kInvalidInput when there is no
@@ -207,6 +233,9 @@ class MeasurementRegulation {
     NodeId node;        // kFirstPoint/kNode: the node made
     NodeId split_node;  // kNode: the node a split made, if any
     Eigen::Vector3d previous_last_press;
+    NodeId previous_last_node;
+    OrganId previous_last_leaf;
+    OrganId organ;  // leaf presses
   };
   class SegmentGrid;
   struct Nearest;
@@ -230,6 +259,8 @@ class MeasurementRegulation {
   std::vector<int> axis_of_;  // by node id
   bool pending_ = false;
   Eigen::Vector3d last_press_ = Eigen::Vector3d::Zero();
+  NodeId last_node_;   // the node pressed last (bears the next leaf)
+  OrganId last_leaf_;  // the leaf pressed last
   PlantGraph graph_;
   std::unique_ptr<SegmentGrid> grid_;
   // Ids of the last outcome, turned into indices only when asked for.

@@ -94,6 +94,18 @@ struct PlantFromMtgOptions {
   /// counted in the summary; true: their nodes are put at their base point
   /// (zero-length internodes) so the topology is kept.
   bool keep_unplaced_axes = false;
+  /// MTG classes whose entities are organs, not internodes (e.g. {"F",
+  /// kFlower} for agraf's flowers, {"L", kLeaf}): such an entity becomes an
+  /// Organ on the node of the entity that bears it, never a node (no bark
+  /// tube). Its XX YY ZZ is the organ's top (Organ::tip); BaseXX BaseYY
+  /// BaseZZ (length unit) its insertion point, else the bearer's node; Length
+  /// and Width (length unit) its size; Inclination, Azimuth, Roll (degrees)
+  /// its angles; other features are kept in Organ::features. A file written
+  /// by plantkit names its organ classes in a comment
+  /// ("# plantkit: organ_classes=L:leaf"), which is used as well; these
+  /// options win. Default: none besides the file's comment (agraf's F stay
+  /// as they were: left out with their axes, since they carry no XX YY ZZ).
+  std::map<std::string, OrganType> organ_classes;
 
   /// False with a message naming the bad field and value.
   bool IsValid(std::string* error) const;
@@ -112,6 +124,8 @@ struct PlantFromMtgSummary {
   int collapsed = 0;          ///< nodes put at their base (keep_unplaced)
   int parents_inferred = 0;   ///< vertices whose father came from a complex
   int unplaced = 0;           ///< vertices at the scale left out
+  int organs = 0;             ///< entities of organ classes made organs
+  int unplaced_organs = 0;    ///< organ entities whose bearer was left out
   /// Why vertices were left out: reason -> count, e.g. "axis without
   /// coordinates" -> 23.
   std::map<std::string, int> unplaced_reasons;

@@ -12,6 +12,8 @@
 ///   .svg   2D sketch strokes, joined and lifted to 3D
 ///          (plantkit/reconstruct/sketch_skeleton.h); also `*.sketch.json`
 ///          for JSON polylines
+///   .csv   HydroShoot digitizing CSV with leaves
+///          (plantkit/reconstruct/plant_from_hydroshoot.h)
 /// Any other extension: kInvalidInput naming the file.
 
 #include <string>
@@ -40,7 +42,7 @@ struct ReadPlantOptions {
 /// What ReadPlant did.
 struct ReadPlantSummary {
   /// "digitizer", "mtg", "plant_graph_json", "ply_skeleton", "svg_sketch",
-  /// "json_sketch".
+  /// "json_sketch", "hydroshoot_csv".
   std::string format;
   PlantFromMtgSummary mtg;  ///< filled for .mtg
   SketchReadSummary sketch;              ///< filled for sketches

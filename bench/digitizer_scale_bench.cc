@@ -1,0 +1,136 @@
+// Scale run of the digitizer reconstruction (read the text file + the
+// measurement regulation) from 10^4 to 10^6 nodes, on two synthetic
+// sessions: "mixed" (about a third of the insertions split an internode) and
+// "split-heavy" (every insertion splits one). Prints a table and the growth
+// exponent between successive sizes (time ~ n^k; target k <= 1.15).
+//
+//   build/bench/digitizer_scale_bench [max_nodes]
+//
+// The plant is a hedgerow: a cordon along +X bearing a cluster of branches
+// every 10 cm, each cluster digitized branch by branch with insertions on its
+// own axes, so the density of internodes per volume stays bounded as n grows
+// (as in a real orchard row; a denser-than-real plant raises the constant,
+// not the exponent).
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "plantkit/data_formats/digitizer_text.h"
+#include "plantkit/reconstruct/measurement_regulation.h"
+
+namespace plantkit {
+namespace {
+
+void Emit(std::string* out, const Eigen::Vector3d& p) {
+  char line[96];
+  std::snprintf(line, sizeof(line), "%.6f %.6f %.6f\n", p.x(), p.y(), p.z());
+  *out += line;
+}
+
+// A session text with about `nodes` nodes [m].
+std::string Session(int nodes, bool split_heavy, unsigned seed) {
+  std::mt19937 rng(seed);
+  auto u = [&rng]() { return (rng() >> 8) * (2.0 / 16777216.0) - 1.0; };
+  std::string text = "# units: m\n";
+  const int clusters = std::max(1, nodes / 60);
+  // The cordon: one node every 10 cm.
+  std::vector<Eigen::Vector3d> cordon;
+  for (int c = 0; c <= clusters; ++c) {
+    cordon.emplace_back(0.1 * c, 0.002 * u(), 0.8 + 0.002 * u());
+    Emit(&text, cordon.back());
+  }
+  Emit(&text, cordon.back() + Eigen::Vector3d(0, 0, 0.001));
+  int count = static_cast<int>(cordon.size());
+  for (int c = 0; c < clusters && count < nodes; ++c) {
+    // Axes of this cluster as polylines (base point first).
+    std::vector<std::vector<Eigen::Vector3d>> axes;
+    axes.push_back({cordon[c], cordon[c + 1]});
+    for (int b = 0; b < 10 && count < nodes; ++b) {
+      const auto& poly = axes[rng() % axes.size()];
+      const size_t k = rng() % (poly.size() - 1);
+      // Mid-internode insertions split; near an end they attach to the node.
+      const double t =
+          split_heavy || rng() % 3 == 0 ? 0.35 + 0.3 * (u() + 1) / 2 : 0.02;
+      const Eigen::Vector3d foot = poly[k] + t * (poly[k + 1] - poly[k]);
+      Emit(&text, foot + 0.002 * Eigen::Vector3d(u(), u(), u()));
+      Eigen::Vector3d dir(u(), u(), 0.6 + 0.4 * u());
+      dir.normalize();
+      std::vector<Eigen::Vector3d> branch{foot};
+      for (int j = 0; j < 5; ++j) {
+        branch.push_back(branch.back() + 0.04 * dir +
+                         0.005 * Eigen::Vector3d(u(), u(), u()));
+        Emit(&text, branch.back());
+      }
+      Emit(&text, branch.back() + Eigen::Vector3d(0, 0, 0.001));
+      count += 5;
+      axes.push_back(std::move(branch));
+    }
+  }
+  return text;
+}
+
+struct Row {
+  int nodes = 0;
+  int splits = 0;
+  double seconds = 0.0;
+};
+
+Row Run(int target, bool split_heavy) {
+  const std::string text = Session(target, split_heavy, 20263);
+  const auto start = std::chrono::steady_clock::now();
+  DigitizerRecording recording;
+  Status s = ParseDigitizerText(text, "scale.txt", &recording);
+  PlantGraph graph;
+  if (s.ok()) s = PlantGraphFromDigitizer(recording, {}, &graph);
+  const auto end = std::chrono::steady_clock::now();
+  if (!s.ok()) {
+    std::fprintf(stderr, "digitizer_scale_bench: %s\n", s.message().c_str());
+    std::exit(1);
+  }
+  Row row;
+  row.nodes = graph.size();
+  for (const PlantNode& n : graph.nodes())
+    row.splits += n.features.count("digitizer_split");
+  row.seconds = std::chrono::duration<double>(end - start).count();
+  return row;
+}
+
+}  // namespace
+}  // namespace plantkit
+
+int main(int argc, char** argv) {
+  const int max_nodes = argc > 1 ? std::atoi(argv[1]) : 1000000;
+  std::printf(
+      "digitizer reconstruction scale run (read text + regulation), 1 "
+      "thread\n");
+  std::printf("%-12s %10s %9s %10s %12s %9s\n", "session", "nodes", "splits",
+              "seconds", "us/node", "exponent");
+  for (bool split_heavy : {false, true}) {
+    plantkit::Row previous;
+    for (int n = 10000; n <= max_nodes; n *= 10) {
+      const plantkit::Row row = plantkit::Run(n, split_heavy);
+      char exponent[32] = "-";
+      if (previous.nodes > 0) {
+        std::snprintf(
+            exponent, sizeof(exponent), "%.3f",
+            std::log(row.seconds / previous.seconds) /
+                std::log(static_cast<double>(row.nodes) / previous.nodes));
+      }
+      std::printf("%-12s %10d %9d %10.3f %12.3f %9s\n",
+                  split_heavy ? "split-heavy" : "mixed", row.nodes, row.splits,
+                  row.seconds, 1e6 * row.seconds / row.nodes, exponent);
+      std::fflush(stdout);
+      previous = row;
+    }
+  }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("peak RSS %.1f MB\n", usage.ru_maxrss / 1024.0);
+  return 0;
+}
