@@ -9,27 +9,15 @@
 #include <vector>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/text_scan.h"
 
 namespace plantkit {
 namespace {
 
 constexpr double kCm = 0.01;  // the file's unit, in metres
 
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out)
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
-    s.remove_prefix(1);
-  while (!s.empty() &&
-         (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
+using text::Lower;
+using text::Trim;
 
 std::vector<std::string_view> Split(std::string_view line, char sep) {
   std::vector<std::string_view> out;
@@ -45,10 +33,7 @@ std::vector<std::string_view> Split(std::string_view line, char sep) {
 }
 
 bool ParseDouble(std::string_view s, double* v) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), *v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size() &&
-         std::isfinite(*v);
+  return text::ParseFiniteDouble(s, v);
 }
 
 std::string Vec(const Eigen::Vector3d& v) {
@@ -146,17 +131,12 @@ Status ParseHydroShootCsv(const std::string& text,
                           const std::string& source_name,
                           const PlantFromHydroShootOptions& options,
                           PlantGraph* graph) {
-  std::string_view rest(text);
-  if (rest.substr(0, 3) == "\xEF\xBB\xBF") rest.remove_prefix(3);
+  text::LineScanner lines(text);
   int line_number = 0;
   auto next_line = [&](std::string_view* line) {
-    if (rest.empty()) return false;
-    const size_t k = rest.find('\n');
-    *line = rest.substr(0, k);
-    rest =
-        k == std::string_view::npos ? std::string_view() : rest.substr(k + 1);
-    ++line_number;
-    return true;
+    const bool ok = lines.Next(line);
+    line_number = lines.line_number();
+    return ok;
   };
   std::string_view header_line;
   if (!next_line(&header_line)) {

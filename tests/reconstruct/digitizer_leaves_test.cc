@@ -79,8 +79,11 @@ TEST(DigitizerLeaves, LeavesGoOnTheNodePressedLast) {
   ASSERT_EQ(g.num_organs(), 2);
   const Organ& a = g.organ(OrganId(0));
   const Organ& b = g.organ(OrganId(1));
+  // Bearers: the nodes at 10 and 20 cm (the branch's split at 15 cm comes
+  // before the 20 cm node in the index order).
   EXPECT_EQ(g.index_of(a.node), 1);
-  EXPECT_EQ(g.index_of(b.node), 2);
+  EXPECT_EQ(g.node(b.node).position, Eigen::Vector3d(0, 0, 0.2));
+  EXPECT_EQ(g.index_of(b.node), 3);
   // Leaf a: midrib (6, 0, 3) cm, margin point 2 cm... from the midrib line.
   EXPECT_NEAR(a.length, std::sqrt(0.06 * 0.06 + 0.03 * 0.03), 1e-12);
   EXPECT_NEAR(*a.inclination, std::atan2(3.0, 6.0), 1e-12);
@@ -128,7 +131,7 @@ TEST(DigitizerLeaves, BadLeafRecordsNameTheLine) {
       {"0 0 0\nleaf 0 0 0\nleaf_width 0 1 0\nleaf_tip 1 0 0\n",
        "b.txt:4: leaf_tip after leaf_width (order: leaf, leaf_tip, "
        "leaf_width)"},
-      {"0 0 0\nleaf 0 0 0 nan 0 0\n", "b.txt:2: not a number: 'nan'"},
+      {"0 0 0\nleaf 0 0 0 nan 0 0\n", "b.txt:2: non-finite number 'nan'"},
       {"0 0 0\nleaf 0 0 0 1 2\n",
        "b.txt:2: leaf: expected 3 or 6 numbers, got 5"},
       {"0 0 0\nleaf 0 0 0\nleaf_tip 1 0 0\nleaf_tip 2 0 0\n",
@@ -207,7 +210,10 @@ TEST(DigitizerLeaves, SessionToJsonToMtgKeepsTheLeaves) {
     const Organ& x = g.organ(a[k]);
     const Organ& y = back.organ(b[k]);
     EXPECT_EQ(y.type, OrganType::kLeaf);
-    EXPECT_EQ(g.index_of(x.node), back.index_of(y.node));
+    // The MTG lists a node's branches before its successor, so indices may
+    // differ: compare the bearers by position.
+    EXPECT_LT((g.node(x.node).position - back.node(y.node).position).norm(),
+              1e-9);
     EXPECT_LT((x.position - y.position).norm(), 1e-9);
     ASSERT_TRUE(y.tip.has_value());
     EXPECT_LT((*x.tip - *y.tip).norm(), 1e-9);
