@@ -217,8 +217,9 @@ TEST(DigitizerLeaves, SessionToJsonToMtgKeepsTheLeaves) {
     EXPECT_LT((x.position - y.position).norm(), 1e-9);
     ASSERT_TRUE(y.tip.has_value());
     EXPECT_LT((*x.tip - *y.tip).norm(), 1e-9);
-    EXPECT_NEAR(x.length, y.length, 1e-9);
-    EXPECT_NEAR(x.width, y.width, 1e-9);
+    // The MTG keeps lengths to its written precision (4 decimals in mm).
+    EXPECT_NEAR(x.length, y.length, 1e-7);
+    EXPECT_NEAR(x.width, y.width, 1e-7);
     EXPECT_NEAR(*x.inclination, *y.inclination, 1e-7);
   }
   // The organ classes of a file can also be named by the caller.
