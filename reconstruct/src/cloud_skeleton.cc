@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <flann/flann.hpp>
 #include <limits>
@@ -100,6 +101,38 @@ class FlannIndex {
     }
   }
 
+  // Nearest point of each query within sqrt(radius2): index -1 and
+  // infinite distance when none. The radius bounds the cells a query visits.
+  void NearestWithin(const std::vector<Eigen::Vector3f>& queries,
+                     float radius2,
+                     std::vector<int>* indices,
+                     std::vector<float>* dist2) const {
+    const size_t n = queries.size();
+    indices->assign(n, -1);
+    dist2->assign(n, std::numeric_limits<float>::infinity());
+    flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, 0.0f, true);
+    params.cores = 1;
+    params.max_neighbors = 1;
+    constexpr size_t kChunk = 8192;
+    std::vector<size_t> idx(kChunk);
+    for (size_t begin = 0; begin < n; begin += kChunk) {
+      const size_t m = std::min(kChunk, n - begin);
+      flann::Matrix<float> q(const_cast<float*>(queries[begin].data()), m, 3);
+      flann::Matrix<size_t> mi(idx.data(), m, 1);
+      flann::Matrix<float> md(dist2->data() + begin, m, 1);
+      index_.radiusSearch(q, mi, md, radius2, params);
+      for (size_t i = 0; i < m; ++i) {
+        if (idx[i] != static_cast<size_t>(-1) &&
+            std::isfinite((*dist2)[begin + i])) {
+          (*indices)[begin + i] = static_cast<int>(idx[i]);
+        } else {
+          (*indices)[begin + i] = -1;
+          (*dist2)[begin + i] = std::numeric_limits<float>::infinity();
+        }
+      }
+    }
+  }
+
  private:
   std::vector<Eigen::Vector3f> points_;
   mutable flann::Index<flann::L2_Simple<float>> index_;
@@ -137,15 +170,93 @@ Graph BuildGraph(int n, const std::vector<Edge>& edges) {
   return g;
 }
 
+// Points grouped by voxel (compressed rows over the voxels in key order).
+struct VoxelGrid {
+  double size = 0;
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+  std::vector<std::uint64_t> keys;  // of each occupied voxel, ascending
+  std::vector<int> offsets;         // keys.size() + 1
+  std::vector<int> points;          // point ids, grouped by voxel
+
+  Eigen::Vector3i Cell(const Eigen::Vector3f& p) const {
+    return ((p - origin).cast<double>() / size).array().floor().cast<int>();
+  }
+  static std::uint64_t Key(const Eigen::Vector3i& c) {
+    // 21 bits per axis: the cloud is at most ~2e6 voxels across.
+    return (static_cast<std::uint64_t>(c.x() & 0x1FFFFF) << 42) |
+           (static_cast<std::uint64_t>(c.y() & 0x1FFFFF) << 21) |
+           static_cast<std::uint64_t>(c.z() & 0x1FFFFF);
+  }
+  // Index of the voxel holding cell c, or -1.
+  int Find(const Eigen::Vector3i& c) const {
+    const std::uint64_t k = Key(c);
+    const auto it = std::lower_bound(keys.begin(), keys.end(), k);
+    return it != keys.end() && *it == k ? static_cast<int>(it - keys.begin())
+                                        : -1;
+  }
+};
+
+VoxelGrid MakeVoxelGrid(const std::vector<Eigen::Vector3f>& pts, double size) {
+  VoxelGrid grid;
+  const int n = static_cast<int>(pts.size());
+  Eigen::Vector3f lo = pts[0];
+  for (const Eigen::Vector3f& p : pts) lo = lo.cwiseMin(p);
+  grid.origin = lo;
+  const Eigen::Vector3f hi =
+      std::accumulate(pts.begin(), pts.end(), lo,
+                      [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+                        return Eigen::Vector3f(a.cwiseMax(b));
+                      });
+  // Coarser voxels when the cloud is wider than 2^20 cells.
+  grid.size = std::max(size, static_cast<double>((hi - lo).maxCoeff()) / 1e6);
+  std::vector<std::pair<std::uint64_t, int>> order(n);
+  for (int i = 0; i < n; ++i) order[i] = {VoxelGrid::Key(grid.Cell(pts[i])), i};
+  std::sort(order.begin(), order.end());
+  grid.points.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (i == 0 || order[i].first != order[i - 1].first) {
+      grid.keys.push_back(order[i].first);
+      grid.offsets.push_back(i);
+    }
+    grid.points[i] = order[i].second;
+  }
+  grid.offsets.push_back(n);
+  return grid;
+}
+
 // Bridges separate parts of the cloud to the largest one by their shortest
 // link, up to max_gap. Returns the number of parts bridged; `edges` gains the
-// links, `uf` is updated.
+// links, `uf` is updated. The search runs on one representative point per
+// voxel and part, so its cost does not grow with the point density (an exact
+// nearest-neighbour query across a gap visits more kd-tree cells the denser
+// the cloud); the chosen link is then refined exactly among the points of the
+// voxels around it. The link found is at most 2 sqrt(3) voxel sizes longer
+// than the exact shortest one.
 int BridgeParts(const std::vector<Eigen::Vector3f>& pts,
                 double max_gap,
+                double voxel_size,
                 UnionFind* uf,
                 std::vector<Edge>* edges) {
   const int n = static_cast<int>(pts.size());
+  const VoxelGrid grid = MakeVoxelGrid(pts, voxel_size);
+  const int voxels = static_cast<int>(grid.keys.size());
+  // Points of voxel v (and of its 26 neighbours) that belong to part `root`.
+  auto gather = [&](int point, int root, std::vector<int>* out) {
+    out->clear();
+    const Eigen::Vector3i c = grid.Cell(pts[point]);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int v = grid.Find(c + Eigen::Vector3i(dx, dy, dz));
+          if (v < 0) continue;
+          for (int j = grid.offsets[v]; j < grid.offsets[v + 1]; ++j) {
+            if (uf->Find(grid.points[j]) == root)
+              out->push_back(grid.points[j]);
+          }
+        }
+  };
   int bridged = 0;
+  std::vector<int> slot(n, -1);
   for (int round = 0; round < kBridgeRounds; ++round) {
     int main_root = -1;
     for (int i = 0; i < n; ++i) {
@@ -153,30 +264,48 @@ int BridgeParts(const std::vector<Eigen::Vector3f>& pts,
         main_root = uf->Find(i);
       }
     }
+    if (uf->Size(main_root) == n) break;
+    // One representative per (voxel, part): the first point of that part in
+    // the voxel's point order.
     std::vector<Eigen::Vector3f> main_pts, other_pts;
     std::vector<int> main_ids, other_ids;
-    for (int i = 0; i < n; ++i) {
-      if (uf->Find(i) == main_root) {
-        main_pts.push_back(pts[i]);
-        main_ids.push_back(i);
-      } else {
-        other_pts.push_back(pts[i]);
-        other_ids.push_back(i);
+    std::vector<int> roots_seen;
+    for (int v = 0; v < voxels; ++v) {
+      roots_seen.clear();
+      for (int j = grid.offsets[v]; j < grid.offsets[v + 1]; ++j) {
+        const int i = grid.points[j];
+        const int root = uf->Find(i);
+        if (std::find(roots_seen.begin(), roots_seen.end(), root) !=
+            roots_seen.end()) {
+          continue;
+        }
+        if (roots_seen.size() < 8) roots_seen.push_back(root);
+        if (root == main_root) {
+          main_pts.push_back(pts[i]);
+          main_ids.push_back(i);
+        } else {
+          other_pts.push_back(pts[i]);
+          other_ids.push_back(i);
+        }
       }
     }
     if (other_pts.empty()) break;
+    // Links only ever shorten when refined: search no farther than reach.
+    const float slack = static_cast<float>(2 * std::sqrt(3.0) * grid.size);
+    const float reach2 = (static_cast<float>(max_gap) + slack) *
+                         (static_cast<float>(max_gap) + slack);
     FlannIndex tree(main_pts);
     std::vector<int> nn;
     std::vector<float> d2;
-    tree.Knn(other_pts, 1, &nn, &d2);
-    // Shortest link of every part to the main part.
+    tree.NearestWithin(other_pts, reach2, &nn, &d2);
+    // Shortest representative link of every part to the main part.
     struct Link {
       float d2;
       int from, to;
     };
     std::vector<std::pair<int, Link>> best;  // (part root, link)
-    std::vector<int> slot(n, -1);
     for (size_t k = 0; k < other_ids.size(); ++k) {
+      if (nn[k] < 0) continue;
       const int root = uf->Find(other_ids[k]);
       if (slot[root] < 0) {
         slot[root] = static_cast<int>(best.size());
@@ -185,14 +314,35 @@ int BridgeParts(const std::vector<Eigen::Vector3f>& pts,
         best[slot[root]].second = {d2[k], other_ids[k], main_ids[nn[k]]};
       }
     }
+    for (const auto& part : best) slot[part.first] = -1;
     int joined = 0;
     const float gap2 = static_cast<float>(max_gap * max_gap);
-    for (const auto& part : best) {
-      if (part.second.d2 > gap2) continue;
-      edges->push_back(
-          {part.second.from, part.second.to, std::sqrt(part.second.d2)});
-      uf->Unite(part.second.from, part.second.to);
+    std::vector<int> near_part, near_main;
+    for (auto& part : best) {
+      Link& link = part.second;
+      if (link.d2 > reach2) continue;
+      gather(link.from, part.first, &near_part);
+      gather(link.to, main_root, &near_main);
+      std::vector<Eigen::Vector3f> local(near_main.size());
+      for (size_t j = 0; j < near_main.size(); ++j)
+        local[j] = pts[near_main[j]];
+      std::vector<Eigen::Vector3f> queries(near_part.size());
+      for (size_t j = 0; j < near_part.size(); ++j)
+        queries[j] = pts[near_part[j]];
+      FlannIndex local_tree(local);
+      local_tree.NearestWithin(queries, link.d2, &nn, &d2);
+      for (size_t j = 0; j < near_part.size(); ++j) {
+        if (nn[j] >= 0 && d2[j] < link.d2) {
+          link = {d2[j], near_part[j], near_main[nn[j]]};
+        }
+      }
+      if (link.d2 > gap2) continue;
+      edges->push_back({link.from, link.to, std::sqrt(link.d2)});
       ++joined;
+    }
+    // Unite after all parts are linked: the roots above stay valid.
+    for (size_t e = edges->size() - joined; e < edges->size(); ++e) {
+      uf->Unite((*edges)[e].a, (*edges)[e].b);
     }
     bridged += joined;
     if (joined == 0) break;
@@ -532,8 +682,13 @@ Status SkeletonFromCloud(const PointCloud& cloud,
   const double s = summary.point_spacing;
   if (!(s > 0)) return Status::InvalidInput("all points of the cloud coincide");
   const double w = options.bin_width > 0 ? options.bin_width
-                                         : std::max(5.0 * s, extent / 250);
-  const double gap = options.max_gap > 0 ? options.max_gap : 3.0 * w;
+                                         : std::max(5.0 * s, extent / 125);
+  // Occlusion gaps of a single scan (a branch in front of the trunk) are a
+  // few percent of the plant's size whatever the point density, so the bound
+  // follows the extent too, not only the bin width (which shrinks with
+  // spacing).
+  const double gap =
+      options.max_gap > 0 ? options.max_gap : std::max(3.0 * w, extent / 40);
   const double min_branch =
       options.min_branch_length > 0 ? options.min_branch_length : 4.0 * w;
   summary.bin_width = w;
@@ -561,7 +716,7 @@ Status SkeletonFromCloud(const PointCloud& cloud,
   std::vector<int>().swap(knn);
   std::vector<float>().swap(knn_d2);
   Report(options, 0.35, "bridging gaps");
-  summary.bridged_parts = BridgeParts(pts, gap, &uf, &edges);
+  summary.bridged_parts = BridgeParts(pts, gap, w / 4, &uf, &edges);
 
   int main_root = uf.Find(0);
   for (int i = 0; i < n; ++i) {

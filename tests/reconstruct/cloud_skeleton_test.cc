@@ -75,6 +75,25 @@ TEST(CloudSkeletonTest, SyntheticTreeWithNoiseGapsAndUnevenDensity) {
   std::cerr << summary.BriefReport() << "\n";
 }
 
+TEST(CloudSkeletonTest, DenseScanStillBridgesTheTrunkOcclusionGap) {
+  // At 1e5 points the point spacing is a few millimetres, so a gap bound tied
+  // only to the spacing would fall below the 12 cm occlusion gap in the trunk
+  // and the cloud would be refused as two plants.
+  const PlantGraph truth = SyntheticTreeSkeleton();
+  SyntheticScanOptions o;
+  o.target_points = 100000;
+  PlantGraph g;
+  CloudSkeletonSummary summary;
+  const Status st =
+      SkeletonFromCloud(SyntheticTreeScan(o), CloudSkeletonOptions(), &g,
+                        &summary);
+  ASSERT_TRUE(st.ok()) << st.message();
+  ExpectInvariants(g);
+  EXPECT_GE(summary.bridged_parts, 1);
+  EXPECT_GT(summary.max_gap, 0.12);
+  ExpectMatchesTruth(Score(g, truth), 1.0);
+}
+
 TEST(CloudSkeletonTest, SameTopologyFromSeedlingToTallTree) {
   for (double scale : {0.006, 5.0}) {  // 3 cm and 25 m
     SCOPED_TRACE(scale);

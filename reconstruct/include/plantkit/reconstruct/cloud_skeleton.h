@@ -47,7 +47,8 @@ struct CloudSkeletonOptions {
   /// [m] width of a geodesic level set; 0: max(5 x point spacing,
   /// plant extent / 250).
   double bin_width = 0.0;
-  /// [m] longest link bridging two parts of the cloud; 0: 3 x bin_width.
+  /// [m] longest link bridging two parts of the cloud; 0: max(3 x bin_width,
+  /// plant extent / 40).
   double max_gap = 0.0;
   /// [m] side branches shorter than this beyond their junction are pruned;
   /// 0: 2 x bin_width.
