@@ -381,8 +381,14 @@ Status LiftSketchSkeleton(const LiftOptions& options,
       const int n = static_cast<int>(branches.size());
       if (n == 0) continue;
       std::vector<double> jitter(n, 0.0);
-      const int random_count =
-          static_cast<int>(std::floor(options.random_share * n + 1e-9));
+      // share x N rounded stochastically (seeded): floor or ceil, with the
+      // fraction as the chance of ceil, so a bearer of 5 branches still gets a
+      // turned branch half the time instead of never.
+      const double wanted = options.random_share * n;
+      int random_count = static_cast<int>(std::floor(wanted + 1e-9));
+      if (wanted - random_count > 1e-9 &&
+          Uniform01(&rng) < wanted - random_count)
+        ++random_count;
       if (random_count > 0 && options.random_bound_deg > 0) {
         std::vector<int> idx(n);
         for (int i = 0; i < n; ++i) idx[i] = i;

@@ -124,6 +124,25 @@ TEST(SketchSkeletonTest, MainBranchesEvenlySpacedKeepAngleAndLength) {
   }
 }
 
+TEST(SketchSkeletonTest, RandomShareOnFewBranchesIsMetOnAverage) {
+  // 5 main branches, share 10 %: 0.5 branch per plant. Over 400 seeds each
+  // plant turns 0 or 1 branch and the mean is 0.5 (binomial sd 0.025).
+  const int seeds = 400;
+  int total = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    PlantGraph g = Build(FlatTree(5, 45, false));
+    LiftOptions o;
+    o.random_share = 0.1;
+    o.seed = static_cast<unsigned>(seed);
+    LiftSummary sum;
+    ASSERT_TRUE(LiftSketchSkeleton(o, &g, &sum).ok());
+    ASSERT_GE(sum.randomized_branches, 0);
+    ASSERT_LE(sum.randomized_branches, 1);
+    total += sum.randomized_branches;
+  }
+  EXPECT_NEAR(static_cast<double>(total) / seeds, 0.5, 0.1);
+}
+
 TEST(SketchSkeletonTest, RandomShareBoundedAndSeeded) {
   const int n = 40;
   PlantGraph even = Build(FlatTree(n, 45, false));

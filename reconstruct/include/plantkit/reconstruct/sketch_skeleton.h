@@ -60,8 +60,9 @@ Status SkeletonFromStrokes(const std::vector<SketchStroke>& strokes,
 
 struct LiftOptions {
   /// Share of the branches of each bearer turned at random after the even
-  /// spacing (the seed: 10 %); the count is floor(share x N), so never more
-  /// than the share.
+  /// spacing (the seed: 10 %); the count is share x N rounded stochastically
+  /// (floor, or ceil with the fraction as its chance; seeded), so its mean is
+  /// the share even on bearers of fewer than 10 branches.
   double random_share = 0.1;
   double random_bound_deg = 5.0;  ///< [deg] bound of the random turn
   unsigned seed = 1;
