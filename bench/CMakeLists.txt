@@ -5,8 +5,9 @@ foreach(_b ${_benches})
     LIBS plantkit::data_formats plantkit::geometry plantkit::fitting plantkit::reconstruct
          plantkit::modeling
          plantkit::acquisition)
+  # Fixtures (tests/data) and helper scripts (bench/*.py) are found from the
+  # source tree, whatever the working directory.
+  if(TARGET ${_name})
+    target_compile_definitions(${_name} PRIVATE PLANTKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
 endforeach()
-if(TARGET cloud_skeleton_bench)
-  # Reads the fixtures from tests/data/clouds.
-  target_compile_definitions(cloud_skeleton_bench PRIVATE PLANTKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()

@@ -1,7 +1,10 @@
 // Time per fit for the internode (quadratic) and leaf-inclination
 // (exp-decay) laws at 1e2, 1e4 and 1e6 points, and, in the same run, SciPy's
 // curve_fit on the identical data (bench/scipy_curve_fit.py through
-// /usr/bin/python3, Debian's python3-scipy).
+// /usr/bin/python3, Debian's python3-scipy). Both sides are timed in process
+// CPU time (the median of the repetitions): on a shared machine wall time
+// would compare the scheduler's luck, and CPU time still counts any threads
+// NumPy's BLAS starts.
 //
 //   build/bench/fitting_bench                 comparison table + Google
 //   Benchmark build/bench/fitting_bench --no-scipy      without the SciPy run
@@ -13,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -70,6 +74,13 @@ BENCHMARK_CAPTURE(BM_Fit, exp_decay, std::string("exp-decay"))
     ->Unit(benchmark::kMicrosecond)
     ->Complexity();
 
+double ProcessSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) +
+         1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double MedianSecondsPerFit(const std::string& model,
                            const plantkit::FitData& d,
                            std::vector<double>* params) {
@@ -80,20 +91,13 @@ double MedianSecondsPerFit(const std::string& model,
       std::max(3, std::min(200, static_cast<int>(2e6 / d.y.size())));
   std::vector<double> t;
   for (int r = 0; r < reps; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = ProcessSeconds();
     plantkit::FitCurve(*m, d, plantkit::FitOptions(), &s);
-    t.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-            .count());
+    t.push_back(ProcessSeconds() - t0);
   }
   *params = s.parameters;
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
-}
-
-std::string Dirname(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
 }
 
 void Comparison(bool with_scipy) {
@@ -123,7 +127,7 @@ void Comparison(bool with_scipy) {
     }
   }
   if (with_scipy) {
-    const std::string script = Dirname(__FILE__) + "/scipy_curve_fit.py";
+    const std::string script = PLANTKIT_SOURCE_DIR "/bench/scipy_curve_fit.py";
     const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "'";
     FILE* pipe = popen(cmd.c_str(), "r");
     if (pipe) {

@@ -52,14 +52,14 @@ def main():
         reps = max(3, min(200, int(2e6 / len(x))))
         times = []
         for _ in range(reps):
-            t = time.perf_counter()
+            t = time.process_time()
             p, cov = curve_fit(f, x, y, p0=p0, jac=jac)
-            times.append(time.perf_counter() - t)
+            times.append(time.process_time() - t)
         times_fd = []
         for _ in range(reps):
-            t = time.perf_counter()
+            t = time.process_time()
             curve_fit(f, x, y, p0=p0)
-            times_fd.append(time.perf_counter() - t)
+            times_fd.append(time.process_time() - t)
         print(model, len(x), float(np.median(times)), float(np.median(times_fd)), *p)
 
 
