@@ -63,9 +63,8 @@ const Scene& BenchScene() {
     for (int k = 0; k < kNodes; ++k) {
       SceneNode node;
       node.name = "leaf_" + std::to_string(k);
-      node.mesh = Sheet(k);
-      node.material = k % 4;
-      node.string_metadata["organ"] = "leaf";
+      node.mesh = s.AddMesh(Sheet(k), k % 4, node.name);
+      node.organ = OrganType::kLeaf;
       node.number_metadata["rank"] = k;
       s.nodes.push_back(std::move(node));
     }

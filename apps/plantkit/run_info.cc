@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -135,14 +136,35 @@ int InfoMesh(const std::string& path, bool json) {
   Eigen::Vector3f lo, hi;
   merged.Bounds(&lo, &hi);
   const std::string format = FileExtension(path);
+  // Organ nodes by type (drawn ones: an instancing group counts per instance).
+  std::map<std::string, int> organs;
+  for (const SceneNode& node : scene.nodes) {
+    if (node.organ == OrganType::kNone) continue;
+    const auto user = node.string_metadata.find("organ");
+    ++organs[node.organ == OrganType::kOther &&
+                     user != node.string_metadata.end()
+                 ? user->second
+                 : std::string(ToString(node.organ))];
+  }
+  std::string organ_text;
+  for (const auto& [name, count] : organs) {
+    organ_text +=
+        (organ_text.empty() ? "" : ", ") + name + " " + std::to_string(count);
+  }
   if (json) {
     nlohmann::json out;
     out["file"] = path;
     out["kind"] = "mesh";
     out["format"] = format;
+    // Expanded: what is drawn; instanced: what the file stores (each shared
+    // mesh once).
     out["vertices"] = scene.num_vertices();
     out["triangles"] = scene.num_triangles();
+    out["instanced_vertices"] = scene.num_stored_vertices();
+    out["instanced_triangles"] = scene.num_stored_triangles();
+    out["meshes"] = scene.meshes.size();
     out["scene_nodes"] = scene.nodes.size();
+    out["organs"] = organs;
     out["materials"] = scene.materials.size();
     out["bounds_min_m"] = {lo.x(), lo.y(), lo.z()};
     out["bounds_max_m"] = {hi.x(), hi.y(), hi.z()};
@@ -151,14 +173,19 @@ int InfoMesh(const std::string& path, bool json) {
     const auto xyz = [](const Eigen::Vector3f& v) {
       return Fixed(v.x(), 4) + " " + Fixed(v.y(), 4) + " " + Fixed(v.z(), 4);
     };
-    PrintTable({{"file", path},
-                {"kind", "mesh (" + format + ")"},
-                {"vertices", std::to_string(scene.num_vertices())},
-                {"triangles", std::to_string(scene.num_triangles())},
-                {"scene_nodes", std::to_string(scene.nodes.size())},
-                {"materials", std::to_string(scene.materials.size())},
-                {"bounds_min_m", xyz(lo)},
-                {"bounds_max_m", xyz(hi)}});
+    PrintTable(
+        {{"file", path},
+         {"kind", "mesh (" + format + ")"},
+         {"vertices", std::to_string(scene.num_vertices())},
+         {"triangles", std::to_string(scene.num_triangles())},
+         {"instanced_vertices", std::to_string(scene.num_stored_vertices())},
+         {"instanced_triangles", std::to_string(scene.num_stored_triangles())},
+         {"meshes", std::to_string(scene.meshes.size())},
+         {"scene_nodes", std::to_string(scene.nodes.size())},
+         {"organs", organ_text.empty() ? "none" : organ_text},
+         {"materials", std::to_string(scene.materials.size())},
+         {"bounds_min_m", xyz(lo)},
+         {"bounds_max_m", xyz(hi)}});
   }
   return kExitOk;
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "plantkit/data_formats/atomic_file.h"
@@ -16,13 +17,6 @@
 namespace plantkit {
 namespace internal {
 namespace {
-
-// glTF Y up -> plantkit Z up: (X, Y, Z) -> (X, -Z, Y), the inverse of the
-// writer's map.
-Eigen::Vector3f FromGltfFrame(const Eigen::Vector3d& p) {
-  return Eigen::Vector3f(static_cast<float>(p.x()), static_cast<float>(-p.z()),
-                         static_cast<float>(p.y()));
-}
 
 // tinygltf's message as one printable line: no "[json.exception...]" prefix
 // (JsonErrorText), no raw bytes of the file echoed, at most 200 characters.
@@ -91,15 +85,32 @@ class ModelConverter {
         if (!is_child[i]) roots.push_back(static_cast<int>(i));
       }
     }
+    return AddNodes(roots, scene);
+  }
+
+ private:
+  // Preorder walk with an explicit stack (input depth must not become call
+  // depth): a parent is added before its children, as Scene requires.
+  Status AddNodes(const std::vector<int>& roots, Scene* scene) {
     visited_.assign(model_.nodes.size(), false);
-    for (int root : roots) {
-      Status status = VisitTree(root, scene);
+    std::vector<std::pair<int, int>> stack;  // (glTF node, scene parent)
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) {
+      stack.emplace_back(*it, -1);
+    }
+    while (!stack.empty()) {
+      const auto [index, parent] = stack.back();
+      stack.pop_back();
+      int added = -1;
+      Status status = AddNode(index, parent, scene, &added);
       if (!status.ok()) return status;
+      const std::vector<int>& children = model_.nodes[index].children;
+      for (auto it = children.rbegin(); it != children.rend(); ++it) {
+        stack.emplace_back(*it, added);
+      }
     }
     return Status::Ok();
   }
 
- private:
   Status Invalid(const std::string& message) const {
     return Status::InvalidInput(path_ + ": " + message);
   }
@@ -121,56 +132,120 @@ class ModelConverter {
     }
   }
 
-  static Eigen::Matrix4d LocalTransform(const tinygltf::Node& node) {
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    if (node.matrix.size() == 16) {
-      for (int k = 0; k < 16; ++k) m(k % 4, k / 4) = node.matrix[k];
-      return m;
-    }
-    Eigen::Affine3d t = Eigen::Affine3d::Identity();
-    if (node.translation.size() == 3) {
-      t.translate(Eigen::Vector3d(node.translation[0], node.translation[1],
-                                  node.translation[2]));
-    }
-    if (node.rotation.size() == 4) {
-      Eigen::Quaterniond q(node.rotation[3], node.rotation[0], node.rotation[1],
-                           node.rotation[2]);
-      if (q.norm() > 0) t.rotate(q.normalized());
-    }
-    if (node.scale.size() == 3) {
-      t.scale(Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]));
-    }
-    return t.matrix();
+  // glTF Y up -> plantkit Z up for a node's TRS: the inverse conjugation of
+  // the writer's (exact: a signed permutation).
+  static Transform FromGltfTrs(const Eigen::Vector3d& t,
+                               const Eigen::Quaterniond& q,
+                               const Eigen::Vector3d& s) {
+    Transform out;
+    out.translation = Eigen::Vector3d(t.x(), -t.z(), t.y());
+    out.rotation = Eigen::Quaterniond(q.w(), q.x(), -q.z(), q.y());
+    out.scale = Eigen::Vector3d(s.x(), s.z(), s.y());
+    return out;
   }
 
-  // Depth-first, pre-order, with an explicit stack: a hostile file may chain
-  // millions of nodes through "children".
-  Status VisitTree(int root, Scene* scene) {
-    struct Pending {
-      int index;
-      Eigen::Matrix4d parent;
-    };
-    std::vector<Pending> stack;
-    stack.push_back({root, Eigen::Matrix4d::Identity()});
-    while (!stack.empty()) {
-      const Pending top = stack.back();
-      stack.pop_back();
-      Eigen::Matrix4d world;
-      Status status = VisitNode(top.index, top.parent, scene, &world);
-      if (!status.ok()) return status;
-      const std::vector<int>& children = model_.nodes[top.index].children;
-      for (auto it = children.rbegin(); it != children.rend(); ++it) {
-        stack.push_back({*it, world});
+  Status LocalTransform(const tinygltf::Node& node, Transform* out) const {
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d s = Eigen::Vector3d::Ones();
+    if (node.matrix.size() == 16) {
+      Eigen::Matrix4d m;
+      for (int k = 0; k < 16; ++k) m(k % 4, k / 4) = node.matrix[k];
+      if (!m.allFinite()) return Status::InvalidInput("matrix is not finite");
+      t = m.topRightCorner<3, 1>();
+      Eigen::Matrix3d linear = m.topLeftCorner<3, 3>();
+      for (int c = 0; c < 3; ++c) s[c] = linear.col(c).norm();
+      if (s.minCoeff() <= 0.0) {
+        return Status::InvalidInput("matrix has a zero scale");
+      }
+      Eigen::Matrix3d r = linear * s.cwiseInverse().asDiagonal();
+      if (r.determinant() < 0.0) {
+        s.x() = -s.x();
+        r.col(0) = -r.col(0);
+      }
+      if (!(r.transpose() * r).isIdentity(1e-4) ||
+          m.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
+        return Status::InvalidInput(
+            "matrix is not a translation, rotation and scale (as glTF "
+            "requires)");
+      }
+      q = Eigen::Quaterniond(r).normalized();
+    } else {
+      if (node.translation.size() == 3) {
+        t = Eigen::Vector3d(node.translation[0], node.translation[1],
+                            node.translation[2]);
+      }
+      if (node.rotation.size() == 4) {
+        q = Eigen::Quaterniond(node.rotation[3], node.rotation[0],
+                               node.rotation[1], node.rotation[2]);
+        if (!(q.norm() > 0.0)) {
+          return Status::InvalidInput("rotation is not a unit quaternion");
+        }
+        q.normalize();
+      }
+      if (node.scale.size() == 3) {
+        s = Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]);
       }
     }
+    if (!t.allFinite() || !q.coeffs().allFinite() || !s.allFinite() ||
+        s.cwiseAbs().minCoeff() == 0.0) {
+      return Status::InvalidInput("transform is not finite or has zero scale");
+    }
+    *out = FromGltfTrs(t, q, s);
     return Status::Ok();
   }
 
-  // One node (not its children); *world receives its world transform.
-  Status VisitNode(int index,
-                   const Eigen::Matrix4d& parent,
-                   Scene* scene,
-                   Eigen::Matrix4d* world_out) {
+  static void ReadExtras(const tinygltf::Value& extras, SceneNode* node) {
+    if (!extras.IsObject()) return;
+    for (const std::string& key : extras.Keys()) {
+      const tinygltf::Value& v = extras.Get(key);
+      if (v.IsString()) {
+        node->string_metadata[key] = v.Get<std::string>();
+      } else if (v.IsNumber()) {
+        node->number_metadata[key] = v.GetNumberAsDouble();
+      }
+    }
+    // The typed tag; an unknown organ name stays a user-defined organ.
+    const auto organ = node->string_metadata.find("organ");
+    if (organ != node->string_metadata.end()) {
+      if (FromString(organ->second, &node->organ) &&
+          node->organ != OrganType::kOther) {
+        node->string_metadata.erase(organ);
+      } else {
+        node->organ = OrganType::kOther;
+      }
+    }
+  }
+
+  // The scene mesh of triangle primitive `p` of glTF mesh `m` (-1 when the
+  // primitive is points or lines), read on first use only.
+  Status MeshFor(int m, int p, Scene* scene, int* out) {
+    const auto found = mesh_of_primitive_.find({m, p});
+    if (found != mesh_of_primitive_.end()) {
+      *out = found->second;
+      return Status::Ok();
+    }
+    const tinygltf::Mesh& mesh = model_.meshes[m];
+    SceneMesh scene_mesh;
+    scene_mesh.name = mesh.name;
+    if (mesh.primitives.size() > 1) scene_mesh.name += "_" + std::to_string(p);
+    bool is_triangles = false;
+    Status status = ReadPrimitive(mesh.primitives[p], &scene_mesh.geometry,
+                                  &scene_mesh.material, &is_triangles);
+    if (!status.ok()) {
+      return Invalid("mesh " + std::to_string(m) + " primitive " +
+                     std::to_string(p) + ": " + status.message());
+    }
+    *out = -1;
+    if (is_triangles) {
+      scene->meshes.push_back(std::move(scene_mesh));
+      *out = static_cast<int>(scene->meshes.size()) - 1;
+    }
+    mesh_of_primitive_[{m, p}] = *out;
+    return Status::Ok();
+  }
+
+  Status AddNode(int index, int parent, Scene* scene, int* added) {
     if (index < 0 || index >= static_cast<int>(model_.nodes.size())) {
       return Invalid("node " + std::to_string(index) + " does not exist");
     }
@@ -180,48 +255,112 @@ class ModelConverter {
     }
     visited_[index] = true;
     const tinygltf::Node& node = model_.nodes[index];
-    const Eigen::Matrix4d world = parent * LocalTransform(node);
-    *world_out = world;
-
-    SceneNode base;
-    base.name = node.name;
-    if (node.extras.IsObject()) {
-      for (const std::string& key : node.extras.Keys()) {
-        const tinygltf::Value& v = node.extras.Get(key);
-        if (v.IsString()) {
-          base.string_metadata[key] = v.Get<std::string>();
-        } else if (v.IsNumber()) {
-          base.number_metadata[key] = v.GetNumberAsDouble();
-        }
-      }
-    }
+    const std::string where = "node " + std::to_string(index);
+    SceneNode out;
+    out.name = node.name;
+    out.parent = parent;
+    Status status = LocalTransform(node, &out.transform);
+    if (!status.ok()) return Invalid(where + ": " + status.message());
+    ReadExtras(node.extras, &out);
+    std::vector<int> meshes;  // the scene meshes of the node's primitives
     if (node.mesh >= 0) {
       if (node.mesh >= static_cast<int>(model_.meshes.size())) {
-        return Invalid("node " + std::to_string(index) + ": mesh " +
-                       std::to_string(node.mesh) + " does not exist");
+        return Invalid(where + ": mesh " + std::to_string(node.mesh) +
+                       " does not exist");
       }
       const tinygltf::Mesh& mesh = model_.meshes[node.mesh];
-      if (base.name.empty()) base.name = mesh.name;
-      if (base.name.empty()) base.name = "node_" + std::to_string(index);
-      int added = 0;
+      if (out.name.empty()) out.name = mesh.name;
       for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-        SceneNode out = base;
-        bool is_triangles = false;
-        Status status =
-            ReadPrimitive(mesh.primitives[p], world, &out, &is_triangles);
-        if (!status.ok()) {
-          return Invalid("mesh " + std::to_string(node.mesh) + " primitive " +
-                         std::to_string(p) + ": " + status.message());
-        }
-        if (!is_triangles) continue;  // points and lines are not surfaces
-        if (mesh.primitives.size() > 1) out.name += "_" + std::to_string(p);
-        scene->nodes.push_back(std::move(out));
-        ++added;
+        int m = -1;
+        status = MeshFor(node.mesh, static_cast<int>(p), scene, &m);
+        if (!status.ok()) return status;
+        if (m >= 0) meshes.push_back(m);
       }
-      (void)added;
-    } else if (node.children.empty()) {
-      // A leaf without geometry (what the writer makes of an empty SceneNode).
-      scene->nodes.push_back(std::move(base));
+    }
+    if (out.name.empty()) out.name = "node_" + std::to_string(index);
+    std::vector<Transform> instances;
+    status = ReadInstances(node, &instances);
+    if (!status.ok()) return Invalid(where + ": " + status.message());
+    if (!meshes.empty() && instances.empty()) out.mesh = meshes[0];
+    const std::string name = out.name;
+    const OrganType organ = out.organ;
+    *added = static_cast<int>(scene->nodes.size());
+    scene->nodes.push_back(std::move(out));
+    for (size_t p = 1; instances.empty() && p < meshes.size(); ++p) {
+      SceneNode extra;
+      extra.name = name + "_" + std::to_string(p);
+      extra.parent = *added;
+      extra.mesh = meshes[p];
+      scene->nodes.push_back(std::move(extra));
+    }
+    // EXT_mesh_gpu_instancing: one child per instance (and per primitive).
+    for (size_t i = 0; i < instances.size(); ++i) {
+      for (int m : meshes) {
+        SceneNode instance;
+        instance.name = name + "_" + std::to_string(i);
+        instance.parent = *added;
+        instance.transform = instances[i];
+        instance.mesh = m;
+        instance.organ = organ;
+        scene->nodes.push_back(std::move(instance));
+      }
+    }
+    return Status::Ok();
+  }
+
+  // The instance transforms of an EXT_mesh_gpu_instancing node (empty when
+  // the node has none). Message has no path prefix.
+  Status ReadInstances(const tinygltf::Node& node,
+                       std::vector<Transform>* out) const {
+    const auto ext = node.extensions.find("EXT_mesh_gpu_instancing");
+    if (ext == node.extensions.end()) return Status::Ok();
+    const tinygltf::Value& attributes = ext->second.Get("attributes");
+    if (!attributes.IsObject()) {
+      return Status::InvalidInput("EXT_mesh_gpu_instancing has no attributes");
+    }
+    std::vector<float> t, r, s;
+    size_t count = 0;
+    bool have_count = false;
+    const auto read = [&](const char* name, int components,
+                          std::vector<float>* values) -> Status {
+      const tinygltf::Value& a = attributes.Get(name);
+      if (!a.IsNumber()) return Status::Ok();
+      size_t n = 0;
+      Status status = ReadFloats(a.GetNumberAsInt(), components, values, &n);
+      if (!status.ok()) return status;
+      if (have_count && n != count) {
+        return Status::InvalidInput(std::string("EXT_mesh_gpu_instancing ") +
+                                    name +
+                                    " count differs from the other attributes");
+      }
+      count = n;
+      have_count = true;
+      return Status::Ok();
+    };
+    Status status = read("TRANSLATION", 3, &t);
+    if (status.ok()) status = read("ROTATION", 4, &r);
+    if (status.ok()) status = read("SCALE", 3, &s);
+    if (!status.ok()) return status;
+    out->resize(count);
+    for (size_t i = 0; i < count; ++i) {
+      Eigen::Vector3d tv = Eigen::Vector3d::Zero();
+      Eigen::Quaterniond qv = Eigen::Quaterniond::Identity();
+      Eigen::Vector3d sv = Eigen::Vector3d::Ones();
+      if (!t.empty())
+        tv = Eigen::Vector3d(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
+      if (!r.empty()) {
+        qv = Eigen::Quaterniond(r[4 * i + 3], r[4 * i], r[4 * i + 1],
+                                r[4 * i + 2]);
+      }
+      if (!s.empty())
+        sv = Eigen::Vector3d(s[3 * i], s[3 * i + 1], s[3 * i + 2]);
+      if (!tv.allFinite() || !qv.coeffs().allFinite() || !(qv.norm() > 0.0) ||
+          !sv.allFinite() || sv.cwiseAbs().minCoeff() == 0.0) {
+        return Status::InvalidInput("instance " + std::to_string(i) +
+                                    ": transform is not finite, not a "
+                                    "rotation or has zero scale");
+      }
+      (*out)[i] = FromGltfTrs(tv, qv.normalized(), sv);
     }
     return Status::Ok();
   }
@@ -365,8 +504,8 @@ class ModelConverter {
   }
 
   Status ReadPrimitive(const tinygltf::Primitive& primitive,
-                       const Eigen::Matrix4d& world,
-                       SceneNode* out,
+                       TriangleMesh* out,
+                       int* material,
                        bool* is_triangles) const {
     const int mode =
         primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
@@ -378,7 +517,7 @@ class ModelConverter {
       return Status::InvalidInput(
           "material " + std::to_string(primitive.material) + " does not exist");
     }
-    out->material = primitive.material < 0 ? -1 : primitive.material;
+    *material = primitive.material < 0 ? -1 : primitive.material;
     const auto position = primitive.attributes.find("POSITION");
     if (position == primitive.attributes.end()) {
       return Status::InvalidInput("no POSITION attribute");
@@ -387,14 +526,11 @@ class ModelConverter {
     size_t n = 0;
     Status status = ReadFloats(position->second, 3, &values, &n);
     if (!status.ok()) return status;
-    TriangleMesh& mesh = out->mesh;
-    const Eigen::Matrix3d linear = world.topLeftCorner<3, 3>();
-    const Eigen::Vector3d translation = world.topRightCorner<3, 1>();
+    TriangleMesh& mesh = *out;
     mesh.positions.resize(n);
     for (size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d p(values[3 * i], values[3 * i + 1],
-                              values[3 * i + 2]);
-      mesh.positions[i] = FromGltfFrame(linear * p + translation);
+      mesh.positions[i] =
+          Eigen::Vector3f(values[3 * i], -values[3 * i + 2], values[3 * i + 1]);
     }
     const auto normal = primitive.attributes.find("NORMAL");
     if (normal != primitive.attributes.end()) {
@@ -403,12 +539,10 @@ class ModelConverter {
       if (!status.ok()) return status;
       if (count != n)
         return Status::InvalidInput("NORMAL count differs from POSITION");
-      const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
       mesh.normals.resize(n);
       for (size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d v(values[3 * i], values[3 * i + 1],
-                                values[3 * i + 2]);
-        mesh.normals[i] = UnitNormal(FromGltfFrame(normal_matrix * v));
+        mesh.normals[i] = UnitNormal(Eigen::Vector3f(
+            values[3 * i], -values[3 * i + 2], values[3 * i + 1]));
       }
     }
     const auto uv = primitive.attributes.find("TEXCOORD_0");
@@ -462,6 +596,7 @@ class ModelConverter {
   const tinygltf::Model& model_;
   const std::string& path_;
   std::vector<bool> visited_;
+  std::map<std::pair<int, int>, int> mesh_of_primitive_;
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <limits>
+#include <map>
 #include <ostream>
 
 #include "plantkit/data_formats/atomic_file.h"
@@ -21,6 +22,20 @@ Eigen::Vector3f ToGltfFrame(const Eigen::Vector3f& p) {
   return Eigen::Vector3f(p.x(), p.z(), -p.y());
 }
 
+// Exact for a signed permutation: no rounding added to the stored values.
+std::vector<double> ToGltfTranslation(const Eigen::Vector3d& t) {
+  return {t.x(), t.z(), -t.y()};
+}
+// The rotation conjugated by the frame change: its vector part maps like a
+// position.
+std::vector<double> ToGltfRotation(const Eigen::Quaterniond& q) {
+  const Eigen::Quaterniond u = q.normalized();
+  return {u.x(), u.z(), -u.y(), u.w()};
+}
+std::vector<double> ToGltfScale(const Eigen::Vector3d& s) {
+  return {s.x(), s.z(), s.y()};
+}
+
 tinygltf::Value MetadataToExtras(const SceneNode& node) {
   tinygltf::Value::Object object;
   for (const auto& [key, value] : node.string_metadata) {
@@ -29,8 +44,25 @@ tinygltf::Value MetadataToExtras(const SceneNode& node) {
   for (const auto& [key, value] : node.number_metadata) {
     object[key] = tinygltf::Value(value);
   }
+  // The typed tag wins over a stray string; a user-defined organ (kOther)
+  // keeps the name it has in string_metadata["organ"].
+  if (node.organ != OrganType::kNone &&
+      !(node.organ == OrganType::kOther &&
+        node.string_metadata.count("organ"))) {
+    object["organ"] = tinygltf::Value(std::string(ToString(node.organ)));
+  }
   if (object.empty()) return tinygltf::Value();
   return tinygltf::Value(std::move(object));
+}
+
+void SetTransform(const Transform& t, tinygltf::Node* node) {
+  if (!t.translation.isZero(0.0)) {
+    node->translation = ToGltfTranslation(t.translation);
+  }
+  if (!(t.rotation.w() == 1.0 && t.rotation.vec().isZero(0.0))) {
+    node->rotation = ToGltfRotation(t.rotation);
+  }
+  if (t.scale != Eigen::Vector3d::Ones()) node->scale = ToGltfScale(t.scale);
 }
 
 class GltfBuilder {
@@ -102,7 +134,6 @@ class GltfBuilder {
     return primitive;
   }
 
- private:
   // Appends bytes to the single buffer at a 4-byte aligned offset.
   int AddView(const void* bytes, size_t length, int target) {
     std::vector<unsigned char>& data = model_.buffers[0].data;
@@ -137,6 +168,7 @@ class GltfBuilder {
     return static_cast<int>(model_.accessors.size()) - 1;
   }
 
+ private:
   const SceneWriteOptions& options_;
   tinygltf::Model model_;
 };
@@ -151,6 +183,155 @@ tinygltf::Material ToGltfMaterial(const Material& m) {
   out.doubleSided = false;
   out.alphaMode = m.base_color[3] < 1.0f ? "BLEND" : "OPAQUE";
   return out;
+}
+
+// Childless nodes drawing one glTF mesh under one parent, two or more of
+// them: what EXT_mesh_gpu_instancing collapses. Returns, per scene node, the
+// group it belongs to (-1 for none) and the members of each group.
+std::vector<int> InstanceGroups(const Scene& scene,
+                                const std::vector<int>& gltf_mesh,
+                                std::vector<std::vector<int>>* groups) {
+  const int n = static_cast<int>(scene.nodes.size());
+  std::vector<bool> has_child(n, false);
+  for (const SceneNode& node : scene.nodes) {
+    if (node.parent >= 0) has_child[node.parent] = true;
+  }
+  std::map<std::pair<int, int>, std::vector<int>> by_key;
+  for (int k = 0; k < n; ++k) {
+    const SceneNode& node = scene.nodes[k];
+    if (has_child[k] || node.mesh < 0 || gltf_mesh[node.mesh] < 0) continue;
+    by_key[{node.parent, node.mesh}].push_back(k);
+  }
+  std::vector<int> group_of(n, -1);
+  for (auto& [key, members] : by_key) {
+    if (members.size() < 2) continue;
+    for (int k : members) group_of[k] = static_cast<int>(groups->size());
+    groups->push_back(std::move(members));
+  }
+  return group_of;
+}
+
+// One node carrying every instance of a group (TRS relative to the parent).
+tinygltf::Node InstancingNode(const Scene& scene,
+                              const std::vector<int>& members,
+                              int mesh,
+                              GltfBuilder* builder) {
+  const SceneNode& first = scene.nodes[members.front()];
+  tinygltf::Node out;
+  out.name = scene.meshes[first.mesh].name + "_instances";
+  out.mesh = mesh;
+  std::vector<float> translation, rotation, scale;
+  translation.reserve(3 * members.size());
+  rotation.reserve(4 * members.size());
+  scale.reserve(3 * members.size());
+  for (int k : members) {
+    const Transform& t = scene.nodes[k].transform;
+    for (double v : ToGltfTranslation(t.translation)) translation.push_back(v);
+    for (double v : ToGltfRotation(t.rotation)) rotation.push_back(v);
+    for (double v : ToGltfScale(t.scale)) scale.push_back(v);
+  }
+  const size_t count = members.size();
+  tinygltf::Value::Object attributes;
+  attributes["TRANSLATION"] = tinygltf::Value(builder->AddAccessor(
+      builder->AddView(translation.data(), translation.size() * 4, 0),
+      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC3));
+  attributes["ROTATION"] = tinygltf::Value(builder->AddAccessor(
+      builder->AddView(rotation.data(), rotation.size() * 4, 0),
+      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC4));
+  attributes["SCALE"] = tinygltf::Value(builder->AddAccessor(
+      builder->AddView(scale.data(), scale.size() * 4, 0),
+      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC3));
+  tinygltf::Value::Object extension;
+  extension["attributes"] = tinygltf::Value(std::move(attributes));
+  out.extensions["EXT_mesh_gpu_instancing"] =
+      tinygltf::Value(std::move(extension));
+  tinygltf::Value::Object extras;
+  extras["instances"] = tinygltf::Value(static_cast<int>(count));
+  if (first.organ != OrganType::kNone) {
+    extras["organ"] = tinygltf::Value(std::string(ToString(first.organ)));
+  }
+  out.extras = tinygltf::Value(std::move(extras));
+  return out;
+}
+
+void AddHierarchy(const Scene& scene,
+                  const SceneWriteOptions& options,
+                  GltfBuilder* builder,
+                  tinygltf::Scene* gltf_scene) {
+  tinygltf::Model& model = builder->model();
+  // Each pool mesh with triangles becomes one glTF mesh, stored once.
+  std::vector<int> gltf_mesh(scene.meshes.size(), -1);
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const SceneMesh& mesh = scene.meshes[m];
+    if (mesh.geometry.empty()) continue;  // a glTF mesh needs a primitive
+    tinygltf::Mesh out;
+    out.name = mesh.name;
+    out.primitives.push_back(
+        builder->AddPrimitive(mesh.geometry, mesh.material));
+    model.meshes.push_back(std::move(out));
+    gltf_mesh[m] = static_cast<int>(model.meshes.size()) - 1;
+  }
+  std::vector<std::vector<int>> groups;
+  const std::vector<int> group_of =
+      options.gpu_instancing ? InstanceGroups(scene, gltf_mesh, &groups)
+                             : std::vector<int>(scene.nodes.size(), -1);
+  std::vector<bool> group_written(groups.size(), false);
+  std::vector<int> gltf_node(scene.nodes.size(), -1);
+  model.nodes.reserve(scene.nodes.size());
+  for (size_t k = 0; k < scene.nodes.size(); ++k) {
+    const SceneNode& node = scene.nodes[k];
+    const int group = group_of[k];
+    if (group >= 0 && group_written[group]) continue;
+    tinygltf::Node out;
+    if (group >= 0) {
+      out = InstancingNode(scene, groups[group], gltf_mesh[node.mesh], builder);
+      group_written[group] = true;
+    } else {
+      out.name = node.name;
+      out.extras = MetadataToExtras(node);
+      SetTransform(node.transform, &out);
+      if (node.mesh >= 0) out.mesh = gltf_mesh[node.mesh];
+    }
+    const int index = static_cast<int>(model.nodes.size());
+    model.nodes.push_back(std::move(out));
+    gltf_node[k] = index;
+    if (node.parent >= 0) {
+      model.nodes[gltf_node[node.parent]].children.push_back(index);
+    } else {
+      gltf_scene->nodes.push_back(index);
+    }
+  }
+  if (!groups.empty())
+    model.extensionsUsed.push_back("EXT_mesh_gpu_instancing");
+}
+
+void AddMerged(const Scene& scene,
+               GltfBuilder* builder,
+               tinygltf::Scene* gltf_scene) {
+  tinygltf::Model& model = builder->model();
+  const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
+  tinygltf::Mesh mesh;
+  mesh.name = "plantkit_merged";
+  for (int material = -1; material < static_cast<int>(scene.materials.size());
+       ++material) {
+    TriangleMesh merged;
+    for (size_t k = 0; k < scene.nodes.size(); ++k) {
+      const int node = static_cast<int>(k);
+      if (scene.nodes[k].mesh < 0 || scene.MaterialOf(node) != material ||
+          scene.MeshOf(node).empty()) {
+        continue;
+      }
+      merged.Append(scene.WorldMesh(node, world));
+    }
+    if (merged.empty()) continue;
+    mesh.primitives.push_back(builder->AddPrimitive(merged, material));
+  }
+  model.meshes.push_back(std::move(mesh));
+  tinygltf::Node gltf_node;
+  gltf_node.name = "plantkit_merged";
+  gltf_node.mesh = 0;
+  model.nodes.push_back(std::move(gltf_node));
+  gltf_scene->nodes.push_back(0);
 }
 
 Status BuildModel(const Scene& scene,
@@ -173,45 +354,10 @@ Status BuildModel(const Scene& scene,
     }
     gltf_scene.extras = tinygltf::Value(std::move(extras));
   }
-
   if (options.gltf_layout == GltfNodeLayout::kNodePerSceneNode) {
-    for (const SceneNode& node : scene.nodes) {
-      tinygltf::Node gltf_node;
-      gltf_node.name = node.name;
-      gltf_node.extras = MetadataToExtras(node);
-      // A node without triangles keeps its name and metadata but no mesh (a
-      // glTF mesh needs a non-empty primitive).
-      if (!node.mesh.empty()) {
-        tinygltf::Mesh mesh;
-        mesh.name = node.name;
-        mesh.primitives.push_back(
-            builder.AddPrimitive(node.mesh, node.material));
-        model.meshes.push_back(std::move(mesh));
-        gltf_node.mesh = static_cast<int>(model.meshes.size()) - 1;
-      }
-      model.nodes.push_back(std::move(gltf_node));
-      gltf_scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
-    }
+    AddHierarchy(scene, options, &builder, &gltf_scene);
   } else {
-    tinygltf::Mesh mesh;
-    mesh.name = "plantkit_merged";
-    for (int material = -1; material < static_cast<int>(scene.materials.size());
-         ++material) {
-      TriangleMesh merged;
-      for (const SceneNode& node : scene.nodes) {
-        if (node.material == material && !node.mesh.empty()) {
-          merged.Append(node.mesh);
-        }
-      }
-      if (merged.empty()) continue;
-      mesh.primitives.push_back(builder.AddPrimitive(merged, material));
-    }
-    model.meshes.push_back(std::move(mesh));
-    tinygltf::Node gltf_node;
-    gltf_node.name = "plantkit_merged";
-    gltf_node.mesh = 0;
-    model.nodes.push_back(std::move(gltf_node));
-    gltf_scene.nodes.push_back(0);
+    AddMerged(scene, &builder, &gltf_scene);
   }
   model.buffers[0].data.resize((model.buffers[0].data.size() + 3) & ~size_t(3),
                                0);

@@ -161,7 +161,7 @@ class ObjParser {
       return ParseFace(rest);
     } else if (key == "o" || key == "g") {
       const std::string name(Trim(rest));
-      if (current_ < 0 || !scene_->nodes[current_].mesh.indices.empty()) {
+      if (current_ < 0 || !CurrentMesh().geometry.indices.empty()) {
         StartNode(name, material_);
       } else if (!name.empty() && (key == "o" || !named_by_o_)) {
         scene_->nodes[current_].name = name;
@@ -173,12 +173,12 @@ class ObjParser {
       if (name.empty()) return Error("'usemtl' without a material name");
       material_ = scene_->FindOrAddMaterial(name, Material().base_color);
       if (current_ >= 0) {
-        SceneNode& node = scene_->nodes[current_];
-        if (node.mesh.indices.empty()) {
-          node.material = material_;
-        } else if (node.material != material_) {
-          // A SceneNode has one material: continue in a new node.
-          StartNode(node.name, material_);
+        SceneMesh& mesh = CurrentMesh();
+        if (mesh.geometry.indices.empty()) {
+          mesh.material = material_;
+        } else if (mesh.material != material_) {
+          // A SceneMesh has one material: continue in a new node.
+          StartNode(scene_->nodes[current_].name, material_);
         }
       }
     } else if (key == "mtllib") {
@@ -221,7 +221,7 @@ class ObjParser {
 
   Status ParseFace(string_view rest) {
     if (current_ < 0) StartNode("", material_);
-    SceneNode& node = scene_->nodes[current_];
+    TriangleMesh& mesh = CurrentMesh().geometry;
     face_.clear();
     for (string_view token = NextToken(&rest); !token.empty();
          token = NextToken(&rest)) {
@@ -243,14 +243,13 @@ class ObjParser {
       status = Resolve(ns, normals_.size(), "normal", &key.n);
       if (!status.ok()) return status;
       const auto [it, inserted] = local_.try_emplace(
-          key, static_cast<std::uint32_t>(node.mesh.positions.size()));
+          key, static_cast<std::uint32_t>(mesh.positions.size()));
       if (inserted) {
         keys_.push_back(key);
-        node.mesh.positions.push_back(positions_[key.v]);
-        node.mesh.uvs.push_back(key.t >= 0 ? uvs_[key.t]
-                                           : Eigen::Vector2f::Zero());
-        node.mesh.normals.push_back(key.n >= 0 ? normals_[key.n]
-                                               : Eigen::Vector3f::Zero());
+        mesh.positions.push_back(positions_[key.v]);
+        mesh.uvs.push_back(key.t >= 0 ? uvs_[key.t] : Eigen::Vector2f::Zero());
+        mesh.normals.push_back(key.n >= 0 ? normals_[key.n]
+                                          : Eigen::Vector3f::Zero());
         missing_uv_ |= key.t < 0;
         missing_normal_ |= key.n < 0;
       }
@@ -261,31 +260,36 @@ class ObjParser {
                    " vertices (at least 3 needed)");
     }
     for (size_t k = 2; k < face_.size(); ++k) {
-      node.mesh.indices.insert(node.mesh.indices.end(),
-                               {face_[0], face_[k - 1], face_[k]});
+      mesh.indices.insert(mesh.indices.end(),
+                          {face_[0], face_[k - 1], face_[k]});
     }
     return Status::Ok();
   }
 
+  // One root node drawing its own mesh per `o` (or material change).
   void StartNode(const std::string& name, int material) {
     FinishNode();
     SceneNode node;
     node.name = name;
-    node.material = material;
-    scene_->nodes.push_back(std::move(node));
-    current_ = static_cast<int>(scene_->nodes.size()) - 1;
+    node.mesh = scene_->AddMesh(TriangleMesh(), material, name);
+    current_ = scene_->AddNode(std::move(node));
+  }
+
+  SceneMesh& CurrentMesh() {
+    return scene_->meshes[scene_->nodes[current_].mesh];
   }
 
   // Attributes are kept only when every vertex of the node had them.
   void FinishNode() {
     if (current_ >= 0) {
-      TriangleMesh& mesh = scene_->nodes[current_].mesh;
+      TriangleMesh& mesh = CurrentMesh().geometry;
       SortVerticesAsInFile(&mesh);
       if (missing_uv_) mesh.uvs.clear();
       if (missing_normal_) mesh.normals.clear();
       if (scene_->nodes[current_].name.empty()) {
         scene_->nodes[current_].name = "node_" + std::to_string(current_);
       }
+      CurrentMesh().name = scene_->nodes[current_].name;
     }
     local_.clear();
     keys_.clear();
@@ -460,8 +464,8 @@ Status ReadObj(const std::string& path, Scene* scene) {
     remap[k] = library.FindOrAddMaterial(scene->materials[k].name,
                                          scene->materials[k].base_color);
   }
-  for (SceneNode& node : scene->nodes) {
-    if (node.material >= 0) node.material = remap[node.material];
+  for (SceneMesh& mesh : scene->meshes) {
+    if (mesh.material >= 0) mesh.material = remap[mesh.material];
   }
   scene->materials = std::move(library.materials);
   return Status::Ok();

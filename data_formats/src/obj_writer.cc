@@ -62,8 +62,11 @@ Status WriteObj(const std::string& path,
                 const Scene& scene,
                 const SceneWriteOptions& options) {
   bool uses_default = false;
-  for (const SceneNode& node : scene.nodes) {
-    if (node.material < 0 && !node.mesh.empty()) uses_default = true;
+  for (size_t k = 0; k < scene.nodes.size(); ++k) {
+    const int node = static_cast<int>(k);
+    if (scene.MaterialOf(node) < 0 && !scene.MeshOf(node).empty()) {
+      uses_default = true;
+    }
   }
   const bool has_mtl = !scene.materials.empty();
   std::vector<std::string> material_names;
@@ -101,10 +104,20 @@ Status WriteObj(const std::string& path,
           text += "# local_origin_m " + origin->second + "\n";
         if (has_mtl) text += "mtllib " + mtl_file + "\n";
         std::uint64_t base = 1;  // OBJ indices are global and 1-based
+        // Instances are expanded: each node's mesh in scene coordinates.
+        const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
         for (size_t k = 0; k < scene.nodes.size(); ++k) {
           const SceneNode& node = scene.nodes[k];
-          const TriangleMesh& mesh = node.mesh;
-          if (mesh.empty()) continue;
+          const int material = scene.MaterialOf(static_cast<int>(k));
+          if (scene.MeshOf(static_cast<int>(k)).empty()) continue;
+          // No copy for the common untransformed node.
+          TriangleMesh moved;
+          const TriangleMesh* source = &scene.MeshOf(static_cast<int>(k));
+          if (!world[k].matrix().isIdentity(0.0)) {
+            moved = scene.WorldMesh(static_cast<int>(k), world);
+            source = &moved;
+          }
+          const TriangleMesh& mesh = *source;
           const bool normals = options.write_normals && !mesh.normals.empty();
           const bool uvs = options.write_uvs && !mesh.uvs.empty();
           text +=
@@ -153,8 +166,8 @@ Status WriteObj(const std::string& path,
           }
           if (has_mtl) {
             text += "usemtl ";
-            text += node.material >= 0 ? material_names[node.material]
-                                       : std::string("default");
+            text += material >= 0 ? material_names[material]
+                                  : std::string("default");
             text += '\n';
           }
           for (size_t i = 0; i < mesh.indices.size(); i += 3) {

@@ -130,11 +130,10 @@ Status ParsePly(const std::string& bytes,
   PlyHeader header;
   Status status = internal::ParsePlyHeader(bytes, source, &header);
   if (!status.ok()) return status;
-  SceneNode node;
-  node.name = internal::StemOf(source);
-  status = ParseBody(header, bytes, source, &node.mesh);
+  TriangleMesh mesh;
+  status = ParseBody(header, bytes, source, &mesh);
   if (!status.ok()) return status;
-  scene->nodes.push_back(std::move(node));
+  scene->AddMeshNode(internal::StemOf(source), std::move(mesh));
   return Status::Ok();
 }
 

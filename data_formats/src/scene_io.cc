@@ -111,13 +111,49 @@ Status ReadScene(const std::string& path, Scene* scene) {
 
 namespace internal {
 
-Status CheckSceneForWriting(const std::string& path, const Scene& scene) {
-  if (scene.num_triangles() == 0) {
-    return Status::InvalidInput(path +
-                                ": nothing to write: the scene has no "
-                                "triangles (" +
-                                std::to_string(scene.nodes.size()) + " nodes)");
+namespace {
+
+Status CheckMesh(const std::string& where, const TriangleMesh& mesh) {
+  const size_t n = mesh.positions.size();
+  if (!mesh.normals.empty() && mesh.normals.size() != n) {
+    return Status::InvalidInput(where + std::to_string(mesh.normals.size()) +
+                                " normals for " + std::to_string(n) +
+                                " vertices");
   }
+  if (!mesh.uvs.empty() && mesh.uvs.size() != n) {
+    return Status::InvalidInput(where + std::to_string(mesh.uvs.size()) +
+                                " uvs for " + std::to_string(n) + " vertices");
+  }
+  if (mesh.indices.size() % 3 != 0) {
+    return Status::InvalidInput(where + std::to_string(mesh.indices.size()) +
+                                " indices is not a multiple of 3");
+  }
+  for (size_t i = 0; i < mesh.indices.size(); ++i) {
+    if (mesh.indices[i] >= n) {
+      return Status::InvalidInput(where + "index " + std::to_string(i) + " = " +
+                                  std::to_string(mesh.indices[i]) +
+                                  " out of range (" + std::to_string(n) +
+                                  " vertices)");
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!mesh.positions[i].allFinite()) {
+      return Status::InvalidInput(where + "position " + std::to_string(i) +
+                                  " is not finite");
+    }
+  }
+  for (size_t i = 0; i < mesh.uvs.size(); ++i) {
+    if (!mesh.uvs[i].allFinite()) {
+      return Status::InvalidInput(where + "uv " + std::to_string(i) +
+                                  " is not finite");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status CheckSceneForWriting(const std::string& path, const Scene& scene) {
   const int num_materials = static_cast<int>(scene.materials.size());
   for (int k = 0; k < num_materials; ++k) {
     const Material& m = scene.materials[k];
@@ -130,51 +166,50 @@ Status CheckSceneForWriting(const std::string& path, const Scene& scene) {
           "': base_color, roughness and metallic must be in [0, 1]");
     }
   }
-  for (size_t k = 0; k < scene.nodes.size(); ++k) {
-    const SceneNode& node = scene.nodes[k];
-    const TriangleMesh& mesh = node.mesh;
+  const int num_meshes = static_cast<int>(scene.meshes.size());
+  for (int k = 0; k < num_meshes; ++k) {
+    const SceneMesh& mesh = scene.meshes[k];
     const std::string where =
-        path + ": node " + std::to_string(k) + " '" + node.name + "': ";
-    if (node.material < -1 || node.material >= num_materials) {
+        path + ": mesh " + std::to_string(k) + " '" + mesh.name + "': ";
+    if (mesh.material < -1 || mesh.material >= num_materials) {
       return Status::InvalidInput(
-          where + "material " + std::to_string(node.material) +
+          where + "material " + std::to_string(mesh.material) +
           " out of range (" + std::to_string(num_materials) + " materials)");
     }
-    const size_t n = mesh.positions.size();
-    if (!mesh.normals.empty() && mesh.normals.size() != n) {
-      return Status::InvalidInput(where + std::to_string(mesh.normals.size()) +
-                                  " normals for " + std::to_string(n) +
-                                  " vertices");
+    Status status = CheckMesh(where, mesh.geometry);
+    if (!status.ok()) return status;
+  }
+  for (size_t k = 0; k < scene.nodes.size(); ++k) {
+    const SceneNode& node = scene.nodes[k];
+    const std::string where =
+        path + ": node " + std::to_string(k) + " '" + node.name + "': ";
+    if (node.mesh < -1 || node.mesh >= num_meshes) {
+      return Status::InvalidInput(where + "mesh " + std::to_string(node.mesh) +
+                                  " out of range (" +
+                                  std::to_string(num_meshes) + " meshes)");
     }
-    if (!mesh.uvs.empty() && mesh.uvs.size() != n) {
-      return Status::InvalidInput(where + std::to_string(mesh.uvs.size()) +
-                                  " uvs for " + std::to_string(n) +
-                                  " vertices");
+    if (node.parent < -1 || node.parent >= static_cast<int>(k)) {
+      return Status::InvalidInput(
+          where + "parent " + std::to_string(node.parent) +
+          " must be -1 or the index of an earlier node");
     }
-    if (mesh.indices.size() % 3 != 0) {
-      return Status::InvalidInput(where + std::to_string(mesh.indices.size()) +
-                                  " indices is not a multiple of 3");
+    const Transform& t = node.transform;
+    if (!t.translation.allFinite() || !t.rotation.coeffs().allFinite() ||
+        !t.scale.allFinite()) {
+      return Status::InvalidInput(where + "transform is not finite");
     }
-    for (size_t i = 0; i < mesh.indices.size(); ++i) {
-      if (mesh.indices[i] >= n) {
-        return Status::InvalidInput(where + "index " + std::to_string(i) +
-                                    " = " + std::to_string(mesh.indices[i]) +
-                                    " out of range (" + std::to_string(n) +
-                                    " vertices)");
-      }
+    if (std::abs(t.rotation.norm() - 1.0) > 1e-6) {
+      return Status::InvalidInput(where + "rotation is not a unit quaternion");
     }
-    for (size_t i = 0; i < n; ++i) {
-      if (!mesh.positions[i].allFinite()) {
-        return Status::InvalidInput(where + "position " + std::to_string(i) +
-                                    " is not finite");
-      }
+    if (t.scale.cwiseAbs().minCoeff() == 0.0) {
+      return Status::InvalidInput(where + "scale has a zero component");
     }
-    for (size_t i = 0; i < mesh.uvs.size(); ++i) {
-      if (!mesh.uvs[i].allFinite()) {
-        return Status::InvalidInput(where + "uv " + std::to_string(i) +
-                                    " is not finite");
-      }
-    }
+  }
+  if (scene.num_triangles() == 0) {
+    return Status::InvalidInput(path +
+                                ": nothing to write: the scene has no "
+                                "triangles (" +
+                                std::to_string(scene.nodes.size()) + " nodes)");
   }
   return Status::Ok();
 }

@@ -456,11 +456,13 @@ Status BuildBranchMesh(const PlantGraph& input,
   };
 
   SceneNode merged_node;
+  SceneMesh merged_mesh;
   if (options.merged) {
     merged_node.name = "branches";
-    merged_node.string_metadata["organ"] = "branch";
+    merged_node.organ = OrganType::kBranch;
     merged_node.number_metadata["num_axes"] = static_cast<double>(axes.size());
-    merged_node.material = material_of(axes.front().branch_type);
+    merged_mesh.name = merged_node.name;
+    merged_mesh.material = material_of(axes.front().branch_type);
   }
   // Merged: size the buffers once (first pass counts), then write.
   std::vector<long long> vertex_counts;
@@ -483,7 +485,7 @@ Status BuildBranchMesh(const PlantGraph& input,
       return Status::InvalidInput(
           "plant: merged mesh would exceed 2^32 vertices; use one mesh per "
           "axis or fewer divisions");
-    TriangleMesh& m = merged_node.mesh;
+    TriangleMesh& m = merged_mesh.geometry;
     ReserveWithHugePages(&m.positions, nv);
     ReserveWithHugePages(&m.normals, nv);
     if (options.texture_coordinates) ReserveWithHugePages(&m.uvs, nv);
@@ -521,19 +523,20 @@ Status BuildBranchMesh(const PlantGraph& input,
     for (TubeSection& g : ws.rings) g.v *= v_scale;
 
     if (options.merged) {
-      sweeper.Write(ws.rings, tube.sweep, &merged_node.mesh, merged_vertices,
-                    merged_indices);
+      sweeper.Write(ws.rings, tube.sweep, &merged_mesh.geometry,
+                    merged_vertices, merged_indices);
       merged_vertices += tube.num_vertices;
       merged_indices += 3 * tube.num_triangles;
     } else {
       SceneNode node;
       node.name = "axis_" + std::to_string(a);
-      node.material = material_of(axis.branch_type);
-      node.string_metadata["organ"] = "branch";
+      node.organ = OrganType::kBranch;
       node.string_metadata["branch_type"] = ToString(axis.branch_type);
       node.number_metadata["order"] = axis.order;
       node.number_metadata["axis_id"] = a;
-      TriangleMesh& m = node.mesh;
+      node.mesh =
+          out.AddMesh(TriangleMesh(), material_of(axis.branch_type), node.name);
+      TriangleMesh& m = out.meshes[node.mesh].geometry;
       m.positions.resize(tube.num_vertices);
       m.normals.resize(tube.num_vertices);
       if (options.texture_coordinates) m.uvs.resize(tube.num_vertices);
@@ -545,8 +548,11 @@ Status BuildBranchMesh(const PlantGraph& input,
     sum.num_vertices += tube.num_vertices;
     sum.num_triangles += tube.num_triangles;
   }
-  if (options.merged && sum.num_meshed_axes > 0)
+  if (options.merged && sum.num_meshed_axes > 0) {
+    merged_node.mesh = static_cast<int>(out.meshes.size());
+    out.meshes.push_back(std::move(merged_mesh));
     out.nodes.push_back(std::move(merged_node));
+  }
   if (options.progress) options.progress(1.0);
 
   // Commit: materials (possibly extended) and the new nodes.
@@ -559,8 +565,14 @@ Status BuildBranchMesh(const PlantGraph& input,
     scene->metadata["local_origin_m"] = o.str();
   }
   sum.num_scene_nodes = static_cast<int>(out.nodes.size());
+  // New roots and their meshes, indices shifted past what the scene has.
+  const int mesh_base = static_cast<int>(scene->meshes.size());
+  for (SceneMesh& m : out.meshes) scene->meshes.push_back(std::move(m));
   scene->nodes.reserve(scene->nodes.size() + out.nodes.size());
-  for (SceneNode& n : out.nodes) scene->nodes.push_back(std::move(n));
+  for (SceneNode& n : out.nodes) {
+    if (n.mesh >= 0) n.mesh += mesh_base;
+    scene->nodes.push_back(std::move(n));
+  }
   sum.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();

@@ -77,10 +77,64 @@ TEST(InfoCommand, MeshFilesReportVerticesAndTriangles) {
   }
   const CommandResult human = Info("'" + dir + "/tree.obj'");
   EXPECT_EQ(human.exit_code, 0) << human.output;
-  EXPECT_NE(human.output.find("vertices      50\n"), std::string::npos)
+  // Keys padded to the longest ("instanced_vertices") plus two spaces.
+  EXPECT_NE(human.output.find("\nvertices             50\n"), std::string::npos)
       << human.output;
-  EXPECT_NE(human.output.find("triangles     60\n"), std::string::npos)
+  EXPECT_NE(human.output.find("\ntriangles            60\n"), std::string::npos)
       << human.output;
+  EXPECT_NE(human.output.find("\ninstanced_triangles  60\n"), std::string::npos)
+      << human.output;
+}
+
+// 10^4 leaves, one blade mesh of 2 x 2 quads (8 triangles), plus a 4 x 6
+// trunk sheet (48 triangles): the GLB stores 56 triangles, draws 80,048, and
+// the OBJ (instances expanded) has as many `f` lines as info reports.
+TEST(InfoCommand, InstancedAndExpandedTriangles) {
+  const std::string dir = TempDir("info_instancing");
+  Scene scene;
+  scene.AddMeshNode("axis_0", testing::GridMesh(4, 6, Eigen::Vector3f(0, 0, 0),
+                                                Eigen::Vector3f(0.2f, 0, 0),
+                                                Eigen::Vector3f(0, 0, 2.0f)));
+  scene.nodes[0].organ = OrganType::kBranch;
+  const int blade =
+      scene.AddMesh(testing::GridMesh(2, 2, Eigen::Vector3f(0, 0, 0),
+                                      Eigen::Vector3f(0.05f, 0, 0),
+                                      Eigen::Vector3f(0, 0.02f, 0)),
+                    -1, "blade");
+  for (int k = 0; k < 10000; ++k) {
+    SceneNode leaf;
+    leaf.name = "leaf_" + std::to_string(k);
+    leaf.parent = 0;
+    leaf.mesh = blade;
+    leaf.organ = k % 10 == 0 ? OrganType::kBud : OrganType::kLeaf;
+    leaf.transform.translation = Eigen::Vector3d(0.1, 0.0, 2.0 * k / 10000);
+    leaf.transform.rotation =
+        Eigen::AngleAxisd(0.001 * k, Eigen::Vector3d::UnitZ());
+    scene.AddNode(leaf);
+  }
+  ASSERT_TRUE(WriteScene(dir + "/tree.glb", scene).ok());
+  const CommandResult valid = testing::ValidateGltf(dir + "/tree.glb");
+  EXPECT_EQ(valid.exit_code, 0) << valid.output;
+  const nlohmann::json glb = InfoJson(dir + "/tree.glb");
+  EXPECT_EQ(glb["triangles"], 48 + 8 * 10000);
+  EXPECT_EQ(glb["instanced_triangles"], 48 + 8);
+  EXPECT_EQ(glb["meshes"], 2);
+  EXPECT_EQ(glb["organs"]["leaf"], 9000);
+  EXPECT_EQ(glb["organs"]["bud"], 1000);
+  EXPECT_EQ(glb["organs"]["branch"], 1);
+
+  // The OBJ written from the GLB as read back: faces counted from its lines.
+  Scene back;
+  ASSERT_TRUE(ReadScene(dir + "/tree.glb", &back).ok());
+  ASSERT_TRUE(WriteScene(dir + "/tree.obj", back).ok());
+  std::ifstream obj(dir + "/tree.obj");
+  long long faces = 0;
+  for (std::string line; std::getline(obj, line);)
+    faces += line.rfind("f ", 0) == 0;
+  EXPECT_EQ(faces, glb["triangles"].get<long long>());
+  const nlohmann::json expanded = InfoJson(dir + "/tree.obj");
+  EXPECT_EQ(expanded["triangles"], faces);
+  EXPECT_EQ(expanded["instanced_triangles"], faces);  // nothing shared in OBJ
 }
 
 TEST(InfoCommand, PlantFilesReportNodesAxesOrderLength) {

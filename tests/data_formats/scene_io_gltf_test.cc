@@ -70,7 +70,7 @@ TEST(SceneIoGltf, GlbPerNodeIsValidAndKeepsNamesMaterialsExtras) {
   EXPECT_EQ(json["nodes"][0]["name"], "axis_0");
   EXPECT_EQ(json["nodes"][1]["name"], "leaf_3");
   EXPECT_EQ(json["nodes"][2]["name"], "flower_1");
-  EXPECT_EQ(json["nodes"][0]["extras"]["organ"], "internode");
+  EXPECT_EQ(json["nodes"][0]["extras"]["organ"], "branch");
   EXPECT_EQ(json["nodes"][0]["extras"]["rank"], 7.0);
   EXPECT_EQ(json["nodes"][1]["extras"]["organ"], "leaf");
   EXPECT_EQ(json["nodes"][1]["extras"]["rank"], 3.0);
@@ -146,12 +146,10 @@ TEST(SceneIoGltf, LargeMeshUsesUint32Indices) {
   const std::string dir = TempDir("scene_io_glb_large");
   const std::string path = dir + "/large.glb";
   Scene scene;
-  SceneNode node;
-  node.name = "big";
   // 300 x 300 quads: 90,601 vertices > 65,535.
-  node.mesh = GridMesh(300, 300, Eigen::Vector3f(0, 0, 0),
-                       Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0));
-  scene.nodes.push_back(node);
+  scene.AddMeshNode(
+      "big", GridMesh(300, 300, Eigen::Vector3f(0, 0, 0),
+                      Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0)));
   ASSERT_TRUE(WriteScene(path, scene).ok());
   ExpectValid(path);
   nlohmann::json json;
@@ -206,7 +204,7 @@ TEST(SceneIoGltf, EmptySceneIsRefusedAndLeavesNoFile) {
 TEST(SceneIoGltf, BadMeshNamesTheNode) {
   const std::string dir = TempDir("scene_io_glb_bad");
   Scene scene = ThreeNodeScene();
-  scene.nodes[1].mesh.indices[4] = 1000;
+  scene.meshes[1].geometry.indices[4] = 1000;
   const Status status = WriteScene(dir + "/bad.glb", scene);
   EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
   EXPECT_NE(status.message().find("'leaf_3'"), std::string::npos)
@@ -251,12 +249,12 @@ void ExpectSameScene(const Scene& expected, const Scene& actual) {
   for (size_t k = 0; k < expected.nodes.size(); ++k) {
     SCOPED_TRACE(expected.nodes[k].name);
     EXPECT_EQ(expected.nodes[k].name, actual.nodes[k].name);
-    EXPECT_EQ(expected.nodes[k].material, actual.nodes[k].material);
+    EXPECT_EQ(expected.MaterialOf(k), actual.MaterialOf(k));
     EXPECT_EQ(expected.nodes[k].string_metadata,
               actual.nodes[k].string_metadata);
     EXPECT_EQ(expected.nodes[k].number_metadata,
               actual.nodes[k].number_metadata);
-    testing::ExpectSameMesh(expected.nodes[k].mesh, actual.nodes[k].mesh);
+    testing::ExpectSameMesh(expected.MeshOf(k), actual.MeshOf(k));
   }
   ASSERT_EQ(expected.materials.size(), actual.materials.size());
   for (size_t k = 0; k < expected.materials.size(); ++k) {
@@ -298,12 +296,12 @@ TEST(SceneIoGltf, MergedRoundTripGroupsByMaterial) {
   ASSERT_TRUE(ReadScene(path, &back).ok());
   // Primitives in material order: default (flower), bark (trunk), leaf.
   ASSERT_EQ(back.nodes.size(), 3u);
-  EXPECT_EQ(back.nodes[0].material, -1);
-  EXPECT_EQ(back.nodes[1].material, 0);
-  EXPECT_EQ(back.nodes[2].material, 1);
-  testing::ExpectSameMesh(scene.nodes[2].mesh, back.nodes[0].mesh);
-  testing::ExpectSameMesh(scene.nodes[0].mesh, back.nodes[1].mesh);
-  testing::ExpectSameMesh(scene.nodes[1].mesh, back.nodes[2].mesh);
+  EXPECT_EQ(back.MaterialOf(0), -1);
+  EXPECT_EQ(back.MaterialOf(1), 0);
+  EXPECT_EQ(back.MaterialOf(2), 1);
+  testing::ExpectSameMesh(scene.MeshOf(2), back.MeshOf(0));
+  testing::ExpectSameMesh(scene.MeshOf(0), back.MeshOf(1));
+  testing::ExpectSameMesh(scene.MeshOf(1), back.MeshOf(2));
   EXPECT_EQ(back.num_triangles(), scene.num_triangles());
 }
 
@@ -311,18 +309,16 @@ TEST(SceneIoGltf, LargeMeshRoundTrip) {
   const std::string dir = TempDir("scene_io_gltf_large_round_trip");
   const std::string path = dir + "/large.glb";
   Scene scene;
-  SceneNode node;
-  node.name = "big";
-  node.mesh = GridMesh(256, 300, Eigen::Vector3f(-1, -2, 0.5f),
-                       Eigen::Vector3f(2, 0, 0), Eigen::Vector3f(0, 0, 3));
-  scene.nodes.push_back(node);
+  scene.AddMeshNode(
+      "big", GridMesh(256, 300, Eigen::Vector3f(-1, -2, 0.5f),
+                      Eigen::Vector3f(2, 0, 0), Eigen::Vector3f(0, 0, 3)));
   ASSERT_GT(scene.num_vertices(), 65535);
   ASSERT_TRUE(WriteScene(path, scene).ok());
   ExpectValid(path);
   Scene back;
   ASSERT_TRUE(ReadScene(path, &back).ok());
   ASSERT_EQ(back.nodes.size(), 1u);
-  testing::ExpectSameMesh(scene.nodes[0].mesh, back.nodes[0].mesh);
+  testing::ExpectSameMesh(scene.MeshOf(0), back.MeshOf(0));
 }
 
 TEST(SceneIoGltf, ReadErrorsNameTheFile) {
@@ -365,12 +361,17 @@ TEST(SceneIoGltf, ReadsExternalBinAndNodeTransforms) {
   const Status status = ReadScene(dir + "/tree.gltf", &back);
   ASSERT_TRUE(status.ok()) << status.ToString();
   ASSERT_EQ(back.nodes.size(), 3u);
-  testing::ExpectSameMesh(scene.nodes[0].mesh, back.nodes[0].mesh);
-  // glTF translation (1, 2, 3) is plantkit (1, -3, 2).
-  const TriangleMesh& leaf = back.nodes[1].mesh;
-  ASSERT_EQ(leaf.num_vertices(), scene.nodes[1].mesh.num_vertices());
+  testing::ExpectSameMesh(scene.MeshOf(0), back.MeshOf(0));
+  // glTF translation (1, 2, 3) is plantkit (1, -3, 2): kept on the node, the
+  // mesh stays in the node's frame.
+  EXPECT_LE(
+      (back.nodes[1].transform.translation - Eigen::Vector3d(1, -3, 2)).norm(),
+      1e-12);
+  testing::ExpectSameMesh(scene.MeshOf(1), back.MeshOf(1));
+  const TriangleMesh leaf = back.WorldMesh(1, back.WorldTransforms());
+  ASSERT_EQ(leaf.num_vertices(), scene.MeshOf(1).num_vertices());
   for (int i = 0; i < leaf.num_vertices(); ++i) {
-    EXPECT_LE((leaf.positions[i] - scene.nodes[1].mesh.positions[i] -
+    EXPECT_LE((leaf.positions[i] - scene.MeshOf(1).positions[i] -
                Eigen::Vector3f(1, -3, 2))
                   .norm(),
               1e-5f);

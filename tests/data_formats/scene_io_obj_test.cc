@@ -71,11 +71,11 @@ TEST(SceneIoObj, RoundTrip) {
   for (size_t k = 0; k < 3; ++k) {
     SCOPED_TRACE(k);
     EXPECT_EQ(back.nodes[k].name, scene.nodes[k].name);
-    ExpectSameMesh(scene.nodes[k].mesh, back.nodes[k].mesh);
+    ExpectSameMesh(scene.MeshOf(k), back.MeshOf(k));
   }
-  EXPECT_EQ(back.nodes[0].material, 0);
-  EXPECT_EQ(back.nodes[1].material, 1);
-  EXPECT_EQ(back.nodes[2].material, 2);
+  EXPECT_EQ(back.MaterialOf(0), 0);
+  EXPECT_EQ(back.MaterialOf(1), 1);
+  EXPECT_EQ(back.MaterialOf(2), 2);
   EXPECT_EQ(back.materials[2].name, "default");
   for (int k = 0; k < 2; ++k) {
     EXPECT_EQ(back.materials[k].name, scene.materials[k].name);
@@ -90,7 +90,7 @@ TEST(SceneIoObj, NoMaterialsMeansNoMtl) {
   const std::string dir = TempDir("scene_io_obj_no_mtl");
   Scene scene = ThreeNodeScene();
   scene.materials.clear();
-  for (SceneNode& node : scene.nodes) node.material = -1;
+  for (SceneMesh& mesh : scene.meshes) mesh.material = -1;
   ASSERT_TRUE(WriteScene(dir + "/plain.obj", scene).ok());
   EXPECT_FALSE(std::filesystem::exists(dir + "/plain.mtl"));
   Scene back;
@@ -116,23 +116,23 @@ TEST(SceneIoObj, ParsesHandWrittenObj) {
   ASSERT_TRUE(status.ok()) << status.ToString();
   ASSERT_EQ(scene.nodes.size(), 2u);
   EXPECT_EQ(scene.nodes[0].name, "quad");
-  EXPECT_EQ(scene.nodes[0].mesh.num_vertices(), 4);
-  EXPECT_EQ(scene.nodes[0].mesh.num_triangles(), 2);
-  EXPECT_EQ(scene.nodes[0].mesh.indices,
+  EXPECT_EQ(scene.MeshOf(0).num_vertices(), 4);
+  EXPECT_EQ(scene.MeshOf(0).num_triangles(), 2);
+  EXPECT_EQ(scene.MeshOf(0).indices,
             (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
-  EXPECT_EQ(scene.nodes[0].material, -1);
-  EXPECT_TRUE(scene.nodes[0].mesh.uvs.empty());
+  EXPECT_EQ(scene.MaterialOf(0), -1);
+  EXPECT_TRUE(scene.MeshOf(0).uvs.empty());
   EXPECT_EQ(scene.nodes[1].name, "flip");
-  EXPECT_EQ(scene.nodes[1].material, 0);
+  EXPECT_EQ(scene.MaterialOf(1), 0);
   ASSERT_EQ(scene.materials.size(), 1u);
   EXPECT_EQ(scene.materials[0].name, "red");
-  ASSERT_EQ(scene.nodes[1].mesh.num_vertices(), 3);
+  ASSERT_EQ(scene.MeshOf(1).num_vertices(), 3);
   // Vertices in the order of their `v` lines: v1, v2, v3; the face is
   // v1 v3 v2.
-  EXPECT_EQ(scene.nodes[1].mesh.positions[1], Eigen::Vector3f(1, 0, 0));
-  EXPECT_EQ(scene.nodes[1].mesh.positions[2], Eigen::Vector3f(1, 1, 0));
-  EXPECT_EQ(scene.nodes[1].mesh.indices, (std::vector<std::uint32_t>{0, 2, 1}));
-  EXPECT_EQ(scene.nodes[1].mesh.normals[0], Eigen::Vector3f(0, 0, -1));
+  EXPECT_EQ(scene.MeshOf(1).positions[1], Eigen::Vector3f(1, 0, 0));
+  EXPECT_EQ(scene.MeshOf(1).positions[2], Eigen::Vector3f(1, 1, 0));
+  EXPECT_EQ(scene.MeshOf(1).indices, (std::vector<std::uint32_t>{0, 2, 1}));
+  EXPECT_EQ(scene.MeshOf(1).normals[0], Eigen::Vector3f(0, 0, -1));
 }
 
 TEST(SceneIoObj, ErrorsNameFileAndLine) {

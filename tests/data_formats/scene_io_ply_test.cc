@@ -62,7 +62,7 @@ TEST(SceneIoPly, BinaryAndAsciiRoundTrip) {
     const Status status = ReadScene(path, &back);
     ASSERT_TRUE(status.ok()) << status.ToString();
     ASSERT_EQ(back.nodes.size(), 1u);
-    ExpectSameMesh(merged, back.nodes[0].mesh);
+    ExpectSameMesh(merged, back.MeshOf(0));
     std::vector<PlyElementInfo> elements;
     ASSERT_TRUE(ReadPlyHeader(path, &elements).ok());
     ASSERT_EQ(elements.size(), 2u);
@@ -87,9 +87,9 @@ TEST(SceneIoPly, ParsesQuadsSkipsOtherElementsAndBigEndian) {
   ASSERT_TRUE(status.ok()) << status.ToString();
   ASSERT_EQ(scene.nodes.size(), 1u);
   EXPECT_EQ(scene.nodes[0].name, "quad");
-  EXPECT_EQ(scene.nodes[0].mesh.indices,
+  EXPECT_EQ(scene.MeshOf(0).indices,
             (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
-  EXPECT_TRUE(scene.nodes[0].mesh.normals.empty());
+  EXPECT_TRUE(scene.MeshOf(0).normals.empty());
 
   // The same triangle, big endian floats and ushort indices.
   std::string be =
@@ -110,10 +110,9 @@ TEST(SceneIoPly, ParsesQuadsSkipsOtherElementsAndBigEndian) {
   Scene scene_be;
   status = ParsePly(be, "be.ply", &scene_be);
   ASSERT_TRUE(status.ok()) << status.ToString();
-  ASSERT_EQ(scene_be.nodes[0].mesh.num_vertices(), 3);
-  EXPECT_EQ(scene_be.nodes[0].mesh.positions[2], Eigen::Vector3f(0, 3, 0.5f));
-  EXPECT_EQ(scene_be.nodes[0].mesh.indices,
-            (std::vector<std::uint32_t>{0, 1, 2}));
+  ASSERT_EQ(scene_be.MeshOf(0).num_vertices(), 3);
+  EXPECT_EQ(scene_be.MeshOf(0).positions[2], Eigen::Vector3f(0, 3, 0.5f));
+  EXPECT_EQ(scene_be.MeshOf(0).indices, (std::vector<std::uint32_t>{0, 1, 2}));
 }
 
 TEST(SceneIoPly, ErrorsNameFileAndLine) {

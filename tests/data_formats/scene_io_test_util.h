@@ -65,27 +65,29 @@ inline Scene ThreeNodeScene() {
 
   SceneNode trunk;
   trunk.name = "axis_0";
-  trunk.mesh =
+  trunk.mesh = scene.AddMesh(
       GridMesh(4, 6, Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.2f, 0, 0),
-               Eigen::Vector3f(0, 0, 2.0f));  // normal -Y
-  trunk.material = 0;
-  trunk.string_metadata = {{"organ", "internode"}, {"branch_type", "trunk"}};
+               Eigen::Vector3f(0, 0, 2.0f)),  // normal -Y
+      0, "axis_0");
+  trunk.organ = OrganType::kBranch;
+  trunk.string_metadata = {{"branch_type", "trunk"}};
   trunk.number_metadata = {{"order", 0}, {"rank", 7}};
   SceneNode leaf_node;
   leaf_node.name = "leaf_3";
-  leaf_node.mesh = GridMesh(2, 2, Eigen::Vector3f(0.2f, 0.1f, 1.5f),
-                            Eigen::Vector3f(0.1f, 0, 0),
-                            Eigen::Vector3f(0, 0.05f, 0));  // normal +Z
-  leaf_node.material = 1;
-  leaf_node.string_metadata = {{"organ", "leaf"}};
+  leaf_node.mesh =
+      scene.AddMesh(GridMesh(2, 2, Eigen::Vector3f(0.2f, 0.1f, 1.5f),
+                             Eigen::Vector3f(0.1f, 0, 0),
+                             Eigen::Vector3f(0, 0.05f, 0)),  // normal +Z
+                    1, "leaf_3");
+  leaf_node.organ = OrganType::kLeaf;
   leaf_node.number_metadata = {{"rank", 3},
                                {"inclination_rad", 0.7853981633974483}};
   SceneNode flower;
   flower.name = "flower_1";
-  flower.mesh =
+  flower.mesh = scene.AddMesh(
       GridMesh(1, 2, Eigen::Vector3f(-0.1f, -0.1f, 1.9f),
-               Eigen::Vector3f(0.05f, 0, 0), Eigen::Vector3f(0, 0, 0.05f));
-  flower.material = -1;
+               Eigen::Vector3f(0.05f, 0, 0), Eigen::Vector3f(0, 0, 0.05f)),
+      -1, "flower_1");
   scene.nodes = {trunk, leaf_node, flower};
   scene.metadata = {{"species", "Malus domestica"}, {"source", "unit test"}};
   return scene;

@@ -20,7 +20,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     __builtin_trap();
   }
   for (const plantkit::SceneNode& node : scene.nodes) {
-    const plantkit::TriangleMesh& mesh = node.mesh;
+    if (node.mesh < 0 || node.mesh >= static_cast<int>(scene.meshes.size()) ||
+        node.parent != -1) {
+      __builtin_trap();
+    }
+  }
+  for (const plantkit::SceneMesh& scene_mesh : scene.meshes) {
+    const plantkit::TriangleMesh& mesh = scene_mesh.geometry;
     const size_t n = mesh.positions.size();
     if (mesh.indices.size() % 3 != 0) __builtin_trap();
     for (std::uint32_t i : mesh.indices) {
@@ -28,8 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     if (!mesh.normals.empty() && mesh.normals.size() != n) __builtin_trap();
     if (!mesh.uvs.empty() && mesh.uvs.size() != n) __builtin_trap();
-    if (node.material < -1 ||
-        node.material >= static_cast<int>(scene.materials.size())) {
+    if (scene_mesh.material < -1 ||
+        scene_mesh.material >= static_cast<int>(scene.materials.size())) {
       __builtin_trap();
     }
   }

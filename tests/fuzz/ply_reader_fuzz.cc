@@ -11,8 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   plantkit::Scene scene;
   if (!plantkit::ParsePly(bytes, "fuzz.ply", &scene).ok()) return 0;
-  if (scene.nodes.size() != 1) __builtin_trap();
-  const plantkit::TriangleMesh& mesh = scene.nodes[0].mesh;
+  if (scene.nodes.size() != 1 || scene.meshes.size() != 1) __builtin_trap();
+  const plantkit::TriangleMesh& mesh = scene.MeshOf(0);
   const size_t n = mesh.positions.size();
   if (mesh.indices.size() % 3 != 0) __builtin_trap();
   for (std::uint32_t i : mesh.indices) {

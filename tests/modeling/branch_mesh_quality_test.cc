@@ -95,15 +95,14 @@ TEST(BranchMeshQuality, DenseJitteredNodesDoNotFoldTheTube) {
     const BSplineCurve curve = BSplineCurve::Through(nodes);
     int folds = 0;
     for (int i = 0; i + 1 < 240; ++i) {
-      const double u0 = curve.parameter(i / 4) +
-                        (curve.parameter(i / 4 + 1) - curve.parameter(i / 4)) *
-                            (i % 4) / 4.0;
+      const double u0 =
+          curve.parameter(i / 4) +
+          (curve.parameter(i / 4 + 1) - curve.parameter(i / 4)) * (i % 4) / 4.0;
       const int k = (i + 1) / 4;
-      const double u1 =
-          k >= 60 ? 1.0
-                  : curve.parameter(k) +
-                        (curve.parameter(k + 1) - curve.parameter(k)) *
-                            ((i + 1) % 4) / 4.0;
+      const double u1 = k >= 60 ? 1.0
+                                : curve.parameter(k) + (curve.parameter(k + 1) -
+                                                        curve.parameter(k)) *
+                                                           ((i + 1) % 4) / 4.0;
       const Eigen::Vector3d a = curve.Evaluate(u0), b = curve.Evaluate(u1);
       const Eigen::Vector3d ta = curve.Tangent(u0), tb = curve.Tangent(u1);
       const double sin_angle = ta.cross(tb).norm();
@@ -123,7 +122,7 @@ TEST(BranchMeshQuality, DenseJitteredNodesDoNotFoldTheTube) {
         BuildBranchMesh(g, DefaultAppleSpecies(), o, &scene, &summary).ok());
     ASSERT_EQ(scene.nodes.size(), 1u);
     const std::vector<Ring> rings =
-        RingsOf(scene.nodes[0].mesh, 16, 60 * o.vertical_division + 1);
+        RingsOf(scene.MeshOf(0), 16, 60 * o.vertical_division + 1);
     EXPECT_EQ(CrossingPairs(rings), 0) << ToString(posture);
   }
 }
@@ -141,7 +140,7 @@ TEST(BranchMeshQuality, DenseNodesDoNotCorrugateLongOnesStillBulge) {
     EXPECT_TRUE(
         BuildBranchMesh(g, DefaultAppleSpecies(), o, &scene, nullptr).ok());
     const std::vector<Ring> rings =
-        RingsOf(scene.nodes[0].mesh, o.horizon_division, 20 * 4 + 1);
+        RingsOf(scene.MeshOf(0), o.horizon_division, 20 * 4 + 1);
     double lo = 1e9, hi = 0.0;
     for (size_t i = 4; i + 4 < rings.size(); ++i) {  // interior nodes
       const double r = (rings[i].points[0] - rings[i].center).norm();
@@ -176,7 +175,7 @@ TEST(BranchMeshQuality, ZeroLengthEdgesMergeAndZeroLengthAxesMakeNothing) {
   EXPECT_EQ(summary.num_skipped_axes, 1);
   ASSERT_EQ(scene.nodes.size(), 1u);
   // The duplicate node is merged: 2 internodes, not 3.
-  EXPECT_EQ(scene.nodes[0].mesh.num_triangles(),
+  EXPECT_EQ(scene.MeshOf(0).num_triangles(),
             BranchTubeTriangleCount(o, 2, true));
 }
 
@@ -212,9 +211,9 @@ TEST(BranchMeshQuality, EveryAxisIsClosedAndItsBaseHidesInTheBearer) {
   ASSERT_EQ(scene.nodes.size(), 2u);
   // Closed cylinders: the volume of their 24-gon prisms.
   const double polygon = 12.0 * std::sin(2.0 * kPi / 24.0);
-  EXPECT_NEAR(Volume(scene.nodes[0].mesh), polygon * 0.03 * 0.03 * 1.2, 1e-6);
+  EXPECT_NEAR(Volume(scene.MeshOf(0)), polygon * 0.03 * 0.03 * 1.2, 1e-6);
   // The lateral runs from the trunk's axis (its insertion node) to its tip.
-  const TriangleMesh& lateral = scene.nodes[1].mesh;
+  const TriangleMesh& lateral = scene.MeshOf(1);
   EXPECT_EQ(lateral.num_triangles(), BranchTubeTriangleCount(o, 2, true));
   EXPECT_NEAR(Volume(lateral), polygon * 0.01 * 0.01 * 0.8, 1e-7);
   // Its base cap (centre and rim, the first h + 1 vertices) lies inside the
@@ -227,7 +226,7 @@ TEST(BranchMeshQuality, EveryAxisIsClosedAndItsBaseHidesInTheBearer) {
   Scene open;
   ASSERT_TRUE(
       BuildBranchMesh(g, DefaultAppleSpecies(), o, &open, nullptr).ok());
-  EXPECT_EQ(open.nodes[1].mesh.num_triangles(),
+  EXPECT_EQ(open.MeshOf(1).num_triangles(),
             BranchTubeTriangleCount(o, 2, false));
 }
 

@@ -145,7 +145,7 @@ TEST(BranchMeshTest, TriangleCountsFollowTheDivisions) {
                               DefaultAppleSpecies(), o, &scene, &summary)
                   .ok());
   ASSERT_EQ(scene.nodes.size(), 1u);
-  EXPECT_EQ(scene.nodes[0].mesh.num_triangles(), 6 * 12 + 6 + 6);
+  EXPECT_EQ(scene.MeshOf(0).num_triangles(), 6 * 12 + 6 + 6);
   EXPECT_EQ(BranchTubeTriangleCount(o, 3, true), 84);
   // Cuspidal: the last band becomes a fan of 6 triangles to the apex.
   o.tip = TipPosture::kCuspidal;
@@ -153,7 +153,7 @@ TEST(BranchMeshTest, TriangleCountsFollowTheDivisions) {
   ASSERT_TRUE(BuildBranchMesh(StraightTrunk(3, 1.0, 0.05),
                               DefaultAppleSpecies(), o, &scene, &summary)
                   .ok());
-  EXPECT_EQ(scene.nodes[0].mesh.num_triangles(), 5 * 12 + 6 + 6);
+  EXPECT_EQ(scene.MeshOf(0).num_triangles(), 5 * 12 + 6 + 6);
   EXPECT_EQ(summary.num_triangles, 5 * 12 + 6 + 6);
 }
 
@@ -181,7 +181,7 @@ TEST(BranchMeshTest, EveryAxisTubeHasTheFormulaCount) {
       int expected = tip == TipPosture::kOblique ? 2 * h * (rings - 1) + h
                                                  : 2 * h * (rings - 2) + h;
       expected += h;  // every base is capped (the trunk's and branches')
-      EXPECT_EQ(scene.nodes[a].mesh.num_triangles(), expected) << a;
+      EXPECT_EQ(scene.MeshOf(a).num_triangles(), expected) << a;
       total += expected;
     }
     EXPECT_EQ(summary.num_triangles, total);
@@ -204,7 +204,7 @@ TEST(BranchMeshTest, EveryAxisIsClosedUnlessBranchBasesAreLeftOpen) {
           BuildBranchMesh(g, DefaultAppleSpecies(), o, &scene, &summary).ok());
       for (size_t a = 0; a < scene.nodes.size(); ++a) {
         int boundary = 0;
-        for (const auto& [edge, n] : EdgeUses(scene.nodes[a].mesh)) {
+        for (const auto& [edge, n] : EdgeUses(scene.MeshOf(a))) {
           EXPECT_LE(n, 2) << "non-manifold edge in axis " << a;
           if (n == 1) ++boundary;
         }
@@ -217,13 +217,13 @@ TEST(BranchMeshTest, EveryAxisIsClosedUnlessBranchBasesAreLeftOpen) {
           BuildBranchMesh(g, DefaultAppleSpecies(), o, &open, nullptr).ok());
       for (size_t a = 0; a < open.nodes.size(); ++a) {
         int boundary = 0;
-        for (const auto& [edge, n] : EdgeUses(open.nodes[a].mesh))
+        for (const auto& [edge, n] : EdgeUses(open.MeshOf(a)))
           boundary += n == 1;
         // Without branch base caps a branch is open only at its base ring.
         EXPECT_EQ(boundary, a == 0 ? 0 : 9) << "axis " << a;
       }
       if (tip == TipPosture::kOblique) {
-        EXPECT_GT(SignedVolume(scene.nodes[0].mesh), 0.0);
+        EXPECT_GT(SignedVolume(scene.MeshOf(0)), 0.0);
       }
     }
   }
@@ -243,7 +243,7 @@ TEST(BranchMeshTest, StraightCylinderVolumeAndOutwardNormals) {
   ASSERT_TRUE(BuildBranchMesh(StraightTrunk(4, length, r),
                               DefaultAppleSpecies(), o, &scene, &summary)
                   .ok());
-  const TriangleMesh& m = scene.nodes[0].mesh;
+  const TriangleMesh& m = scene.MeshOf(0);
   const double expected = 0.5 * h * std::sin(2 * kPi / h) * r * r * length;
   EXPECT_NEAR(SignedVolume(m), expected, 1e-6 * expected);
   ASSERT_EQ(m.normals.size(), m.positions.size());
@@ -275,7 +275,7 @@ TEST(BranchMeshTest, VertexNormalsAgreeWithFaceOrientation) {
         BuildBranchMesh(SmallTree(), DefaultAppleSpecies(), o, &scene, &summary)
             .ok());
     for (const SceneNode& node : scene.nodes) {
-      const TriangleMesh& m = node.mesh;
+      const TriangleMesh& m = scene.meshes[node.mesh].geometry;
       for (int t = 0; t < m.num_triangles(); ++t) {
         const Eigen::Vector3f a = m.positions[m.indices[3 * t]];
         const Eigen::Vector3f b = m.positions[m.indices[3 * t + 1]];
@@ -307,7 +307,7 @@ TEST(BranchMeshTest, BentNormalsPointAwayFromTheAxisCurve) {
   const BSplineCurve curve = BSplineCurve::Through(pts);
   std::vector<Eigen::Vector3d> samples;
   for (int i = 0; i <= 4000; ++i) samples.push_back(curve.Evaluate(i / 4000.0));
-  const TriangleMesh& m = scene.nodes[0].mesh;
+  const TriangleMesh& m = scene.MeshOf(0);
   const int h = 8;
   const int side_begin = 1 + h;  // after the base cap
   const int rings = 5 * 4 + 1;
@@ -336,7 +336,7 @@ TEST(BranchMeshTest, ChildBaseStartsInsideItsParent) {
   ASSERT_TRUE(
       BuildBranchMesh(g, DefaultAppleSpecies(), o, &scene, &summary).ok());
   for (size_t a = 1; a < axes.size(); ++a) {
-    const TriangleMesh& m = scene.nodes[a].mesh;
+    const TriangleMesh& m = scene.MeshOf(a);
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (int j = 0; j < 12; ++j) centre += m.positions[j].cast<double>();
     centre /= 12;
@@ -372,7 +372,7 @@ TEST(BranchMeshTest, TextureCoordinatesTilingAndRepeat) {
     ASSERT_TRUE(BuildBranchMesh(StraightTrunk(5, length, 0.03), species, o,
                                 &scene, &summary)
                     .ok());
-    const TriangleMesh& m = scene.nodes[0].mesh;
+    const TriangleMesh& m = scene.MeshOf(0);
     ASSERT_EQ(m.uvs.size(), m.positions.size());
     const int rings = 5 * 4 + 1;
     for (int i = 0; i < rings * 9; ++i) {
@@ -397,7 +397,7 @@ TEST(BranchMeshTest, NodeBulgeEnlargesTheNodeRing) {
   ASSERT_TRUE(BuildBranchMesh(StraightTrunk(2, 1.0, r), DefaultAppleSpecies(),
                               o, &scene, &summary)
                   .ok());
-  const TriangleMesh& m = scene.nodes[0].mesh;
+  const TriangleMesh& m = scene.MeshOf(0);
   for (int ring = 0; ring < 9; ++ring) {
     const Eigen::Vector3f p = m.positions[ring * 7];
     const double radial = std::hypot(p.x(), p.y());
@@ -415,7 +415,7 @@ TEST(BranchMeshTest, CuspidalTipEndsAtTheTipNode) {
   ASSERT_TRUE(BuildBranchMesh(StraightTrunk(2, 1.0, 0.05),
                               DefaultAppleSpecies(), o, &scene, &summary)
                   .ok());
-  const TriangleMesh& m = scene.nodes[0].mesh;
+  const TriangleMesh& m = scene.MeshOf(0);
   float top = -1;
   int at_top = 0;
   for (const Eigen::Vector3f& p : m.positions) top = std::max(top, p.z());
@@ -442,17 +442,19 @@ TEST(BranchMeshTest, SceneNodesCarryMetadataAndMaterials) {
   for (size_t a = 0; a < axes.size(); ++a) {
     const SceneNode& n = scene.nodes[a];
     EXPECT_EQ(n.name, "axis_" + std::to_string(a));
-    EXPECT_EQ(n.string_metadata.at("organ"), "branch");
+    EXPECT_EQ(n.organ, OrganType::kBranch);
+    EXPECT_EQ(n.parent, -1);
     EXPECT_EQ(n.string_metadata.at("branch_type"),
               ToString(axes[a].branch_type));
     EXPECT_EQ(n.number_metadata.at("order"), axes[a].order);
     EXPECT_EQ(n.number_metadata.at("axis_id"), a);
-    ASSERT_GE(n.material, 0);
-    const Material& mat = scene.materials[n.material];
+    const int material = scene.MaterialOf(static_cast<int>(a));
+    ASSERT_GE(material, 0);
+    const Material& mat = scene.materials[material];
     EXPECT_EQ(mat.name, "bark_" + ToString(axes[a].branch_type));
     EXPECT_EQ(mat.base_color,
               species.FindBranchType(axes[a].branch_type)->color);
-    materials.insert(n.material);
+    materials.insert(material);
   }
   EXPECT_EQ(materials.size(), 3u);  // trunk, main branch, lateral branch
   EXPECT_EQ(scene.materials.size(), 3u);
@@ -470,7 +472,7 @@ TEST(BranchMeshTest, MergedHasOneNodeWithEveryTriangle) {
   ASSERT_EQ(merged.nodes.size(), 1u);
   EXPECT_EQ(merged.nodes[0].name, "branches");
   const TriangleMesh a = per_axis.Merged();
-  const TriangleMesh& b = merged.nodes[0].mesh;
+  const TriangleMesh& b = merged.MeshOf(0);
   EXPECT_EQ(a.num_triangles(), b.num_triangles());
   ASSERT_EQ(a.positions.size(), b.positions.size());
   EXPECT_EQ(a.indices, b.indices);
@@ -492,8 +494,8 @@ TEST(BranchMeshTest, OutputIsDeterministic) {
           .ok());
   ASSERT_EQ(a.nodes.size(), b.nodes.size());
   for (size_t i = 0; i < a.nodes.size(); ++i) {
-    const TriangleMesh& x = a.nodes[i].mesh;
-    const TriangleMesh& y = b.nodes[i].mesh;
+    const TriangleMesh& x = a.MeshOf(i);
+    const TriangleMesh& y = b.MeshOf(i);
     ASSERT_EQ(x.positions.size(), y.positions.size());
     EXPECT_EQ(0, std::memcmp(x.positions.data(), y.positions.data(),
                              x.positions.size() * sizeof(Eigen::Vector3f)));

@@ -13,19 +13,37 @@
 // the image (OpenGL, OBJ, PLY). glTF puts it at the top left, so the glTF
 // writer stores (u, 1 - v) and the reader undoes it.
 //
+// Hierarchy and instancing (scene.h). glTF keeps both: one glTF mesh per
+// mesh of the pool that has triangles, referenced by every node that draws
+// it; one glTF node per SceneNode with its name, local transform (TRS),
+// children and `extras` (the metadata, plus `organ` from the typed tag). With
+// SceneWriteOptions::gpu_instancing, organ nodes without children that share
+// a mesh and a parent become one glTF node with the EXT_mesh_gpu_instancing
+// extension (per-instance TRANSLATION, ROTATION, SCALE): fewer draw calls,
+// but the per-organ names and extras of those nodes are not kept. OBJ and PLY
+// have neither, so their writers expand instances: every node's mesh is
+// written in scene coordinates, once per node.
+//
 // What each format keeps:
 //   .glb   one self-contained binary file (the default choice).
 //   .gltf  JSON with the buffer embedded as a base64 data URI: one file, so it
 //          is written all or nothing like every other output; prefer .glb for
 //          large meshes (base64 costs a third more bytes).
-//   Both keep node names, materials (PBR metallic-roughness), node metadata as
-//   node `extras` (three.js `userData`) and scene metadata as scene `extras`.
-//   .obj   `o` per node, `v`/`vt`/`vn`, `usemtl`; materials go to a `.mtl`
-//          beside it (same stem) with Kd/d and the PBR extension Pr/Pm.
-//          Metadata is not kept; whitespace in material names becomes '_';
-//          nodes without a material use an MTL material named "default"
-//          (read back as a material of that name). The reader numbers each
-//          node's vertices in the order of their `v` lines.
+//   Both keep node names, the hierarchy and transforms, shared meshes,
+//   materials (PBR metallic-roughness), node metadata as node `extras`
+//   (three.js `userData`) and scene metadata as scene `extras`. The reader
+//   fills Scene the same way: one SceneMesh per (glTF mesh, triangle
+//   primitive), read once however many nodes use it; a glTF mesh with k > 1
+//   primitives gives its node the first and k - 1 child nodes "<name>_<p>"
+//   for the others; an EXT_mesh_gpu_instancing node gets one child node per
+//   instance, "<name>_<i>". Node `matrix` must be a TRS (as glTF requires).
+//   .obj   `o` per node with a mesh, `v`/`vt`/`vn`, `usemtl`; materials go to
+//          a `.mtl` beside it (same stem) with Kd/d and the PBR extension
+//          Pr/Pm. Metadata and hierarchy are not kept; whitespace in material
+//          names becomes '_'; meshes without a material use an MTL material
+//          named "default" (read back as a material of that name). The reader
+//          makes one root node and one mesh per `o` (or per material change),
+//          numbering vertices in the order of their `v` lines.
 //   .ply   one merged mesh (node names, materials and metadata are not kept).
 //
 // Scenes with no triangle at all are refused (kInvalidInput) by every writer:
@@ -46,11 +64,13 @@ namespace plantkit {
 
 /// How a glTF/GLB file maps SceneNodes to glTF nodes.
 enum class GltfNodeLayout {
-  /// One named glTF node (and mesh) per SceneNode, metadata in its `extras`;
-  /// what the viewer needs to pick organs.
+  /// One named glTF node per SceneNode (hierarchy, transforms and metadata in
+  /// `extras` kept), one glTF mesh per pool mesh shared by its nodes; what the
+  /// viewer needs to pick organs.
   kNodePerSceneNode,
-  /// One glTF node holding one mesh with one primitive per material: fewest
-  /// draw calls. Node names and metadata are lost.
+  /// One glTF node holding one mesh with one primitive per material, every
+  /// instance expanded in scene coordinates: fewest draw calls. Node names,
+  /// hierarchy and metadata are lost.
   kMerged,
 };
 const char* ToString(GltfNodeLayout layout);
@@ -65,6 +85,9 @@ bool FromString(const std::string& text, PlyEncoding* encoding);
 struct SceneWriteOptions {
   /// glTF/GLB only.
   GltfNodeLayout gltf_layout = GltfNodeLayout::kNodePerSceneNode;
+  /// glTF/GLB with kNodePerSceneNode only: EXT_mesh_gpu_instancing for
+  /// childless nodes sharing a mesh and a parent (see above).
+  bool gpu_instancing = false;
   /// .gltf only: indented JSON (bigger, for reading by eye).
   bool pretty_json = false;
   /// .ply only. Binary is what MeshLab and CloudCompare load fastest.
@@ -81,8 +104,10 @@ struct SceneWriteOptions {
 
 /// Writes `scene` to `path`; the format follows the extension (.glb, .gltf,
 /// .obj, .ply, any case). Errors: kInvalidInput for an unknown extension, bad
-/// options, an empty scene or an inconsistent mesh (index out of range,
-/// attribute count, non-finite position), naming the node; kIoError when the
+/// options, an empty scene, an inconsistent mesh (index out of range,
+/// attribute count, non-finite position), naming the mesh, or a node whose
+/// mesh or parent index is out of range or whose transform is not finite, not
+/// unit or has a zero scale, naming the node; kIoError when the
 /// file cannot be written. Normals are normalized on output; a zero normal
 /// becomes +Z.
 Status WriteScene(const std::string& path,
@@ -91,9 +116,10 @@ Status WriteScene(const std::string& path,
 
 /// Reads a .glb, .gltf, .obj (with the .mtl files it names, looked up beside
 /// it) or .ply (ascii, binary little or big endian; vertex + face elements)
-/// into `scene` (replaced), converting to the plantkit frame. glTF node
-/// transforms are applied to the vertices; polygons are split into triangle
-/// fans. Errors name the file (and the line for OBJ and ascii PLY).
+/// into `scene` (replaced), converting to the plantkit frame. glTF nodes keep
+/// their hierarchy and transforms (Scene::Merged gives the geometry in scene
+/// coordinates); polygons are split into triangle fans. Errors name the file
+/// (and the line for OBJ and ascii PLY).
 Status ReadScene(const std::string& path, Scene* scene);
 
 /// OBJ from memory (what ReadScene and the fuzz target use). `source` names
@@ -114,7 +140,7 @@ Status ParseMtl(const std::string& text,
 /// PLY from memory (ascii, binary_little_endian or binary_big_endian). Vertex
 /// x y z, optional nx ny nz and texture_u texture_v (or s t, or u v); face
 /// vertex_indices (or vertex_index). Other elements are skipped. The result is
-/// one SceneNode named after `source`'s stem.
+/// one SceneNode and one SceneMesh named after `source`'s stem.
 Status ParsePly(const std::string& bytes,
                 const std::string& source,
                 Scene* scene);

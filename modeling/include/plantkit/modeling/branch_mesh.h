@@ -116,10 +116,11 @@ long long BranchTubeTriangleCount(const BranchMeshOptions& options,
 /// radius is interpolated linearly between node radii (the insertion point
 /// takes the radius of the axis' first node) and swollen at nodes by
 /// convex_ratio. Normals are per vertex (analytic normals of the swept tube);
-/// triangles are counter-clockwise seen from outside. Scene nodes are named
-/// "axis_<i>" (i = index in PlantGraph::Axes()) with metadata organ="branch",
-/// branch_type, order, axis_id, and one material per branch type ("bark_" +
-/// type name, colour from the species); with `merged` there is one node
+/// triangles are counter-clockwise seen from outside. Scene nodes are root
+/// nodes named "axis_<i>" (i = index in PlantGraph::Axes()), each drawing its
+/// own mesh (same name), tagged OrganType::kBranch with metadata branch_type,
+/// order, axis_id, and one material per branch type ("bark_" + type name,
+/// colour from the species); with `merged` there is one node and mesh
 /// "branches" with the trunk's material. Output is deterministic.
 ///
 /// Georeferenced plants (a root beyond 1 km of the origin, e.g. UTM
