@@ -7,3 +7,7 @@ plantkit_add_library(NAME geometry
   DEPS plantkit::data_formats Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::LZ4)
 target_include_directories(plantkit_geometry SYSTEM PRIVATE ${PLANTKIT_FLANN_INCLUDE_DIR})
+# Ray queries: Embree and CGAL's AABB tree, both private to ray_query.cc.
+find_package(embree 3 REQUIRED)
+find_package(CGAL REQUIRED)
+target_link_libraries(plantkit_geometry PRIVATE embree CGAL::CGAL)

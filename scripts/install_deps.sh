@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(
   build-essential cmake pkg-config git
-  libeigen3-dev libceres-dev libpcl-dev libflann-dev liblz4-dev libcgal-dev libtinygltf-dev
+  libeigen3-dev libceres-dev libpcl-dev libflann-dev liblz4-dev libcgal-dev libembree-dev libtinygltf-dev
   libusb-1.0-0-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtinyxml2-dev clang-14 libclang-rt-14-dev python3 python3-numpy python3-scipy
 )
