@@ -8,6 +8,7 @@
 // Arguments: engine (0 Embree, 1 CGAL), leaves.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
 #include <random>
 
 #include "plantkit/geometry/ray_query.h"

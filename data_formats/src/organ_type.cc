@@ -1,27 +1,25 @@
 #include "plantkit/data_formats/organ_type.h"
 
+#include "plantkit/data_formats/enum_names.h"
+
 namespace plantkit {
 namespace {
 
-constexpr const char* kNames[] = {"none",   "branch", "leaf", "bud",
-                                  "flower", "fruit",  "other"};
-constexpr int kCount = sizeof(kNames) / sizeof(kNames[0]);
+constexpr EnumName<OrganType> kOrganNames[] = {
+    {OrganType::kNone, "none"},     {OrganType::kBranch, "branch"},
+    {OrganType::kLeaf, "leaf"},     {OrganType::kBud, "bud"},
+    {OrganType::kFlower, "flower"}, {OrganType::kFruit, "fruit"},
+    {OrganType::kOther, "other"},
+};
 
 }  // namespace
 
 const char* ToString(OrganType type) {
-  const int k = static_cast<int>(type);
-  return k >= 0 && k < kCount ? kNames[k] : "other";
+  return NameOf(kOrganNames, type, "other");
 }
 
 bool FromString(const std::string& name, OrganType* type) {
-  for (int k = 0; k < kCount; ++k) {
-    if (name == kNames[k]) {
-      *type = static_cast<OrganType>(k);
-      return true;
-    }
-  }
-  return false;
+  return ValueOf(kOrganNames, name, type);
 }
 
 }  // namespace plantkit
