@@ -98,7 +98,7 @@ TEST(FlowerModel, WhorlsSitInOrderOnTheReceptacle) {
       continue;
     // The lowest vertex is near the organ's base.
     double r = 1e9;
-    for (const Eigen::Vector3f& p : node.mesh.positions)
+    for (const Eigen::Vector3f& p : scene.meshes[node.mesh].geometry.positions)
       r = std::min<double>(r, std::hypot(p.x(), p.y()));
     base_radius[organ] = std::max(base_radius[organ], r);
   }
@@ -116,9 +116,12 @@ TEST(FlowerModel, NodesAreNamedAndTagged) {
     EXPECT_TRUE(node.string_metadata.count("organ"));
     EXPECT_TRUE(node.number_metadata.count("whorl"));
     EXPECT_TRUE(node.number_metadata.count("index"));
-    EXPECT_GE(node.material, 0);
-    EXPECT_EQ(node.mesh.uvs.size(), node.mesh.positions.size()) << node.name;
-    EXPECT_EQ(node.mesh.normals.size(), node.mesh.positions.size())
+    EXPECT_GE(scene.meshes[node.mesh].material, 0);
+    EXPECT_EQ(scene.meshes[node.mesh].geometry.uvs.size(),
+              scene.meshes[node.mesh].geometry.positions.size())
+        << node.name;
+    EXPECT_EQ(scene.meshes[node.mesh].geometry.normals.size(),
+              scene.meshes[node.mesh].geometry.positions.size())
         << node.name;
   }
   EXPECT_TRUE(names.count("sepal_w0_0"));
@@ -146,7 +149,7 @@ TEST(FlowerModel, ConnateCorollaIsOneWatertightTube) {
   EXPECT_EQ(corolla->number_metadata.at("count"), 5.0);
   // Boundary edges (used by one triangle) exist only at the base ring and
   // above the tube (the free lobes): the tube itself has no seam.
-  const TriangleMesh& m = corolla->mesh;
+  const TriangleMesh& m = scene.meshes[corolla->mesh].geometry;
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
   for (size_t t = 0; t < m.indices.size(); t += 3) {
     for (int k = 0; k < 3; ++k) {
@@ -212,11 +215,11 @@ TEST(FlowerModel, AdnateStamensStartOnTheirPetal) {
       Eigen::Vector3d base = Eigen::Vector3d::Zero();
       const int sides = options.resolution.stamen_sides;
       for (int k = 0; k <= sides; ++k)
-        base += f->mesh.positions[k].cast<double>();
+        base += scene.meshes[f->mesh].geometry.positions[k].cast<double>();
       base /= sides + 1;
       double distance = 1e9;
       for (const SceneNode* p : petals) {
-        const TriangleMesh& m = p->mesh;
+        const TriangleMesh& m = scene.meshes[p->mesh].geometry;
         for (size_t t = 0; t < m.indices.size(); t += 3) {
           distance = std::min(
               distance, PointTriangleDistance(
@@ -238,7 +241,7 @@ TEST(FlowerModel, InferiorOvarySitsBelowThePerianth) {
   for (const SceneNode& node : apple.nodes) {
     const std::string organ = node.string_metadata.at("organ");
     double zmin = 1e9;
-    for (const Eigen::Vector3f& p : node.mesh.positions)
+    for (const Eigen::Vector3f& p : apple.meshes[node.mesh].geometry.positions)
       zmin = std::min<double>(zmin, p.z());
     if (organ == "pistil") pistil_base = std::min(pistil_base, zmin);
     if (organ == "petal") petal_base = std::min(petal_base, zmin);
@@ -268,7 +271,7 @@ TEST(FlowerModel, DeterministicAndMergedMeshMatchesTheScene) {
   ASSERT_TRUE(BuildFlower(d, FlowerOptions(), &b).ok());
   ASSERT_EQ(a.nodes.size(), b.nodes.size());
   for (size_t i = 0; i < a.nodes.size(); ++i) {
-    ASSERT_EQ(a.nodes[i].mesh.positions, b.nodes[i].mesh.positions);
+    ASSERT_EQ(a.MeshOf(i).positions, b.MeshOf(i).positions);
   }
   TriangleMesh merged;
   FlowerSummary summary;

@@ -99,16 +99,15 @@ struct Builder {
                const std::map<std::string, std::string>& strings = {}) {
     SceneNode node;
     node.name = name;
-    node.mesh = std::move(mesh);
-    node.material = material;
+    summary.vertices += mesh.num_vertices();
+    summary.triangles += mesh.num_triangles();
+    node.mesh = scene->AddMesh(std::move(mesh), material, name);
     node.string_metadata["organ"] = ToString(kind);
     node.string_metadata["flower"] = d.name;
     for (const auto& kv : strings) node.string_metadata[kv.first] = kv.second;
     node.number_metadata["whorl"] = whorl;
     node.number_metadata["index"] = index;
     for (const auto& kv : numbers) node.number_metadata[kv.first] = kv.second;
-    summary.vertices += node.mesh.num_vertices();
-    summary.triangles += node.mesh.num_triangles();
     scene->nodes.push_back(std::move(node));
     ++summary.scene_nodes;
   }
@@ -568,14 +567,16 @@ Status BuildFlower(const FlowerDescription& description,
   }
   SceneNode receptacle;
   receptacle.name = "receptacle";
-  receptacle.mesh = rec.Mesh(options.receptacle_segments, 1);
-  receptacle.material = b.Material("receptacle", description.receptacle.color);
+  const TriangleMesh receptacle_mesh = rec.Mesh(options.receptacle_segments, 1);
+  b.summary.vertices += receptacle_mesh.num_vertices();
+  b.summary.triangles += receptacle_mesh.num_triangles();
+  receptacle.mesh = scene->AddMesh(
+      receptacle_mesh, b.Material("receptacle", description.receptacle.color),
+      "receptacle");
   receptacle.string_metadata["organ"] = "receptacle";
   receptacle.string_metadata["flower"] = description.name;
   receptacle.number_metadata["whorl"] = -1;
   receptacle.number_metadata["index"] = 0;
-  b.summary.vertices += receptacle.mesh.num_vertices();
-  b.summary.triangles += receptacle.mesh.num_triangles();
   ++b.summary.scene_nodes;
   scene->nodes.push_back(std::move(receptacle));
   scene->metadata["flower"] = description.name;
