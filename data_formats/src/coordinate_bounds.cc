@@ -39,21 +39,48 @@ Status CheckPlantCoordinates(const PlantGraph& graph,
 }
 
 Status CheckSceneCoordinates(const Scene& scene, const std::string& source) {
-  for (size_t n = 0; n < scene.nodes.size(); ++n) {
-    const TriangleMesh& mesh = scene.nodes[n].mesh;
+  // Each pool mesh once (instancing files store a mesh once), then each
+  // node's world placement of it through the mesh's bounding box corners: a
+  // bound on every drawn vertex without expanding the instances.
+  std::vector<Eigen::AlignedBox3d> boxes(scene.meshes.size());
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const TriangleMesh& mesh = scene.meshes[m].geometry;
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       const Eigen::Vector3d p = mesh.positions[v].cast<double>();
       if (!IsAcceptedCoordinate(p)) {
-        return Status::InvalidInput(source + ": mesh '" + scene.nodes[n].name +
+        return Status::InvalidInput(source + ": mesh '" + scene.meshes[m].name +
                                     "' vertex " + std::to_string(v) +
                                     ": position " + Why(p));
       }
+      boxes[m].extend(p);
     }
     for (size_t v = 0; v < mesh.normals.size(); ++v) {
       if (!mesh.normals[v].allFinite()) {
-        return Status::InvalidInput(source + ": mesh '" + scene.nodes[n].name +
+        return Status::InvalidInput(source + ": mesh '" + scene.meshes[m].name +
                                     "' vertex " + std::to_string(v) +
                                     ": normal is not finite");
+      }
+    }
+  }
+  const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
+  for (size_t n = 0; n < scene.nodes.size(); ++n) {
+    const int m = scene.nodes[n].mesh;
+    const Eigen::Vector3d origin = world[n].translation();
+    if (!IsAcceptedCoordinate(origin)) {
+      return Status::InvalidInput(source + ": node '" + scene.nodes[n].name +
+                                  "': position " + Why(origin));
+    }
+    if (m < 0 || m >= static_cast<int>(boxes.size()) || boxes[m].isEmpty()) {
+      continue;
+    }
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d p =
+          world[n] *
+          boxes[m].corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+      if (!IsAcceptedCoordinate(p)) {
+        return Status::InvalidInput(source + ": node '" + scene.nodes[n].name +
+                                    "': mesh '" + scene.meshes[m].name +
+                                    "' placed at " + Why(p));
       }
     }
   }

@@ -6,9 +6,10 @@ namespace plantkit {
 namespace {
 
 constexpr EnumName<OrganType> kOrganNames[] = {
-    {OrganType::kNone, "none"},     {OrganType::kBranch, "branch"},
-    {OrganType::kLeaf, "leaf"},     {OrganType::kBud, "bud"},
-    {OrganType::kFlower, "flower"}, {OrganType::kFruit, "fruit"},
+    {OrganType::kNone, "none"},   {OrganType::kBranch, "branch"},
+    {OrganType::kLeaf, "leaf"},   {OrganType::kLeaflet, "leaflet"},
+    {OrganType::kBud, "bud"},     {OrganType::kFlower, "flower"},
+    {OrganType::kFruit, "fruit"}, {OrganType::kInflorescence, "inflorescence"},
     {OrganType::kOther, "other"},
 };
 
@@ -20,6 +21,10 @@ const char* ToString(OrganType type) {
 
 bool FromString(const std::string& name, OrganType* type) {
   return ValueOf(kOrganNames, name, type);
+}
+
+bool IsPlantOrganType(OrganType type) {
+  return type != OrganType::kNone && type != OrganType::kBranch;
 }
 
 }  // namespace plantkit

@@ -35,43 +35,6 @@ bool FromString(const std::string& name, ValueSource* source) {
   return false;
 }
 
-namespace {
-constexpr OrganType kOrganTypes[] = {
-    OrganType::kLeaf,   OrganType::kLeaflet, OrganType::kBud,
-    OrganType::kFlower, OrganType::kFruit,   OrganType::kInflorescence,
-    OrganType::kOther};
-}  // namespace
-
-const char* ToString(OrganType type) {
-  switch (type) {
-    case OrganType::kLeaf:
-      return "leaf";
-    case OrganType::kLeaflet:
-      return "leaflet";
-    case OrganType::kBud:
-      return "bud";
-    case OrganType::kFlower:
-      return "flower";
-    case OrganType::kFruit:
-      return "fruit";
-    case OrganType::kInflorescence:
-      return "inflorescence";
-    case OrganType::kOther:
-      return "other";
-  }
-  return "other";
-}
-
-bool FromString(const std::string& name, OrganType* type) {
-  for (OrganType t : kOrganTypes) {
-    if (name == ToString(t)) {
-      *type = t;
-      return true;
-    }
-  }
-  return false;
-}
-
 // One inverse step of an edit. Each kind is an atomic change of the tree
 // whose own inverse is another kind, so an edit's undo is its steps replayed
 // last to first.

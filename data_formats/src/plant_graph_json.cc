@@ -321,7 +321,8 @@ Status ParseOrgans(const json& doc, const Bad& bad, PlantGraph* out) {
     if (out->contains(OrganId(static_cast<int>(id))))
       return bad(where + ".id", std::to_string(id) + " is used twice");
     if (!o.contains("type") || !o["type"].is_string() ||
-        !FromString(o["type"].get<std::string>(), &organ.type))
+        !FromString(o["type"].get<std::string>(), &organ.type) ||
+        !IsPlantOrganType(organ.type))
       return bad(where + ".type",
                  "must be one of leaf, leaflet, bud, flower, fruit, "
                  "inflorescence, other");

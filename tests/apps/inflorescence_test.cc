@@ -75,11 +75,9 @@ TEST(InflorescenceCommandTest, BundledExamplesBuildValidGlbs) {
     ASSERT_TRUE(ReadScene(out, &scene).ok());
     int tagged = 0;
     for (const SceneNode& n : scene.nodes) {
-      tagged += n.string_metadata.count("organ") &&
-                n.string_metadata.at("organ") == "flower" &&
-                n.number_metadata.count("order") &&
-                n.number_metadata.count("age") &&
-                n.string_metadata.count("model");
+      tagged +=
+          n.organ == OrganType::kFlower && n.number_metadata.count("order") &&
+          n.number_metadata.count("age") && n.string_metadata.count("model");
     }
     EXPECT_GT(tagged, 5) << name;
   }

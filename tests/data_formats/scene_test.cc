@@ -96,14 +96,19 @@ TEST(Scene, AddNodeRefusesAParentNotYetAdded) {
 
 TEST(OrganType, NamesRoundTrip) {
   for (OrganType t :
-       {OrganType::kNone, OrganType::kBranch, OrganType::kLeaf, OrganType::kBud,
-        OrganType::kFlower, OrganType::kFruit, OrganType::kOther}) {
+       {OrganType::kNone, OrganType::kBranch, OrganType::kLeaf,
+        OrganType::kLeaflet, OrganType::kBud, OrganType::kFlower,
+        OrganType::kFruit, OrganType::kInflorescence, OrganType::kOther}) {
     OrganType back = OrganType::kNone;
     ASSERT_TRUE(FromString(ToString(t), &back));
     EXPECT_EQ(back, t);
   }
   OrganType t;
   EXPECT_FALSE(FromString("tendril", &t));
+  // Scene-only tags are not organs a plant node may bear.
+  EXPECT_FALSE(IsPlantOrganType(OrganType::kNone));
+  EXPECT_FALSE(IsPlantOrganType(OrganType::kBranch));
+  EXPECT_TRUE(IsPlantOrganType(OrganType::kLeaflet));
 }
 
 }  // namespace

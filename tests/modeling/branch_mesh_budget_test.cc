@@ -84,8 +84,8 @@ TEST(BranchMeshBudgetTest, GeoreferencedPlantKeepsMillimetres) {
   ASSERT_EQ(near.num_vertices(), far.num_vertices());
   std::set<std::tuple<long, long, long>> distinct;
   for (size_t n = 0; n < near.nodes.size(); ++n) {
-    const auto& a = near.nodes[n].mesh.positions;
-    const auto& b = far.nodes[n].mesh.positions;
+    const auto& a = near.MeshOf(static_cast<int>(n)).positions;
+    const auto& b = far.MeshOf(static_cast<int>(n)).positions;
     ASSERT_EQ(a.size(), b.size());
     for (size_t v = 0; v < a.size(); ++v) {
       const Eigen::Vector3d local = b[v].cast<double>() - shift;

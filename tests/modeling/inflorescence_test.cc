@@ -260,9 +260,7 @@ TEST(Inflorescence, EveryPresetBuildsAValidGlb) {
     EXPECT_GT(summary.flowers, 0) << name;
     int flower_nodes = 0;
     for (const SceneNode& n : scene.nodes) {
-      if (n.string_metadata.count("organ") &&
-          n.string_metadata.at("organ") == "flower" &&
-          !n.string_metadata.count("part")) {
+      if (n.organ == OrganType::kFlower && !n.string_metadata.count("part")) {
         ++flower_nodes;
         EXPECT_EQ(n.string_metadata.at("pattern"), name);
         EXPECT_TRUE(n.number_metadata.count("order") &&

@@ -626,10 +626,11 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
   int piece = 0;
   for (const AxisPiece& a : layout.axes) {
     SceneNode node;
+    TriangleMesh mesh;
     if (!a.receptacle_profile.empty()) {
-      node.mesh = flower::Receptacle(a.receptacle_profile).Mesh(24, 1);
+      mesh = flower::Receptacle(a.receptacle_profile).Mesh(24, 1);
       flower::internal::Transform(a.receptacle_rotation, 1.0, a.points.front(),
-                                  &node.mesh);
+                                  &mesh);
       node.name = "receptacle_" + std::to_string(piece++);
       node.string_metadata["organ"] = "receptacle";
     } else {
@@ -637,16 +638,18 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
       for (size_t i = 0; i < radii.size(); ++i)
         radii[i] =
             a.radius * (1.0 - 0.4 * i / std::max<size_t>(1, radii.size() - 1));
-      node.mesh = flower::internal::TubeMesh(
-          a.points, radii, options.stem_sides, !a.pedicel, false);
+      mesh = flower::internal::TubeMesh(a.points, radii, options.stem_sides,
+                                        !a.pedicel, false);
       node.name = (a.pedicel ? "pedicel_" : "axis_") + std::to_string(piece++);
       node.string_metadata["organ"] = a.pedicel ? "pedicel" : "axis";
     }
-    if (node.mesh.empty()) continue;
-    node.material = stem_material;
+    if (mesh.empty()) continue;
+    // Receptacle, pedicel and axis are user-defined organ names.
+    node.organ = OrganType::kOther;
     node.number_metadata["level"] = a.level;
-    s.vertices += node.mesh.num_vertices();
-    s.triangles += node.mesh.num_triangles();
+    s.vertices += mesh.num_vertices();
+    s.triangles += mesh.num_triangles();
+    node.mesh = scene->AddMesh(std::move(mesh), stem_material, node.name);
     scene->nodes.push_back(std::move(node));
     ++s.axes;
   }
@@ -659,23 +662,28 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
   std::vector<std::vector<Group>> groups(models.size());
   for (size_t m = 0; m < models.size(); ++m) {
     std::map<int, size_t> by_material;
-    for (const SceneNode& n : models[m].scene.nodes) {
-      auto it = by_material.find(n.material);
+    const Scene& model = models[m].scene;
+    const std::vector<Eigen::Affine3d> world = model.WorldTransforms();
+    for (size_t k = 0; k < model.nodes.size(); ++k) {
+      const SceneNode& n = model.nodes[k];
+      if (n.mesh < 0) continue;
+      const int material = model.MaterialOf(static_cast<int>(k));
+      auto it = by_material.find(material);
       if (it == by_material.end()) {
         Group g;
-        const Material mat = n.material >= 0
-                                 ? models[m].scene.materials[n.material]
-                                 : Material();
+        const Material mat =
+            material >= 0 ? model.materials[material] : Material();
         g.part = n.string_metadata.count("part") ? n.string_metadata.at("part")
                  : n.string_metadata.count("organ")
                      ? n.string_metadata.at("organ")
                      : "flower";
         g.material = scene->FindOrAddMaterial(models[m].name + "/" + mat.name,
                                               mat.base_color);
-        it = by_material.emplace(n.material, groups[m].size()).first;
+        it = by_material.emplace(material, groups[m].size()).first;
         groups[m].push_back(std::move(g));
       }
-      groups[m][it->second].mesh.Append(n.mesh);
+      groups[m][it->second].mesh.Append(
+          model.WorldMesh(static_cast<int>(k), world));
     }
     if (groups[m].empty())
       return Status::InvalidInput("flowers[" + std::to_string(m) +
@@ -688,10 +696,9 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
       SceneNode node;
       node.name =
           "flower_" + std::to_string(i) + (g == 0 ? "" : "_" + group.part);
-      node.mesh = group.mesh;
-      flower::internal::Transform(f.rotation, f.size, f.position, &node.mesh);
-      node.material = group.material;
-      node.string_metadata["organ"] = "flower";
+      TriangleMesh mesh = group.mesh;
+      flower::internal::Transform(f.rotation, f.size, f.position, &mesh);
+      node.organ = OrganType::kFlower;
       if (g > 0) node.string_metadata["part"] = group.part;
       node.string_metadata["pattern"] = pattern.name;
       node.string_metadata["model"] = models[f.model].name;
@@ -699,8 +706,9 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
       node.number_metadata["age"] = f.age;
       node.number_metadata["level"] = f.level;
       node.number_metadata["generation"] = f.generation;
-      s.vertices += node.mesh.num_vertices();
-      s.triangles += node.mesh.num_triangles();
+      s.vertices += mesh.num_vertices();
+      s.triangles += mesh.num_triangles();
+      node.mesh = scene->AddMesh(std::move(mesh), group.material, node.name);
       scene->nodes.push_back(std::move(node));
     }
     ++s.flowers;

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "plantkit/data_formats/branch_type.h"
+#include "plantkit/data_formats/organ_type.h"
 
 namespace plantkit {
 
@@ -123,19 +124,7 @@ struct PlantComplex {
   std::map<std::string, std::string> features;  ///< uninterpreted features
 };
 
-/// The kinds of organ a node may bear.
-enum class OrganType {
-  kLeaf,
-  kLeaflet,  ///< a leaflet of a compound leaf
-  kBud,
-  kFlower,
-  kFruit,
-  kInflorescence,
-  kOther,
-};
-/// "leaf", "leaflet", "bud", "flower", "fruit", "inflorescence", "other".
-const char* ToString(OrganType type);
-bool FromString(const std::string& name, OrganType* type);
+// OrganType (the kinds of organ a node may bear): organ_type.h.
 
 /// An organ borne by a node: where it is inserted, its pose and size, its
 /// stage, and what was measured of it. Positions [m] Z up, angles [rad].
