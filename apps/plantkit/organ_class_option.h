@@ -19,7 +19,7 @@ inline Status ParseOrganClasses(const std::vector<std::string>& specs,
     const size_t eq = spec.find('=');
     OrganType type;
     if (eq == std::string::npos || eq == 0 ||
-        !FromString(spec.substr(eq + 1), &type)) {
+        !FromString(spec.substr(eq + 1), &type) || !IsPlantOrganType(type)) {
       return Status::InvalidInput(
           "--organ-class: '" + spec +
           "' (CLASS=ORGAN, ORGAN one of leaf, leaflet, bud, flower, fruit, "

@@ -121,6 +121,8 @@ std::string OrganClassSymbol(OrganType type) {
     case OrganType::kInflorescence:
       return "In";
     case OrganType::kOther:
+    case OrganType::kNone:  // scene-only tags: not PlantGraph organs
+    case OrganType::kBranch:
       return "Or";
   }
   return "Or";

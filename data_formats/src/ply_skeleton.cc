@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -13,6 +14,20 @@
 
 namespace plantkit {
 namespace {
+
+// The organ_type codes of the file (0 = leaf ... 6 = other), fixed by the
+// format and independent of OrganType's values.
+constexpr OrganType kOrganCodes[] = {
+    OrganType::kLeaf,   OrganType::kLeaflet, OrganType::kBud,
+    OrganType::kFlower, OrganType::kFruit,   OrganType::kInflorescence,
+    OrganType::kOther};
+
+int OrganTypeCode(OrganType type) {
+  for (size_t c = 0; c < std::size(kOrganCodes); ++c) {
+    if (kOrganCodes[c] == type) return static_cast<int>(c);
+  }
+  return 6;  // scene-only tags never reach a PlantGraph organ
+}
 
 bool HostIsLittleEndian() {
   const uint16_t one = 1;
@@ -117,7 +132,7 @@ Status PlySkeletonToString(const PlantGraph& graph,
         o.orientation.w(), o.orientation.x(), o.orientation.y(),
         o.orientation.z(), o.length,          o.width};
     const int vertex = graph.index_of(o.node);
-    const int type = static_cast<int>(o.type);
+    const int type = OrganTypeCode(o.type);
     if (encoding == PlyEncoding::kAscii) {
       out += std::to_string(vertex) + " " + std::to_string(type);
       for (double v : values) out += " " + FormatDouble(v);
@@ -238,13 +253,14 @@ Status ParsePlySkeleton(const std::string& contents,
           return Status::InvalidInput(where + " has a bad vertex index " +
                                       FormatDouble(v[0]));
         }
-        if (!(v[1] >= 0 && v[1] <= static_cast<int>(OrganType::kOther)) ||
+        if (!(v[1] >= 0 &&
+              v[1] < static_cast<double>(std::size(kOrganCodes))) ||
             v[1] != std::floor(v[1])) {
           return Status::InvalidInput(where + " has an unknown organ_type " +
                                       FormatDouble(v[1]));
         }
         Organ o;
-        o.type = static_cast<OrganType>(static_cast<int>(v[1]));
+        o.type = kOrganCodes[static_cast<int>(v[1])];
         o.position = Eigen::Vector3d(v[2], v[3], v[4]);
         o.orientation = Eigen::Quaterniond(v[5], v[6], v[7], v[8]);
         o.length = v[9];

@@ -583,7 +583,7 @@ Status Builder::Build(PlantGraph* graph) {
       const size_t colon = item.find(':');
       OrganType type;
       if (colon != std::string::npos &&
-          FromString(item.substr(colon + 1), &type)) {
+          FromString(item.substr(colon + 1), &type) && IsPlantOrganType(type)) {
         organ_classes[item.substr(0, colon)] = type;
       }
       start = comma + 1;
