@@ -34,7 +34,7 @@ int RunInflorescence(int argc, char** argv) {
   std::string spec_path, preset, output;
   std::vector<std::string> flowers;
   double time = -1.0;
-  bool list = false, json_output = false;
+  bool list = false, json_output = false, gpu_instancing = false;
   inflorescence::InflorescenceOptions options;
   app.add_option("SPEC", spec_path, "inflorescence spec (.json)");
   app.add_option("--preset", preset, "a named pattern instead of a spec");
@@ -48,6 +48,10 @@ int RunInflorescence(int argc, char** argv) {
   app.add_option("-o,--output", output, "mesh: .glb, .gltf, .obj or .ply");
   app.add_option("--max-flowers", options.max_flowers,
                  "refuse patterns with more flowers [default: 100000]");
+  app.add_flag("--gpu-instancing", gpu_instancing,
+               "glTF/GLB: flowers of one template as one node with "
+               "EXT_mesh_gpu_instancing (their per-flower extras are not "
+               "kept)");
   app.add_flag("--json", json_output, "print a JSON summary to stdout");
   int exit_code = kExitOk;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
@@ -110,6 +114,7 @@ int RunInflorescence(int argc, char** argv) {
   scene.metadata["generator"] = "plantkit inflorescence";
   SceneWriteOptions write;
   write.generator = "plantkit inflorescence";
+  write.gpu_instancing = gpu_instancing;
   s = WriteScene(output, scene, write);
   if (!s.ok()) return Fail(kCommand, s);
   std::cerr << spec.pattern.name << ": " << summary.BriefReport() << " -> "
@@ -123,6 +128,10 @@ int RunInflorescence(int argc, char** argv) {
     j["axes"] = summary.axes;
     j["vertices"] = summary.vertices;
     j["triangles"] = summary.triangles;
+    j["stored_vertices"] = summary.stored_vertices;
+    j["stored_triangles"] = summary.stored_triangles;
+    j["templates"] = summary.templates;
+    j["meshes"] = scene.meshes.size();
     j["seconds"] = summary.seconds;
     std::cout << j.dump() << "\n";
   }

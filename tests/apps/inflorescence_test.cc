@@ -83,6 +83,52 @@ TEST(InflorescenceCommandTest, BundledExamplesBuildValidGlbs) {
   }
 }
 
+// Flowers are instanced in the GLB; `info` reports the drawn and the stored
+// triangles, and the OBJ (instances expanded) has as many faces as drawn.
+TEST(InflorescenceCommandTest, InstancedGlbExpandedObjAndInfoAgree) {
+  const std::string dir = TempDir("inflorescence_instanced");
+  const std::string glb = dir + "/lilac.glb", gpu = dir + "/lilac_gpu.glb",
+                    obj = dir + "/lilac.obj";
+  CommandResult r = Inflorescence("--preset thyrse -o '" + glb + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json built = LastJson(r.output);
+  ASSERT_GT(built["flowers"].get<int>(), built["templates"].get<int>());
+  EXPECT_EQ(ValidateGltf(glb).exit_code, 0);
+  r = RunCommand("'" + testing::PlantkitExecutable() + "' info '" + glb +
+                 "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json info = LastJson(r.output);
+  EXPECT_EQ(info["triangles"].get<long long>(),
+            built["triangles"].get<long long>());
+  EXPECT_EQ(info["instanced_triangles"].get<long long>(),
+            built["stored_triangles"].get<long long>());
+  EXPECT_LT(info["instanced_triangles"].get<long long>(),
+            info["triangles"].get<long long>());
+  EXPECT_EQ(info["meshes"].get<int>(),
+            built["axes"].get<int>() + built["templates"].get<int>());
+  // The same inflorescence through EXT_mesh_gpu_instancing.
+  r = Inflorescence("--preset thyrse -o '" + gpu + "' --gpu-instancing");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const CommandResult v = ValidateGltf(gpu);
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  std::ifstream gpu_file(gpu, std::ios::binary);
+  const std::string gpu_bytes((std::istreambuf_iterator<char>(gpu_file)),
+                              std::istreambuf_iterator<char>());
+  EXPECT_NE(gpu_bytes.find("EXT_mesh_gpu_instancing"), std::string::npos);
+  r = RunCommand("'" + testing::PlantkitExecutable() + "' info '" + gpu +
+                 "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(LastJson(r.output)["triangles"], info["triangles"]);
+  // OBJ expands every instance.
+  r = Inflorescence("--preset thyrse -o '" + obj + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(obj);
+  long long faces = 0;
+  for (std::string line; std::getline(in, line);)
+    faces += line.rfind("f ", 0) == 0;
+  EXPECT_EQ(faces, info["triangles"].get<long long>());
+}
+
 TEST(InflorescenceCommandTest, BadInputNamesTheFieldAndWritesNothing) {
   const std::string dir = TempDir("inflorescence_bad");
   const std::string out = dir + "/x.glb";

@@ -597,7 +597,8 @@ std::string InflorescenceSummary::BriefReport() const {
   for (size_t i = 0; i < flowers_per_model.size(); ++i)
     s << (i ? ", " : "") << flowers_per_model[i];
   s << " per model), " << axes << " axes, " << vertices << " vertices, "
-    << triangles << " triangles, " << seconds * 1e3 << " ms";
+    << triangles << " triangles (" << templates << " flower template meshes, "
+    << stored_triangles << " triangles stored), " << seconds * 1e3 << " ms";
   return s.str();
 }
 
@@ -649,15 +650,20 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
     node.number_metadata["level"] = a.level;
     s.vertices += mesh.num_vertices();
     s.triangles += mesh.num_triangles();
+    s.stored_vertices += mesh.num_vertices();
+    s.stored_triangles += mesh.num_triangles();
     node.mesh = scene->AddMesh(std::move(mesh), stem_material, node.name);
     scene->nodes.push_back(std::move(node));
     ++s.axes;
   }
-  // Each model grouped by material: one mesh per group, moved per flower.
+  // Each model grouped by material: one template mesh per group, added to the
+  // pool when a flower first uses it and drawn by every flower of that model
+  // through the flower node's transform (10^4 flowers store a few meshes).
   struct Group {
     std::string part;
     int material;
     TriangleMesh mesh;
+    int pool = -1;  // index into scene->meshes once added
   };
   std::vector<std::vector<Group>> groups(models.size());
   for (size_t m = 0; m < models.size(); ++m) {
@@ -691,13 +697,29 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
   }
   for (size_t i = 0; i < layout.flowers.size(); ++i) {
     const FlowerPlacement& f = layout.flowers[i];
+    if (!(f.size > 0.0) || !std::isfinite(f.size)) {
+      return Status::InvalidInput("flower " + std::to_string(i) +
+                                  ": size must be positive");
+    }
+    Transform placement;
+    placement.translation = f.position;
+    // FrameFrom builds a right-handed orthonormal frame: a rotation.
+    placement.rotation = Eigen::Quaterniond(f.rotation).normalized();
+    placement.scale = Eigen::Vector3d::Constant(f.size);
     for (size_t g = 0; g < groups[f.model].size(); ++g) {
-      const Group& group = groups[f.model][g];
+      Group& group = groups[f.model][g];
+      if (group.pool < 0) {
+        group.pool = scene->AddMesh(group.mesh, group.material,
+                                    models[f.model].name + "/" + group.part);
+        s.stored_vertices += group.mesh.num_vertices();
+        s.stored_triangles += group.mesh.num_triangles();
+        ++s.templates;
+      }
       SceneNode node;
       node.name =
           "flower_" + std::to_string(i) + (g == 0 ? "" : "_" + group.part);
-      TriangleMesh mesh = group.mesh;
-      flower::internal::Transform(f.rotation, f.size, f.position, &mesh);
+      node.transform = placement;
+      node.mesh = group.pool;
       node.organ = OrganType::kFlower;
       if (g > 0) node.string_metadata["part"] = group.part;
       node.string_metadata["pattern"] = pattern.name;
@@ -706,9 +728,8 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
       node.number_metadata["age"] = f.age;
       node.number_metadata["level"] = f.level;
       node.number_metadata["generation"] = f.generation;
-      s.vertices += mesh.num_vertices();
-      s.triangles += mesh.num_triangles();
-      node.mesh = scene->AddMesh(std::move(mesh), group.material, node.name);
+      s.vertices += group.mesh.num_vertices();
+      s.triangles += group.mesh.num_triangles();
       scene->nodes.push_back(std::move(node));
     }
     ++s.flowers;

@@ -86,7 +86,13 @@ struct InflorescenceSummary {
   int flowers = 0;
   int axes = 0;
   std::vector<int> flowers_per_model;
+  /// Drawn (expanded) counts: every flower's mesh counted once per flower.
   long long vertices = 0, triangles = 0;
+  /// Stored counts: axes plus each flower template mesh once (what an
+  /// instancing file holds).
+  long long stored_vertices = 0, stored_triangles = 0;
+  /// Flower template meshes in the pool: one per (model, material group) used.
+  int templates = 0;
   double seconds = 0.0;
   std::string BriefReport() const;
 };
@@ -94,6 +100,11 @@ struct InflorescenceSummary {
 /// Builds the inflorescence into *scene: axis nodes ("axis_<i>", "pedicel_<i>",
 /// organ = axis | pedicel), a receptacle for heads, and one node per flower
 /// ("flower_<i>") tagged organ = flower, pattern, order, age, model, level.
+/// Flowers are instanced: each (model, material group) is one template mesh
+/// of the pool, placed by the flower node's transform (translation = flower
+/// base, rotation = flower frame, uniform scale = flower size); a model's
+/// further material groups are sibling nodes "flower_<i>_<part>" with the
+/// same transform.
 /// `models` ordered by age (at least one). Errors: kInvalidInput naming the
 /// field.
 Status BuildInflorescence(const InflorescencePattern& pattern,
