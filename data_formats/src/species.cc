@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "json_path_reader.h"
+#include "species_canopy_json.h"
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/check.h"
 #include "plantkit/data_formats/json_depth.h"
@@ -458,14 +459,16 @@ Status ParseSpecies(const std::string& json_text,
     PLANTKIT_RETURN_IF_ERROR(ParseSegmentation(ctx, *v, &out.segmentation));
   if (const json* v = r.Member("meshing"))
     PLANTKIT_RETURN_IF_ERROR(ParseMeshing(ctx, *v, &out.meshing));
-  if (const json* v = r.Member("organs")) {
-    if (!v->is_object()) return r.Bad("organs", "must be an object");
-    out.organs_json = v->dump();
-  }
-  if (const json* v = r.Member("seasons")) {
-    if (!v->is_array()) return r.Bad("seasons", "must be an array");
-    out.seasons_json = v->dump();
-  }
+  if (const json* v = r.Member("organs"))
+    PLANTKIT_RETURN_IF_ERROR(
+        internal::ParseCanopyOrgans(*v, source, &out.canopy));
+  if (const json* v = r.Member("seasons"))
+    PLANTKIT_RETURN_IF_ERROR(
+        internal::ParseCanopySeasons(*v, source, &out.canopy));
+  PLANTKIT_RETURN_IF_ERROR(
+      r.String("default_season", &out.canopy.default_season));
+  PLANTKIT_RETURN_IF_ERROR(
+      internal::CheckCanopyReferences(out.canopy, source));
   if (const json* v = r.Member("extensions")) {
     if (!v->is_object()) return r.Bad("extensions", "must be an object");
     for (auto it = v->begin(); it != v->end(); ++it)
@@ -480,7 +483,15 @@ Status ReadSpecies(const std::string& path, Species* species) {
   std::string text;
   Status s = ReadFileToString(path, &text);
   if (!s.ok()) return s;
-  return ParseSpecies(text, path, species);
+  s = ParseSpecies(text, path, species);
+  if (!s.ok()) return s;
+  // Template files are relative to the species file.
+  const size_t slash = path.find_last_of('/');
+  species->canopy.base_directory =
+      slash == std::string::npos ? "." : path.substr(0, slash);
+  if (species->canopy.base_directory.empty())
+    species->canopy.base_directory = "/";
+  return s;
 }
 
 std::string SpeciesToJson(const Species& s) {
@@ -559,8 +570,7 @@ std::string SpeciesToJson(const Species& s) {
   if (m.radii) meshing["radii"] = *m.radii;
   if (m.taper) meshing["taper"] = *m.taper;
   doc["meshing"] = meshing;
-  if (!s.organs_json.empty()) doc["organs"] = json::parse(s.organs_json);
-  if (!s.seasons_json.empty()) doc["seasons"] = json::parse(s.seasons_json);
+  internal::CanopyToJson(s.canopy, &doc);
   if (!s.extensions.empty()) {
     json ext = json::object();
     for (const auto& [k, v] : s.extensions) ext[k] = json::parse(v);

@@ -59,8 +59,19 @@ TEST(Species, RoundTripIsExactAndStable) {
   s.meshing.merged = true;
   s.meshing.radii = "pipe";
   s.meshing.taper = 0.01;
-  s.organs_json = R"({"leaf": {"phyllotaxis_deg": 137.5}})";
-  s.seasons_json = R"([{"name": "summer"}])";
+  OrganTemplateSpec blade;
+  blade.name = "blade";
+  blade.organ = "leaf";
+  s.canopy.templates.push_back(blade);
+  OrganRule leaves;
+  leaves.name = "leaves";
+  leaves.organ = "leaf";
+  leaves.nodes = "range";
+  leaves.rank_min = 2;
+  leaves.rank_max = 4;
+  s.canopy.rules.push_back(leaves);
+  s.canopy.seasons.push_back({"summer", {"leaves"}, {"mature"}});
+  s.canopy.default_season = "summer";
   s.extensions["my_tool"] = R"({"k": 1})";
   const std::string text = SpeciesToJson(s);
   Species back;
@@ -86,8 +97,14 @@ TEST(Species, RoundTripIsExactAndStable) {
   EXPECT_EQ(*back.meshing.radii, "pipe");
   EXPECT_DOUBLE_EQ(*back.meshing.taper, 0.01);
   EXPECT_FALSE(back.meshing.tip.has_value());
-  EXPECT_EQ(back.organs_json, R"({"leaf":{"phyllotaxis_deg":137.5}})");
-  EXPECT_EQ(back.seasons_json, R"([{"name":"summer"}])");
+  ASSERT_EQ(back.canopy.rules.size(), 1u);
+  EXPECT_EQ(back.canopy.rules[0].rank_min, 2);
+  EXPECT_EQ(back.canopy.rules[0].rank_max, 4);
+  EXPECT_EQ(back.canopy.templates[0].name, "blade");
+  ASSERT_NE(back.canopy.FindSeason("summer"), nullptr);
+  EXPECT_EQ(back.canopy.FindSeason("summer")->stages,
+            std::vector<std::string>{"mature"});
+  EXPECT_EQ(back.canopy.default_season, "summer");
   EXPECT_EQ(back.extensions.at("my_tool"), R"({"k":1})");
   EXPECT_EQ(back.branch_types.size(), s.branch_types.size());
 }

@@ -13,8 +13,9 @@
 ///   "laws"           { role: {model, params, param_order, x_unit, y_unit} }
 ///   "segmentation"   internode segmentation of coarse axes (mode, ...)
 ///   "meshing"        branch-mesh and pipe-model parameters (flag names)
-///   "organs"         organ placement rules (reserved, kept verbatim)
-///   "seasons"        seasonal states (reserved, kept verbatim)
+///   "organs"         organ templates and placement rules (species_canopy.h)
+///   "seasons"        seasonal states: rules and template stages per season
+///   "default_season" the season used when none is asked
 ///   "extensions"     free-form object for other tools, kept verbatim
 ///
 /// Units: laws are held in SI (y in metres or radians) and each declares the
@@ -41,6 +42,7 @@
 #include <vector>
 
 #include "plantkit/data_formats/branch_type.h"
+#include "plantkit/data_formats/species_canopy.h"
 #include "plantkit/data_formats/status.h"
 
 namespace plantkit {
@@ -149,10 +151,8 @@ struct Species {
   std::map<std::string, Law> laws;
   SegmentationParameters segmentation;
   MeshingParameters meshing;
-  /// Reserved sections, serialized JSON text ("" when absent), until their
-  /// stages type them (see the file comment).
-  std::string organs_json;
-  std::string seasons_json;
+  /// Organ templates, placement rules and seasons (the canopy).
+  CanopySpec canopy;
   /// Members for other tools (and a version-1 file's unknown keys, by key:
   /// "meshing.<key>" for its meshing section), serialized JSON text.
   std::map<std::string, std::string> extensions;
