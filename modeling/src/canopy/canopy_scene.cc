@@ -1,0 +1,118 @@
+#include "plantkit/modeling/canopy/canopy_scene.h"
+
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "plantkit/data_formats/organ_type.h"
+
+namespace plantkit {
+namespace canopy {
+
+TriangleMesh TemplateWithPetiole(const OrganTemplate& templ,
+                                 double length_ratio,
+                                 double radius_ratio) {
+  if (!(length_ratio > 0)) return templ.mesh;
+  const double lp = templ.length / length_ratio;
+  const double width = templ.width > 0 ? templ.width : templ.length;
+  TriangleMesh out = PetioleMesh(lp, 0.5 * width / radius_ratio);
+  TriangleMesh blade = templ.mesh;
+  for (Eigen::Vector3f& p : blade.positions) p.x() += static_cast<float>(lp);
+  // Keep UVs only when both parts have them (Append's rule).
+  out.Append(blade);
+  return out;
+}
+
+Status AddOrgansToScene(const CanopySpec& canopy,
+                        const std::vector<OrganTemplate>& templates,
+                        const std::vector<PlacedOrgan>& organs,
+                        Scene* scene,
+                        CanopySceneSummary* summary) {
+  CanopySceneSummary sum;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  if (auto it = scene->metadata.find("local_origin_m");
+      it != scene->metadata.end()) {
+    std::istringstream in(it->second);
+    in >> origin.x() >> origin.y() >> origin.z();
+    if (!in || !origin.allFinite()) origin.setZero();
+  }
+  // Axis nodes of the branch scene with an identity frame, by axis index.
+  std::map<int, int> axis_node;
+  for (size_t i = 0; i < scene->nodes.size(); ++i) {
+    const SceneNode& n = scene->nodes[i];
+    auto it = n.number_metadata.find("axis_id");
+    if (n.organ == OrganType::kBranch && it != n.number_metadata.end() &&
+        n.transform.IsIdentity() && n.parent < 0)
+      axis_node[static_cast<int>(it->second)] = static_cast<int>(i);
+  }
+  int group = -1;
+  auto group_node = [&]() {
+    if (group < 0) {
+      SceneNode g;
+      g.name = "organs";
+      group = scene->AddNode(g);
+    }
+    return group;
+  };
+  // One pool mesh per (template, petiole length ratio, radius ratio).
+  std::map<std::tuple<int, double, double>, int> pool;
+  std::map<std::string, int> counters;
+  for (const PlacedOrgan& o : organs) {
+    if (o.templ < 0 || o.templ >= static_cast<int>(templates.size()) ||
+        o.rule < 0 || o.rule >= static_cast<int>(canopy.rules.size()))
+      return Status::InvalidInput(
+          "canopy scene: organ with a template or "
+          "rule index out of range");
+    const OrganTemplate& t = templates[o.templ];
+    const OrganRule& rule = canopy.rules[o.rule];
+    const auto key = std::make_tuple(o.templ, rule.petiole_length_ratio,
+                                     rule.petiole_radius_ratio);
+    auto found = pool.find(key);
+    if (found == pool.end()) {
+      const int material = scene->FindOrAddMaterial("organ_" + t.name, t.color);
+      std::string name = t.name;
+      int variants = 0;
+      for (const auto& [k, v] : pool) variants += std::get<0>(k) == o.templ;
+      if (variants > 0) name += "_" + std::to_string(variants);
+      const int mesh =
+          scene->AddMesh(TemplateWithPetiole(t, rule.petiole_length_ratio,
+                                             rule.petiole_radius_ratio),
+                         material, name);
+      found = pool.emplace(key, mesh).first;
+      ++sum.pool_meshes;
+      sum.stored_triangles += scene->meshes[mesh].geometry.num_triangles();
+    }
+    SceneNode n;
+    n.name = o.organ + "_" + std::to_string(counters[o.organ]++);
+    auto ax = axis_node.find(o.axis);
+    n.parent = ax != axis_node.end() ? ax->second : group_node();
+    n.transform.translation = o.insertion - origin;
+    n.transform.rotation = o.orientation.normalized();
+    n.transform.scale = o.scale;
+    n.mesh = found->second;
+    OrganType type = OrganType::kOther;
+    if (!FromString(o.organ, &type) || type == OrganType::kNone ||
+        type == OrganType::kBranch) {
+      type = OrganType::kOther;
+    }
+    n.organ = type;
+    if (type == OrganType::kOther) n.string_metadata["organ"] = o.organ;
+    n.string_metadata["template"] = t.name;
+    n.string_metadata["stage"] = t.stage;
+    n.string_metadata["rule"] = rule.name;
+    n.string_metadata["position"] = o.position;
+    n.number_metadata["rank"] = o.rank;
+    n.number_metadata["axis"] = o.axis;
+    n.number_metadata["node"] = o.node;
+    n.number_metadata["inclination_deg"] = o.inclination_deg;
+    n.number_metadata["length_m"] = o.length;
+    sum.expanded_triangles += scene->meshes[n.mesh].geometry.num_triangles();
+    scene->AddNode(std::move(n));
+    ++sum.organ_nodes;
+  }
+  if (summary) *summary = sum;
+  return Status::Ok();
+}
+
+}  // namespace canopy
+}  // namespace plantkit

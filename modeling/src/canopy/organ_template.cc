@@ -1,0 +1,375 @@
+#include "plantkit/modeling/canopy/organ_template.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "plantkit/data_formats/scene.h"
+#include "plantkit/data_formats/scene_io.h"
+#include "plantkit/modeling/flower/flower_description.h"
+#include "plantkit/modeling/flower/flower_model.h"
+
+namespace plantkit {
+namespace canopy {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Vertex normals as the area-weighted mean of the face normals.
+void ComputeNormals(TriangleMesh* m) {
+  m->normals.assign(m->positions.size(), Eigen::Vector3f::Zero());
+  for (size_t t = 0; t + 2 < m->indices.size(); t += 3) {
+    const uint32_t a = m->indices[t], b = m->indices[t + 1],
+                   c = m->indices[t + 2];
+    const Eigen::Vector3f n = (m->positions[b] - m->positions[a])
+                                  .cross(m->positions[c] - m->positions[a]);
+    m->normals[a] += n;
+    m->normals[b] += n;
+    m->normals[c] += n;
+  }
+  for (Eigen::Vector3f& n : m->normals) {
+    const float len = n.norm();
+    n = len > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f::UnitZ();
+  }
+}
+
+// Closed surfaces must face outward: flip every triangle when the signed
+// volume is negative (whatever order the rings were laid in).
+void OrientOutward(TriangleMesh* m) {
+  double volume = 0.0;
+  for (size_t t = 0; t + 2 < m->indices.size(); t += 3) {
+    const Eigen::Vector3d a = m->positions[m->indices[t]].cast<double>();
+    const Eigen::Vector3d b = m->positions[m->indices[t + 1]].cast<double>();
+    const Eigen::Vector3d c = m->positions[m->indices[t + 2]].cast<double>();
+    volume += a.dot(b.cross(c));
+  }
+  if (volume < 0)
+    for (size_t t = 0; t + 2 < m->indices.size(); t += 3)
+      std::swap(m->indices[t + 1], m->indices[t + 2]);
+}
+
+// Beta-like outline s^a (1 - s)^b normalised to a greatest width of 1.
+double BetaOutline(double s, double a, double b) {
+  if (s <= 0 || s >= 1) return 0.0;
+  const double peak = a / (a + b);
+  const double max = std::pow(peak, a) * std::pow(1 - peak, b);
+  return std::pow(s, a) * std::pow(1 - s, b) / max;
+}
+
+Status Bad(const std::string& source,
+           size_t index,
+           const std::string& key,
+           const std::string& what) {
+  return Status::InvalidInput(source + ": /organs/templates/" +
+                              std::to_string(index) + "/" + key + ": " + what);
+}
+
+// A file template as one mesh in the organ frame.
+Status LoadFileTemplate(const OrganTemplateSpec& spec,
+                        const std::string& path,
+                        const std::string& source,
+                        size_t index,
+                        TriangleMesh* mesh) {
+  const bool is_json =
+      path.size() > 5 && (path.rfind(".json") == path.size() - 5);
+  if (is_json) {
+    // A flower description: the flower modeller builds it facing +Z; the
+    // organ frame faces +X, so turn Z onto X (x, y, z) -> (z, y, -x).
+    flower::FlowerDescription description;
+    Status s = flower::ReadFlowerDescription(path, &description);
+    if (!s.ok())
+      return Bad(source, index, "file", "'" + spec.file + "': " + s.message());
+    s = flower::BuildFlowerMesh(description, flower::FlowerOptions(), mesh);
+    if (!s.ok())
+      return Bad(source, index, "file", "'" + spec.file + "': " + s.message());
+    // The receptacle's pedicel end hangs below the flower's origin: it is
+    // the insertion, so it goes to x = 0.
+    float base = 0.0f;
+    for (const Eigen::Vector3f& p : mesh->positions)
+      base = std::min(base, p.z());
+    for (Eigen::Vector3f& p : mesh->positions)
+      p = {p.z() - base, p.y(), -p.x()};
+    for (Eigen::Vector3f& n : mesh->normals) n = {n.z(), n.y(), -n.x()};
+  } else {
+    Scene scene;
+    const Status s = ReadScene(path, &scene);
+    if (!s.ok())
+      return Bad(source, index, "file",
+                 "cannot read '" + spec.file + "': " + s.message());
+    *mesh = scene.Merged();
+  }
+  if (mesh->empty())
+    return Bad(source, index, "file", "'" + spec.file + "' has no triangle");
+  if (spec.file_scale != 1.0)
+    for (Eigen::Vector3f& p : mesh->positions)
+      p *= static_cast<float>(spec.file_scale);
+  return Status::Ok();
+}
+
+}  // namespace
+
+bool OutlineWidth(const std::string& outline, double s, double* width) {
+  double a = 0.5, b = 0.5;
+  if (outline == "elliptic") {
+    a = b = 0.5;
+  } else if (outline == "ovate") {
+    a = 0.5, b = 1.0;  // widest at a third from the base
+  } else if (outline == "obovate") {
+    a = 1.0, b = 0.5;
+  } else if (outline == "lanceolate") {
+    a = 0.45, b = 1.4;
+  } else if (outline == "linear") {
+    a = 0.08, b = 0.08;
+  } else if (outline == "cordate") {
+    a = 0.3, b = 1.1;
+  } else {
+    return false;
+  }
+  *width = BetaOutline(s, a, b);
+  return true;
+}
+
+TriangleMesh LeafBladeMesh(double length,
+                           double length_width_ratio,
+                           const std::string& outline,
+                           double midrib_bend_deg,
+                           int segments) {
+  TriangleMesh m;
+  segments = std::max(2, segments);
+  const double half_width = 0.5 * length / length_width_ratio;
+  const double bend = midrib_bend_deg * kPi / 180.0;
+  constexpr int kAcross = 4;  // margin, half, midrib, half, margin
+  for (int i = 0; i <= segments; ++i) {
+    const double s = static_cast<double>(i) / segments;
+    // Midrib on a circular arc of total turn `bend`, tip toward -Z.
+    double x = s * length, z = 0.0;
+    if (std::fabs(bend) > 1e-9) {
+      const double r = length / bend;
+      x = r * std::sin(bend * s);
+      z = -r * (1.0 - std::cos(bend * s));
+    }
+    double w = 0.0;
+    OutlineWidth(outline, s, &w);
+    // The tip and base keep a hair of width so no triangle is degenerate.
+    w = std::max(w, 1e-3);
+    for (int j = 0; j <= kAcross; ++j) {
+      const double t = 2.0 * j / kAcross - 1.0;  // -1 .. 1 across
+      m.positions.emplace_back(static_cast<float>(x),
+                               static_cast<float>(t * w * half_width),
+                               static_cast<float>(z));
+      m.uvs.emplace_back(static_cast<float>(0.5 * (t + 1.0)),
+                         static_cast<float>(s));
+    }
+  }
+  const int row = kAcross + 1;
+  for (int i = 0; i < segments; ++i) {
+    for (int j = 0; j < kAcross; ++j) {
+      const uint32_t a = i * row + j, b = a + 1, c = a + row, d = c + 1;
+      // Upper face (+Z) counter-clockwise: x forward, y to the left.
+      m.indices.insert(m.indices.end(), {a, d, b, a, c, d});
+    }
+  }
+  ComputeNormals(&m);
+  return m;
+}
+
+TriangleMesh RevolutionMesh(const std::vector<Eigen::Vector2d>& profile,
+                            int segments) {
+  TriangleMesh m;
+  segments = std::max(3, segments);
+  std::vector<int> first(profile.size());
+  std::vector<bool> apex(profile.size());
+  for (size_t k = 0; k < profile.size(); ++k) {
+    first[k] = m.num_vertices();
+    apex[k] = profile[k].y() < 1e-9;
+    const int n = apex[k] ? 1 : segments;
+    for (int j = 0; j < n; ++j) {
+      const double phi = 2.0 * kPi * j / segments;
+      const double r = apex[k] ? 0.0 : profile[k].y();
+      m.positions.emplace_back(static_cast<float>(profile[k].x()),
+                               static_cast<float>(r * std::cos(phi)),
+                               static_cast<float>(r * std::sin(phi)));
+      m.uvs.emplace_back(
+          static_cast<float>(static_cast<double>(j) / segments),
+          static_cast<float>(static_cast<double>(k) / (profile.size() - 1)));
+    }
+  }
+  for (size_t k = 0; k + 1 < profile.size(); ++k) {
+    if (apex[k] && apex[k + 1]) continue;
+    for (int j = 0; j < segments; ++j) {
+      const uint32_t j1 = (j + 1) % segments;
+      if (apex[k]) {
+        m.indices.insert(m.indices.end(),
+                         {static_cast<uint32_t>(first[k]), first[k + 1] + j1,
+                          first[k + 1] + uint32_t(j)});
+      } else if (apex[k + 1]) {
+        m.indices.insert(m.indices.end(),
+                         {first[k] + uint32_t(j), first[k] + j1,
+                          static_cast<uint32_t>(first[k + 1])});
+      } else {
+        const uint32_t a = first[k] + j, b = first[k] + j1,
+                       c = first[k + 1] + j, d = first[k + 1] + j1;
+        m.indices.insert(m.indices.end(), {a, b, d, a, d, c});
+      }
+    }
+  }
+  OrientOutward(&m);
+  ComputeNormals(&m);
+  return m;
+}
+
+TriangleMesh BudMesh(double length,
+                     double radius,
+                     const std::string& kind,
+                     int segments) {
+  // Ogive: a short cylinder-like base then an elliptic taper to the point.
+  double c = 0.35, r = radius;
+  if (kind == "flower") c = 0.45, r = radius * 1.4;
+  if (kind == "axillary") r = radius * 0.7;
+  std::vector<Eigen::Vector2d> profile = {{0.0, 0.0}};
+  const int n = std::max(4, segments);
+  for (int i = 0; i <= n; ++i) {
+    const double s = static_cast<double>(i) / n;
+    double rad = s < c ? r * (0.7 + 0.3 * s / c)
+                       : r * std::sqrt(std::max(
+                                 0.0, 1.0 - std::pow((s - c) / (1.0 - c), 2)));
+    profile.emplace_back(s * length, i == n ? 0.0 : rad);
+  }
+  return RevolutionMesh(profile, segments);
+}
+
+std::vector<Eigen::Vector2d> PomeProfile(double length, double radius) {
+  std::vector<Eigen::Vector2d> profile;
+  constexpr int kSteps = 12;
+  for (int i = 0; i <= kSteps; ++i) {
+    const double s = static_cast<double>(i) / kSteps;
+    const double r = radius * std::pow(std::sin(kPi * s), 0.6);
+    profile.emplace_back(s * length, (i == 0 || i == kSteps) ? 0.0 : r);
+  }
+  return profile;
+}
+
+TriangleMesh PlaceholderFlowerMesh(double radius, int petals, int segments) {
+  // A short receptacle, then petals cupped 25 deg toward +X.
+  const double x0 = 0.15 * radius;
+  TriangleMesh m = RevolutionMesh(
+      {{0.0, 0.0}, {0.0, 0.08 * radius}, {x0, 0.15 * radius}, {x0, 0.0}},
+      std::max(3, segments));
+  const double cup = 25.0 * kPi / 180.0;
+  const int n = std::max(6, segments);
+  for (int k = 0; k < petals; ++k) {
+    const double phi = 2.0 * kPi * k / petals;
+    const Eigen::Vector3d radial(0, std::cos(phi), std::sin(phi));
+    const Eigen::Vector3d tangent(0, -std::sin(phi), std::cos(phi));
+    auto at = [&](double u, double v) {
+      Eigen::Vector3d p = radial * (u * std::cos(cup)) + tangent * v;
+      p.x() += x0 + u * std::sin(cup);
+      return p;
+    };
+    TriangleMesh petal;
+    petal.positions.push_back(at(0.5 * radius, 0).cast<float>());
+    petal.uvs.emplace_back(0.5f, 0.5f);
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * kPi * i / n;
+      petal.positions.push_back(
+          at(0.5 * radius * (1 + std::cos(a)), 0.25 * radius * std::sin(a))
+              .cast<float>());
+      petal.uvs.emplace_back(static_cast<float>(0.5 + 0.5 * std::cos(a)),
+                             static_cast<float>(0.5 + 0.5 * std::sin(a)));
+    }
+    for (int i = 0; i < n; ++i)
+      petal.indices.insert(petal.indices.end(),
+                           {0u, static_cast<uint32_t>(1 + i),
+                            static_cast<uint32_t>(1 + (i + 1) % n)});
+    // The petal faces +X (toward where the flower looks).
+    const Eigen::Vector3f n0 =
+        (petal.positions[1] - petal.positions[0])
+            .cross(petal.positions[2] - petal.positions[0]);
+    if (n0.x() < 0)
+      for (size_t t = 0; t < petal.indices.size(); t += 3)
+        std::swap(petal.indices[t + 1], petal.indices[t + 2]);
+    ComputeNormals(&petal);
+    m.Append(petal);
+  }
+  return m;
+}
+
+TriangleMesh PetioleMesh(double length, double radius) {
+  TriangleMesh m;
+  constexpr int kSides = 4;
+  for (int ring = 0; ring < 2; ++ring) {
+    for (int j = 0; j < kSides; ++j) {
+      const double phi = 2.0 * kPi * (j + 0.5) / kSides;
+      m.positions.emplace_back(static_cast<float>(ring * length),
+                               static_cast<float>(radius * std::cos(phi)),
+                               static_cast<float>(radius * std::sin(phi)));
+      m.uvs.emplace_back(static_cast<float>(static_cast<double>(j) / kSides),
+                         static_cast<float>(ring));
+    }
+  }
+  for (uint32_t j = 0; j < kSides; ++j) {
+    const uint32_t j1 = (j + 1) % kSides;
+    m.indices.insert(m.indices.end(),
+                     {j, j1, kSides + j1, j, kSides + j1, kSides + j});
+  }
+  // Outward: the side normal must point away from the axis.
+  const Eigen::Vector3f a = m.positions[m.indices[0]],
+                        b = m.positions[m.indices[1]],
+                        c = m.positions[m.indices[2]];
+  const Eigen::Vector3f centre = (a + b + c) / 3.0f;
+  if ((b - a).cross(c - a).dot(Eigen::Vector3f(0, centre.y(), centre.z())) < 0)
+    for (size_t t = 0; t < m.indices.size(); t += 3)
+      std::swap(m.indices[t + 1], m.indices[t + 2]);
+  ComputeNormals(&m);
+  return m;
+}
+
+Status BuildOrganTemplates(const CanopySpec& canopy,
+                           const std::string& source,
+                           std::vector<OrganTemplate>* templates) {
+  std::vector<OrganTemplate> out;
+  for (size_t i = 0; i < canopy.templates.size(); ++i) {
+    const OrganTemplateSpec& spec = canopy.templates[i];
+    OrganTemplate t;
+    t.name = spec.name;
+    t.organ = spec.organ;
+    t.position = spec.position;
+    t.stage = spec.stage;
+    t.color = spec.color;
+    if (spec.shape == "leaf") {
+      t.mesh = LeafBladeMesh(spec.length, spec.length_width_ratio, spec.outline,
+                             spec.midrib_bend_deg, spec.segments);
+    } else if (spec.shape == "bud") {
+      t.mesh = BudMesh(spec.length, spec.radius, spec.bud_kind, spec.segments);
+    } else if (spec.shape == "fruit") {
+      t.mesh = RevolutionMesh(spec.profile.empty()
+                                  ? PomeProfile(spec.length, spec.radius)
+                                  : spec.profile,
+                              spec.segments);
+    } else if (spec.shape == "flower") {
+      t.mesh = PlaceholderFlowerMesh(spec.radius, spec.petals, spec.segments);
+    } else {
+      const std::string path = spec.file.empty() || spec.file[0] == '/' ||
+                                       canopy.base_directory.empty()
+                                   ? spec.file
+                                   : canopy.base_directory + "/" + spec.file;
+      const Status s = LoadFileTemplate(spec, path, source, i, &t.mesh);
+      if (!s.ok()) return s;
+    }
+    Eigen::Vector3f lo, hi;
+    t.mesh.Bounds(&lo, &hi);
+    // Parametric blades keep their midrib length (the arc, not the chord);
+    // other shapes measure their extent along +X.
+    t.length = spec.shape == "leaf" ? spec.length : hi.x();
+    t.width = hi.y() - lo.y();
+    if (!(t.length > 0) || t.mesh.empty())
+      return Bad(source, i, spec.shape == "file" ? "file" : "shape",
+                 "template '" + spec.name +
+                     "' has no extent along +X (the organ axis)");
+    out.push_back(std::move(t));
+  }
+  *templates = std::move(out);
+  return Status::Ok();
+}
+
+}  // namespace canopy
+}  // namespace plantkit
