@@ -99,5 +99,28 @@ Status FinishSketchOptions(const SketchFlags& flags, ReadPlantOptions* o) {
   return Status::Ok();
 }
 
+Status LoadSpecies(const std::string& name_or_path,
+                   Species* species,
+                   std::string* source) {
+  std::string path = name_or_path;
+  const bool is_name =
+      name_or_path.find('/') == std::string::npos &&
+      (name_or_path.size() < 5 ||
+       name_or_path.compare(name_or_path.size() - 5, 5, ".json") != 0);
+  if (is_name) {
+    path = FindBundledData("species/" + name_or_path + ".json");
+    if (path.empty())
+      return Status::InvalidInput(
+          "--species " + name_or_path +
+          ": no bundled species of that name (bundled: apple; or give a "
+          "species JSON path)");
+  }
+  *source = path;
+  Status s = ReadSpecies(path, species);
+  if (!s.ok() && s.message().rfind(path, 0) != 0)
+    s = Status(s.code(), path + ": " + s.message());
+  return s;
+}
+
 }  // namespace cli
 }  // namespace plantkit

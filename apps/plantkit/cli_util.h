@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "plantkit/data_formats/species.h"
 #include "plantkit/data_formats/status.h"
 #include "plantkit/reconstruct/read_plant.h"
 
@@ -27,6 +28,13 @@ int Fail(const std::string& command, const Status& status);
 /// $PLANTKIT_DATA_DIR, the source tree, then the install prefix; empty when
 /// none has it.
 std::string FindBundledData(const std::string& name);
+
+/// A species by bundled name ("apple": examples/data/species/apple.json
+/// through FindBundledData) or by path to a species JSON; `*source` names it
+/// in messages. InvalidInput listing the bundled names for an unknown name.
+Status LoadSpecies(const std::string& name_or_path,
+                   Species* species,
+                   std::string* source);
 
 /// The options of sketch inputs (.svg, .sketch.json) shared by every command
 /// that reads a plant: --scale, --flat, --sketch-seed, --random-share,

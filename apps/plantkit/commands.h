@@ -8,6 +8,7 @@ namespace plantkit {
 namespace cli {
 
 int RunAcquire(int argc, char** argv);
+int RunCanopy(int argc, char** argv);
 int RunCompare(int argc, char** argv);
 int RunDemo(int argc, char** argv);
 int RunEdit(int argc, char** argv);

@@ -22,6 +22,8 @@ struct Command {
 const Command kCommands[] = {
     {"acquire", plantkit::cli::RunAcquire,
      "digitize a plant with a Polhemus stylus into a journaled session file"},
+    {"canopy", plantkit::cli::RunCanopy,
+     "dress a skeleton with leaves, buds, flowers and fruits for a season"},
     {"compare", plantkit::cli::RunCompare,
      "compare two skeletons or a skeleton and a QSM cylinder table"},
     {"demo", plantkit::cli::RunDemo,

@@ -1,0 +1,151 @@
+// End-to-end tests of `plantkit canopy` on the bundled young apple tree.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "common/test_util.h"
+
+namespace plantkit {
+namespace {
+
+using testing::CommandResult;
+using testing::PlantkitExecutable;
+using testing::RunCommand;
+using testing::TempDir;
+
+const std::string kTree = PLANTKIT_SOURCE_DIR "/examples/data/young_apple.txt";
+const std::string kApple =
+    PLANTKIT_SOURCE_DIR "/examples/data/species/apple.json";
+
+CommandResult Plantkit(const std::string& args) {
+  return RunCommand("'" + PlantkitExecutable() + "' " + args + " 2>&1");
+}
+
+bool Exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+
+// The last line of the output that parses as a JSON object.
+nlohmann::json LastJson(const std::string& output) {
+  std::istringstream in(output);
+  nlohmann::json j;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] == '{') j = nlohmann::json::parse(line);
+  return j;
+}
+
+TEST(CanopyCommand, FloweringTreeOpensWithOrgansCountedByInfo) {
+  const std::string dir = TempDir("canopy_cmd_flowering");
+  const std::string glb = dir + "/flowering.glb";
+  CommandResult r =
+      Plantkit("canopy '" + kTree +
+               "' --species apple --season flowering -o '" + glb + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json summary = LastJson(r.output);
+  ASSERT_TRUE(summary.contains("organs")) << r.output;
+  EXPECT_GT(summary["organs"]["leaf"].get<int>(), 0);
+  EXPECT_GT(summary["organs"]["flower"].get<int>(), 0);
+  const CommandResult v = testing::ValidateGltf(glb);
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  // info counts the organs by type and the instanced vs drawn triangles.
+  r = Plantkit("info '" + glb + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json info = LastJson(r.output);
+  EXPECT_EQ(info["organs"]["leaf"], summary["organs"]["leaf"]);
+  EXPECT_EQ(info["organs"]["flower"], summary["organs"]["flower"]);
+  EXPECT_EQ(info["triangles"], summary["triangles"]);
+  EXPECT_EQ(info["instanced_triangles"], summary["instanced_triangles"]);
+  EXPECT_LT(info["instanced_triangles"].get<long>(),
+            info["triangles"].get<long>());
+  // The expanded OBJ has as many faces as info says are drawn.
+  const std::string obj = dir + "/flowering.obj";
+  r = Plantkit("canopy '" + kTree + "' --species '" + kApple +
+               "' --season flowering -o '" + obj + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream in(ReadText(obj));
+  long faces = 0;
+  for (std::string line; std::getline(in, line);)
+    faces += line.rfind("f ", 0) == 0;
+  EXPECT_EQ(faces, info["triangles"].get<long>());
+}
+
+TEST(CanopyCommand, SameSeedSameBytes) {
+  const std::string dir = TempDir("canopy_cmd_seed");
+  for (const char* name : {"a", "b"}) {
+    const CommandResult r = Plantkit("canopy '" + kTree + "' --seed 3 -o '" +
+                                     dir + "/" + name + ".glb'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  EXPECT_EQ(ReadText(dir + "/a.glb"), ReadText(dir + "/b.glb"));
+  EXPECT_EQ(testing::ValidateGltf(dir + "/a.glb").exit_code, 0);
+}
+
+// Bad species files and impossible rules: exit 2, the JSON field named,
+// nothing written (and an existing file left as it was).
+TEST(CanopyCommand, BadSpeciesNamesTheFieldAndWritesNothing) {
+  const std::string dir = TempDir("canopy_cmd_bad");
+  const std::string apple = ReadText(kApple);
+  struct Case {
+    std::string from, to, field;
+  };
+  const Case cases[] = {
+      {R"("length": 0.065, "radius": 0.036)",
+       R"("length": -0.065, "radius": 0.036)", "/organs/templates/"},
+      {R"("file": "../flowers/apple_blossom.json")",
+       R"("file": "no_such_flower.glb")", "/organs/templates/11/file"},
+      {R"("nodes": "top", "per_node": 5)",
+       R"("nodes": "range", "ranks": [400, 500], "per_node": 5)",
+       "/organs/rules/1/ranks"},
+      {R"("size_law": "leaf_length")", R"("size_law": "leaf_size")",
+       "/organs/rules/0/size_law"},
+  };
+  for (const Case& c : cases) {
+    std::string text = apple;
+    const size_t at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    text.replace(at, c.from.size(), c.to);
+    const std::string species = dir + "/bad.json";
+    {
+      std::ofstream out(species);
+      out << text;
+    }
+    const std::string out = dir + "/out.glb";
+    const CommandResult r =
+        Plantkit("canopy '" + kTree + "' --species '" + species +
+                 "' --season flowering -o '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(c.field), std::string::npos) << r.output;
+    EXPECT_FALSE(Exists(out)) << c.to;
+  }
+  // An existing output stays as it was when the species is bad.
+  const std::string keep = dir + "/keep.glb";
+  {
+    std::ofstream out(keep);
+    out << "old";
+  }
+  const CommandResult r =
+      Plantkit("canopy '" + kTree + "' --species apple --season autumn -o '" +
+               keep + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no season 'autumn'"), std::string::npos) << r.output;
+  EXPECT_EQ(ReadText(keep), "old");
+  const CommandResult unknown =
+      Plantkit("canopy '" + kTree + "' --species pear -o '" + keep + "'");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("no bundled species"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace plantkit
