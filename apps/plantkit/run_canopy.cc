@@ -146,7 +146,11 @@ int RunCanopy(int argc, char** argv) {
 
   CanopyResult result;
   status = BuildCanopy(plant, species, options, &result);
-  if (!status.ok()) return Fail(kCommand, About(input, status));
+  // Species errors already name the species file; others are the plant's.
+  if (!status.ok())
+    return Fail(kCommand, status.message().rfind(species_source, 0) == 0
+                              ? status
+                              : About(input, status));
 
   Scene& scene = result.model.scene;
   scene.metadata["generator"] = "plantkit canopy";

@@ -96,14 +96,20 @@ TEST(CanopyCommand, SameSeedSameBytes) {
 // nothing written (and an existing file left as it was).
 TEST(CanopyCommand, BadSpeciesNamesTheFieldAndWritesNothing) {
   const std::string dir = TempDir("canopy_cmd_bad");
-  const std::string apple = ReadText(kApple);
+  // The copy lives elsewhere: its blossom file by absolute path.
+  std::string apple = ReadText(kApple);
+  const std::string blossom = "\"../flowers/apple_blossom.json\"";
+  apple.replace(apple.find(blossom), blossom.size(),
+                "\"" PLANTKIT_SOURCE_DIR
+                "/examples/data/flowers/apple_blossom.json\"");
   struct Case {
     std::string from, to, field;
   };
   const Case cases[] = {
       {R"("length": 0.065, "radius": 0.036)",
        R"("length": -0.065, "radius": 0.036)", "/organs/templates/"},
-      {R"("file": "../flowers/apple_blossom.json")",
+      {"\"file\": \"" PLANTKIT_SOURCE_DIR
+       "/examples/data/flowers/apple_blossom.json\"",
        R"("file": "no_such_flower.glb")", "/organs/templates/11/file"},
       {R"("nodes": "top", "per_node": 5)",
        R"("nodes": "range", "ranks": [400, 500], "per_node": 5)",
