@@ -19,6 +19,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "demo_canopy.h"
 #include "demo_cloud.h"
 #include "demo_sketch.h"
 #include "plantkit/data_formats/csv_table.h"
@@ -168,7 +169,8 @@ int RunDemo(int argc, char** argv) {
         "internode_fit_report.html", "internode_lengths.csv", "species.json",
         "branches.glb", "branches.obj", "young_apple_internodes.json",
         "young_apple.glb", "cloud_skeleton.json", "cloud_cylinders.txt",
-        "cloud_branches.glb", "sketch_tree.json", "sketch_tree.glb"}) {
+        "cloud_branches.glb", "sketch_tree.json", "sketch_tree.glb",
+        kDemoCanopyOutputs[0], kDemoCanopyOutputs[1]}) {
     std::string staged_path;
     s = staging.Stage(out(name), &staged_path, {{}, {input}});
     if (!s.ok()) return Fail("demo", s);
@@ -256,6 +258,13 @@ int RunDemo(int argc, char** argv) {
   std::cout << "  branch mesh: " << mesh_summary.num_meshed_axes << " axes, "
             << scene.num_vertices() << " vertices, " << scene.num_triangles()
             << " triangles\n";
+
+  // 3b. The canopy: the same tree with the bundled apple's organs, in flower
+  // and in summer.
+  if (!(s = DemoCanopyStep(plant, model_options, staged, out, std::cout,
+                           &written))
+           .ok())
+    return Fail("demo", s);
 
   // 4. The fitted law drives another plant: the young apple's coarse axes
   // are segmented into internodes by the law read back from species.json.

@@ -49,6 +49,17 @@ TEST(Demo, WritesValidOutputsForTheBundledAppleTree) {
       ReadPlant(dir + "/sketch_tree.json", ReadPlantOptions(), &sketched).ok());
   EXPECT_EQ(sketched.Axes().size(), 25u);
 
+  // The canopy step: the digitized tree in flower and in summer, organs
+  // counted in the output, every GLB valid.
+  for (const char* name : {"apple_flowering.glb", "apple_summer.glb"}) {
+    ASSERT_TRUE(std::filesystem::exists(dir + "/" + name)) << run.output;
+    EXPECT_EQ(ValidateGltf(dir + "/" + name).exit_code, 0) << name;
+  }
+  EXPECT_NE(run.output.find("flowering: "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("(flower "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("summer: "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("fruit "), std::string::npos) << run.output;
+
   PlantGraph original;
   ASSERT_TRUE(
       ReadPlant(DataPath("mtg/agraf.mtg"), ReadPlantOptions(), &original).ok());
