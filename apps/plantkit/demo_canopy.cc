@@ -5,6 +5,14 @@
 #include "plantkit/data_formats/species.h"
 #include "plantkit/pipeline/canopy_model.h"
 
+// Light figures (STAR over the turtle sky) when the light analysis is built.
+#if __has_include("plantkit/pipeline/light_analysis.h")
+#include "plantkit/pipeline/light_analysis.h"
+#define PLANTKIT_DEMO_LIGHT 1
+#else
+#define PLANTKIT_DEMO_LIGHT 0
+#endif
+
 namespace plantkit {
 namespace cli {
 
@@ -40,6 +48,25 @@ Status DemoCanopyStep(
              .ok())
       return s;
     log << "  canopy " << result.BriefReport() << "\n";
+#if PLANTKIT_DEMO_LIGHT
+    {
+      // STAR of the dressed tree as written (its leaves already oriented).
+      std::vector<SceneLeaf> leaves;
+      std::vector<Eigen::Vector3d> points;
+      LightAnalysisOptions light;
+      light.optimize = false;
+      LightAnalysis a;
+      if (LeavesFromScene(result.model.scene, kDemoCanopyOutputs[k], &leaves,
+                          &points)
+              .ok() &&
+          AnalyzeLight(std::move(leaves), points, light, &a).ok()) {
+        log << "    light: " << a.visibility.total_before
+            << " leaf-sky visibilities, STAR " << a.before.mean_star
+            << " (turtle sky, " << a.before.total_leaf_area
+            << " m2 of leaves)\n";
+      }
+    }
+#endif
     written->push_back({out(kDemoCanopyOutputs[k]),
                         std::string("apple tree with organs, ") + seasons[k] +
                             " (branches, leaves, " +

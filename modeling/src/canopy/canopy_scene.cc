@@ -1,5 +1,6 @@
 #include "plantkit/modeling/canopy/canopy_scene.h"
 
+#include <cmath>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -8,6 +9,19 @@
 
 namespace plantkit {
 namespace canopy {
+namespace {
+
+double RoundTo(double v, double step) { return std::round(v / step) * step; }
+
+template <typename Derived>
+Eigen::Matrix<double, Derived::RowsAtCompileTime, 1> Round(
+    const Eigen::MatrixBase<Derived>& v, double step) {
+  Eigen::Matrix<double, Derived::RowsAtCompileTime, 1> out = v;
+  for (int i = 0; i < out.size(); ++i) out[i] = RoundTo(out[i], step);
+  return out;
+}
+
+}  // namespace
 
 TriangleMesh TemplateWithPetiole(const OrganTemplate& templ,
                                  double length_ratio,
@@ -86,9 +100,12 @@ Status AddOrgansToScene(const CanopySpec& canopy,
     n.name = o.organ + "_" + std::to_string(counters[o.organ]++);
     auto ax = axis_node.find(o.axis);
     n.parent = ax != axis_node.end() ? ax->second : group_node();
-    n.transform.translation = o.insertion - origin;
-    n.transform.rotation = o.orientation.normalized();
-    n.transform.scale = o.scale;
+    // Rounded below float32 resolution: the glTF JSON of 10^5 organs stays
+    // short (shortest decimal of each value) with no visible change.
+    n.transform.translation = Round(o.insertion - origin, 1e-7);
+    n.transform.rotation.coeffs() =
+        Round(o.orientation.normalized().coeffs(), 1e-9);
+    n.transform.scale = Round(o.scale, 1e-7);
     n.mesh = found->second;
     OrganType type = OrganType::kOther;
     if (!FromString(o.organ, &type) || type == OrganType::kNone ||
@@ -99,13 +116,11 @@ Status AddOrgansToScene(const CanopySpec& canopy,
     if (type == OrganType::kOther) n.string_metadata["organ"] = o.organ;
     n.string_metadata["template"] = t.name;
     n.string_metadata["stage"] = t.stage;
-    n.string_metadata["rule"] = rule.name;
-    n.string_metadata["position"] = o.position;
     n.number_metadata["rank"] = o.rank;
     n.number_metadata["axis"] = o.axis;
-    n.number_metadata["node"] = o.node;
-    n.number_metadata["inclination_deg"] = o.inclination_deg;
-    n.number_metadata["length_m"] = o.length;
+    n.number_metadata["inclination_deg"] = RoundTo(o.inclination_deg, 1e-3);
+    n.number_metadata["branch_inclination_deg"] =
+        RoundTo(o.branch_inclination_deg, 1e-3);
     sum.expanded_triangles += scene->meshes[n.mesh].geometry.num_triangles();
     scene->AddNode(std::move(n));
     ++sum.organ_nodes;

@@ -8,8 +8,9 @@
 /// Organ nodes hang under their axis node (plant -> axes -> organs) when the
 /// branch scene has one per axis, else under one "organs" group node. Each
 /// organ node carries the typed organ tag and, in its metadata (glTF
-/// extras): "template", "stage", "rule", "position" (strings) and "rank",
-/// "axis", "node", "inclination_deg", "length_m" (numbers); a user-defined
+/// extras): "template", "stage" (strings) and "rank", "axis",
+/// "inclination_deg", "branch_inclination_deg" (of the bearing axis, 0.001
+/// deg) (numbers); a user-defined
 /// organ keeps its name under "organ".
 
 #include <cstdint>
