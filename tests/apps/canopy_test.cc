@@ -81,6 +81,21 @@ TEST(CanopyCommand, FloweringTreeOpensWithOrgansCountedByInfo) {
   EXPECT_EQ(faces, info["triangles"].get<long>());
 }
 
+TEST(CanopyCommand, GpuInstancingIsValidAndSmaller) {
+  const std::string dir = TempDir("canopy_cmd_instancing");
+  for (const char* flag : {"", " --gpu-instancing"}) {
+    const CommandResult r =
+        Plantkit("canopy '" + kTree + "' --season summer -o '" + dir +
+                 (*flag ? "/ext.glb'" : "/nodes.glb'") + flag);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  EXPECT_EQ(testing::ValidateGltf(dir + "/ext.glb").exit_code, 0);
+  EXPECT_NE(ReadText(dir + "/ext.glb").find("EXT_mesh_gpu_instancing"),
+            std::string::npos);
+  EXPECT_LT(ReadText(dir + "/ext.glb").size(),
+            ReadText(dir + "/nodes.glb").size());
+}
+
 TEST(CanopyCommand, SameSeedSameBytes) {
   const std::string dir = TempDir("canopy_cmd_seed");
   for (const char* name : {"a", "b"}) {
