@@ -12,6 +12,8 @@
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/scene_io.h"
 #include "plantkit/data_formats/species.h"
+#include "plantkit/fitting/curve_fit.h"
+#include "plantkit/fitting/plant_law_fit.h"
 #include "plantkit/pipeline/canopy_model.h"
 #include "plantkit/reconstruct/read_plant.h"
 
@@ -63,6 +65,26 @@ nlohmann::json Summary(const std::string& input,
   return j;
 }
 
+// The leaf-inclination law of a FIT.json (`plantkit fit ... --model
+// exp-decay`), y in the unit its y column ends in (_deg, _rad; else deg).
+Status LawFromFitFile(const std::string& path, Law* law) {
+  std::string text;
+  Status s = ReadFileToString(path, &text);
+  if (!s.ok()) return s;
+  FitSummary fit;
+  if (!(s = FitSummaryFromJson(text, path, &fit)).ok()) return s;
+  if (!fit.converged)
+    return Status::InvalidInput(path +
+                                ": converged: false (the fit did not "
+                                "converge; its law is not used)");
+  std::string unit = "deg";
+  const std::string& y = fit.y_name;
+  if (y.size() > 4 && y.compare(y.size() - 4, 4, "_rad") == 0) unit = "rad";
+  s = LawFromFit(fit.model, fit, "rank", unit, law);
+  if (!s.ok()) return Status(s.code(), path + ": " + s.message());
+  return Status::Ok();
+}
+
 }  // namespace
 
 int RunCanopy(int argc, char** argv) {
@@ -93,6 +115,12 @@ int RunCanopy(int argc, char** argv) {
                  "winter) [default: the species' default_season]");
   app.add_option("--seed", seed, "seed of template choice and size variation")
       ->capture_default_str();
+  std::string inclination_fit;
+  app.add_option("--leaf-inclination-fit", inclination_fit,
+                 "FIT.json of 'plantkit fit' (leaf inclination by rank, e.g. "
+                 "exp-decay) used instead of the species' leaf_inclination "
+                 "law; y in the unit its y column ends in (_deg, _rad), "
+                 "else degrees");
   app.add_flag("--no-optimize", no_optimize,
                "skip the maximum-visibility orientation of leaves on axes at "
                "45 deg or less");
@@ -126,6 +154,12 @@ int RunCanopy(int argc, char** argv) {
                 Status::InvalidInput(species_source +
                                      ": /organs/rules: none (the species "
                                      "defines no organ to place)"));
+  if (!inclination_fit.empty()) {
+    Law law;
+    status = LawFromFitFile(inclination_fit, &law);
+    if (!status.ok()) return Fail(kCommand, status);
+    species.laws[kLeafInclinationLaw] = law;
+  }
   CanopyOptions options;
   options.species_source = species_source;
   status =

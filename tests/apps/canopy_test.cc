@@ -2,12 +2,16 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "common/test_util.h"
+#include "modeling/canopy/canopy_test_plant.h"
+#include "plantkit/data_formats/plant_graph_json.h"
+#include "plantkit/data_formats/scene_io.h"
 
 namespace plantkit {
 namespace {
@@ -94,6 +98,45 @@ TEST(CanopyCommand, GpuInstancingIsValidAndSmaller) {
             std::string::npos);
   EXPECT_LT(ReadText(dir + "/ext.glb").size(),
             ReadText(dir + "/nodes.glb").size());
+}
+
+// A law fitted by `plantkit fit` (FIT.json) inclines the leaves of steep
+// branches instead of the species' law.
+TEST(CanopyCommand, LeafInclinationFromAFitJson) {
+  const std::string dir = TempDir("canopy_cmd_fit");
+  ASSERT_TRUE(
+      WritePlantGraphJson(dir + "/plant.json", testing::CanopyTestPlant())
+          .ok());
+  {
+    std::ofstream csv(dir + "/leaves.csv");
+    csv << "rank,leaf_inclination_deg\n";
+    for (int x = 1; x <= 10; ++x)
+      csv << x << "," << 60.0 * std::exp(-x / 2.0) - 10.0 << "\n";
+  }
+  CommandResult r = Plantkit("fit '" + dir + "/leaves.csv' -o '" + dir +
+                             "/fit.json' --model exp-decay --x rank --y "
+                             "leaf_inclination_deg");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = Plantkit("canopy '" + dir + "/plant.json' --leaf-inclination-fit '" +
+               dir + "/fit.json' --no-optimize -o '" + dir + "/out.glb'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  Scene scene;
+  ASSERT_TRUE(ReadScene(dir + "/out.glb", &scene).ok());
+  int steep = 0;
+  for (const SceneNode& n : scene.nodes) {
+    if (n.organ != OrganType::kLeaf) continue;
+    if (!(n.number_metadata.at("branch_inclination_deg") > 45.0)) continue;
+    ++steep;
+    const double rank = n.number_metadata.at("rank");
+    EXPECT_NEAR(n.number_metadata.at("inclination_deg"),
+                60.0 * std::exp(-rank / 2.0) - 10.0, 0.1)
+        << "rank " << rank;
+  }
+  EXPECT_GT(steep, 0);
+  r = Plantkit("canopy '" + dir + "/plant.json' --leaf-inclination-fit '" +
+               dir + "/leaves.csv' -o '" + dir + "/bad.glb'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(Exists(dir + "/bad.glb"));
 }
 
 TEST(CanopyCommand, SameSeedSameBytes) {
