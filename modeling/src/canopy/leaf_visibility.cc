@@ -89,14 +89,28 @@ Eigen::Vector3d Centre(const VisibilityLeaf& leaf,
   return leaf.insertion + orientation * leaf.centre_local;
 }
 
+// Visibility of a leaf centre; with `must_exceed` >= 0 the count stops as
+// soon as it can no longer exceed that value (the greedy pass only keeps
+// strict gains), returning something <= must_exceed. *segments counts the
+// queries made.
 int OwnVisibility(const RayQuery& query,
                   const Eigen::Vector3d& centre,
                   int group,
-                  const VisibilityHemisphere& hemisphere) {
+                  const VisibilityHemisphere& hemisphere,
+                  int must_exceed,
+                  long* segments) {
+  const int n = static_cast<int>(hemisphere.triangle_centres.size());
   int visible = 0;
-  for (const Eigen::Vector3d& target : hemisphere.triangle_centres) {
-    if (!query.SegmentOccluded(centre, target, group)) ++visible;
+  for (int t = 0; t < n; ++t) {
+    if (must_exceed >= 0 && visible + (n - t) <= must_exceed) {
+      *segments += t;
+      return visible;
+    }
+    if (!query.SegmentOccluded(centre, hemisphere.triangle_centres[t], group)) {
+      ++visible;
+    }
   }
+  *segments += n;
   return visible;
 }
 
@@ -112,10 +126,8 @@ std::vector<int> CountAt(const std::vector<VisibilityLeaf>& leaves,
   std::vector<int> counts(leaves.size());
   for (size_t i = 0; i < leaves.size(); ++i) {
     counts[i] = OwnVisibility(query, Centre(leaves[i], orientations[i]),
-                              static_cast<int>(i), hemisphere);
+                              static_cast<int>(i), hemisphere, -1, segments);
   }
-  *segments += static_cast<long>(leaves.size()) *
-               static_cast<long>(hemisphere.triangle_centres.size());
   return counts;
 }
 
@@ -270,6 +282,16 @@ VisibilityHemisphere MakeVisibilityHemisphere(
   if (!(h.radius > 0.0)) h.radius = 1.0;  // a single point: any sky will do
   UnitHemisphere(options.hemisphere_subdivisions, &h.vertices, &h.triangles);
   for (Eigen::Vector3d& v : h.vertices) v = h.centre + h.radius * v;
+  // Lowest triangles first: they are the ones other leaves hide, so the
+  // greedy pass's early exit on a hopeless candidate comes sooner.
+  std::stable_sort(h.triangles.begin(), h.triangles.end(),
+                   [&](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+                     const auto z = [&](const Eigen::Vector3i& t) {
+                       return h.vertices[t[0]].z() + h.vertices[t[1]].z() +
+                              h.vertices[t[2]].z();
+                     };
+                     return z(a) < z(b);
+                   });
   h.triangle_centres.reserve(h.triangles.size());
   for (const Eigen::Vector3i& t : h.triangles) {
     h.triangle_centres.push_back(
@@ -352,9 +374,9 @@ LeafVisibilitySummary OptimizeLeafVisibility(
           if (input[i].angularDistance(candidate) > max_rotation + 1e-12) {
             continue;
           }
-          const int count = OwnVisibility(query, Centre(leaf, candidate),
-                                          static_cast<int>(i), hemisphere);
-          summary.segments_tested += summary.hemisphere_triangles;
+          const int count =
+              OwnVisibility(query, Centre(leaf, candidate), static_cast<int>(i),
+                            hemisphere, best_count, &summary.segments_tested);
           if (count > best_count) {
             best_count = count;
             best = candidate;
