@@ -346,6 +346,9 @@ LeafVisibilitySummary OptimizeLeafVisibility(
                                    Eigen::Vector3d::UnitZ()};
   RayQuery::Options query_options;
   query_options.engine = options.engine;
+  // After the first pass, only leaves that moved or whose count changed are
+  // examined again (the others see the sky they saw).
+  std::vector<std::uint8_t> examine(n, 1);
   for (int pass = 0; pass < options.max_passes && summary.leaves_optimized > 0;
        ++pass) {
     // Every leaf against the configuration at the start of the pass.
@@ -360,7 +363,7 @@ LeafVisibilitySummary OptimizeLeafVisibility(
     std::vector<Move> moves;
     for (size_t i = 0; i < n; ++i) {
       const VisibilityLeaf& leaf = (*leaves)[i];
-      if (!leaf.optimize) continue;
+      if (!leaf.optimize || !examine[i]) continue;
       Eigen::Quaterniond best = current[i];
       int best_count = counts[i];
       for (const Eigen::Vector3d& axis : axes) {
@@ -403,6 +406,10 @@ LeafVisibilitySummary OptimizeLeafVisibility(
           *leaves, trial, hemisphere, options.engine, &summary.segments_tested);
       const long trial_total = Sum(trial_counts);
       if (trial_total > total) {
+        for (size_t i = 0; i < n; ++i) {
+          examine[i] = trial_counts[i] != counts[i];
+        }
+        for (size_t k = 0; k < keep; ++k) examine[moves[k].leaf] = 1;
         current = std::move(trial);
         counts = std::move(trial_counts);
         total = trial_total;

@@ -27,7 +27,9 @@
 //   its own leaf but may shade others, so when the total does not rise the
 //   pass keeps only the half of the moves with the largest own gains, and so
 //   on; when no subset raises the total the pass is undone and the
-//   optimization stops. The total therefore never decreases.
+//   optimization stops. The total therefore never decreases;
+// - after the first pass only the leaves that moved or whose count changed
+//   are examined again (the rest face the sky they already faced).
 // Every segment test goes through RayQuery (Embree or CGAL's AABB tree).
 
 #include <Eigen/Core>
