@@ -5,6 +5,9 @@
 //
 //   build/bench/leaf_visibility_bench --benchmark_counters_tabular=true
 //
+// CPU times are the process's (Embree builds its hierarchy on worker
+// threads: their time counts too), the one-core cost on a shared machine.
+//
 // The plant: a 1.6 m trunk, scaffold branches every 15 cm turning around it
 // (137.5 deg) and rising 30 deg, shoots every 10 cm on them alternately left
 // and right, rising 15 deg, with a leaf every 2.5 cm (divergence 144 deg, a
@@ -205,16 +208,19 @@ BENCHMARK(BM_OptimizeVisibility)
     ->Args({0, 10000, 2, 4})
     ->Args({0, 100000, 2, 1})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->Iterations(1);
 BENCHMARK(BM_CountVisibility)
     ->ArgNames({"engine", "leaves", "subdiv"})
     ->ArgsProduct({{0, 1}, {100, 1000, 10000, 100000}, {2}})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->Iterations(1);
 BENCHMARK(BM_LightFigures)
     ->ArgNames({"engine", "leaves", "cells"})
     ->ArgsProduct({{0, 1}, {100, 2000}, {5}})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->Iterations(1);
 
 }  // namespace

@@ -409,7 +409,8 @@ LeafVisibilitySummary OptimizeLeafVisibility(
         for (size_t i = 0; i < n; ++i) {
           examine[i] = trial_counts[i] != counts[i];
         }
-        for (size_t k = 0; k < keep; ++k) examine[moves[k].leaf] = 1;
+        // Moved leaves, and those whose move was left out, look again.
+        for (const Move& move : moves) examine[move.leaf] = 1;
         current = std::move(trial);
         counts = std::move(trial_counts);
         total = trial_total;
