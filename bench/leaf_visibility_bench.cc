@@ -135,6 +135,9 @@ void BM_OptimizeVisibility(benchmark::State& state) {
   options.engine = Engine(state.range(0));
   options.hemisphere_subdivisions = static_cast<int>(state.range(2));
   options.max_passes = static_cast<int>(state.range(3));
+  if (state.range(4) == 4) {
+    options.candidate_angles_deg = {-30.0, -15.0, 15.0, 30.0};
+  }
   LeafVisibilitySummary summary;
   for (auto _ : state) {
     std::vector<VisibilityLeaf> leaves = apple.leaves;
@@ -192,21 +195,24 @@ void BM_LightFigures(benchmark::State& state) {
   state.SetLabel(ToString(options.engine));
 }
 
-// engine, leaves, subdivisions, passes
+// engine, leaves, subdivisions, passes, angles per axis (4: -30 -15 15 30;
+// 2: the default, -20 20)
 BENCHMARK(BM_OptimizeVisibility)
-    ->ArgNames({"engine", "leaves", "subdiv", "passes"})
-    ->Args({0, 100, 2, 4})
-    ->Args({1, 100, 2, 4})
-    ->Args({0, 1000, 2, 4})
-    ->Args({1, 1000, 2, 4})
-    ->Args({0, 2000, 2, 1})
-    ->Args({0, 2000, 2, 2})
-    ->Args({0, 2000, 2, 4})
-    ->Args({1, 2000, 2, 4})
-    ->Args({0, 2000, 1, 4})
-    ->Args({0, 2000, 3, 4})
-    ->Args({0, 10000, 2, 4})
-    ->Args({0, 100000, 2, 1})
+    ->ArgNames({"engine", "leaves", "subdiv", "passes", "angles"})
+    ->Args({0, 100, 2, 4, 2})
+    ->Args({1, 100, 2, 4, 2})
+    ->Args({0, 1000, 2, 4, 2})
+    ->Args({1, 1000, 2, 4, 2})
+    ->Args({0, 2000, 2, 1, 2})
+    ->Args({0, 2000, 2, 2, 2})
+    ->Args({0, 2000, 2, 4, 2})
+    ->Args({0, 2000, 2, 4, 4})
+    ->Args({0, 2000, 2, 8, 2})
+    ->Args({1, 2000, 2, 4, 2})
+    ->Args({0, 2000, 1, 4, 2})
+    ->Args({0, 2000, 3, 4, 2})
+    ->Args({0, 10000, 2, 4, 2})
+    ->Args({0, 100000, 2, 1, 2})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->Iterations(1);

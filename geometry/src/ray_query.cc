@@ -44,8 +44,11 @@ void SkipIgnoredGroup(const RTCFilterFunctionNArguments* args) {
 class EmbreeBvh {
  public:
   EmbreeBvh(const std::vector<Eigen::Vector3f>& vertices,
-            const std::vector<std::uint32_t>& indices) {
-    device_ = rtcNewDevice(nullptr);
+            const std::vector<std::uint32_t>& indices,
+            int build_threads) {
+    const std::string config =
+        build_threads > 0 ? "threads=" + std::to_string(build_threads) : "";
+    device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
     if (!device_) Fail("Embree could not create a device");
     scene_ = rtcNewScene(device_);
     rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
@@ -318,11 +321,15 @@ RayQuery::RayQuery(const std::vector<Eigen::Vector3f>& vertices,
       Fail("vertex " + std::to_string(i) + " is not finite");
     }
   }
+  if (options.build_threads < 0) {
+    Fail("build_threads must be >= 0, got " +
+         std::to_string(options.build_threads));
+  }
   impl_->engine = options.engine;
   impl_->groups = groups.empty() ? std::vector<int>(num_triangles, 0) : groups;
   if (num_triangles == 0) return;
   if (options.engine == RayEngine::kEmbree) {
-    impl_->embree.emplace(vertices, indices);
+    impl_->embree.emplace(vertices, indices, options.build_threads);
   } else {
     impl_->cgal.emplace(vertices, indices);
   }

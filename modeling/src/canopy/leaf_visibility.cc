@@ -117,11 +117,9 @@ int OwnVisibility(const RayQuery& query,
 std::vector<int> CountAt(const std::vector<VisibilityLeaf>& leaves,
                          const std::vector<Eigen::Quaterniond>& orientations,
                          const VisibilityHemisphere& hemisphere,
-                         RayEngine engine,
+                         const RayQuery::Options& query_options,
                          long* segments) {
   const LeafSoup soup = MakeSoup(leaves, orientations);
-  RayQuery::Options query_options;
-  query_options.engine = engine;
   const RayQuery query(soup.vertices, soup.indices, soup.groups, query_options);
   std::vector<int> counts(leaves.size());
   for (size_t i = 0; i < leaves.size(); ++i) {
@@ -220,6 +218,9 @@ bool LeafVisibilityOptions::IsValid(std::string* error) const {
   if (max_passes < 0 || max_passes > 1000) {
     return fail("max_passes must be in 0..1000");
   }
+  if (build_threads < 0 || build_threads > 1024) {
+    return fail("build_threads must be in 0..1024");
+  }
   return true;
 }
 
@@ -308,8 +309,11 @@ std::vector<int> CountLeafVisibility(const std::vector<VisibilityLeaf>& leaves,
   for (const VisibilityLeaf& leaf : leaves) {
     orientations.push_back(leaf.orientation.normalized());
   }
+  RayQuery::Options query_options;
+  query_options.engine = engine;
+  query_options.build_threads = 1;
   long segments = 0;
-  return CountAt(leaves, orientations, hemisphere, engine, &segments);
+  return CountAt(leaves, orientations, hemisphere, query_options, &segments);
 }
 
 LeafVisibilitySummary OptimizeLeafVisibility(
@@ -334,8 +338,11 @@ LeafVisibilitySummary OptimizeLeafVisibility(
     input[i] = current[i] = (*leaves)[i].orientation.normalized();
     if ((*leaves)[i].optimize) ++summary.leaves_optimized;
   }
-  std::vector<int> counts = CountAt(*leaves, current, hemisphere,
-                                    options.engine, &summary.segments_tested);
+  RayQuery::Options query_options;
+  query_options.engine = options.engine;
+  query_options.build_threads = options.build_threads;
+  std::vector<int> counts = CountAt(*leaves, current, hemisphere, query_options,
+                                    &summary.segments_tested);
   summary.before = counts;
   summary.total_before = Sum(counts);
   long total = summary.total_before;
@@ -344,8 +351,6 @@ LeafVisibilitySummary OptimizeLeafVisibility(
   const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(),
                                    Eigen::Vector3d::UnitY(),
                                    Eigen::Vector3d::UnitZ()};
-  RayQuery::Options query_options;
-  query_options.engine = options.engine;
   // After the first pass, only leaves that moved or whose count changed are
   // examined again (the others see the sky they saw).
   std::vector<std::uint8_t> examine(n, 1);
@@ -403,7 +408,7 @@ LeafVisibilitySummary OptimizeLeafVisibility(
         trial[moves[k].leaf] = moves[k].orientation;
       }
       std::vector<int> trial_counts = CountAt(
-          *leaves, trial, hemisphere, options.engine, &summary.segments_tested);
+          *leaves, trial, hemisphere, query_options, &summary.segments_tested);
       const long trial_total = Sum(trial_counts);
       if (trial_total > total) {
         for (size_t i = 0; i < n; ++i) {

@@ -130,6 +130,9 @@ bool LightFiguresOptions::IsValid(std::string* error) const {
   if (max_grid_side < 1 || max_grid_side > 65536) {
     return fail("max_grid_side must be in 1..65536");
   }
+  if (build_threads < 0 || build_threads > 1024) {
+    return fail("build_threads must be in 0..1024");
+  }
   return true;
 }
 
@@ -222,6 +225,7 @@ LightFigures ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
 
   RayQuery::Options query_options;
   query_options.engine = options.engine;
+  query_options.build_threads = options.build_threads;
   const RayQuery query(vertices, indices, groups, query_options);
   std::vector<double> displayed(leaves.size());
   for (const SkyDirection& s : sky) {

@@ -41,6 +41,10 @@ class RayQuery {
  public:
   struct Options {
     RayEngine engine = RayEngine::kEmbree;
+    /// Threads Embree may build the hierarchy with (0: one per core, its
+    /// default). Queries always run on the calling thread; 1 keeps a whole
+    /// computation on one core (a shared machine, the one-core benchmarks).
+    int build_threads = 0;
   };
 
   /// An empty set: every query misses.

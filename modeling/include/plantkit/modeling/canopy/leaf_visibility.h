@@ -63,12 +63,17 @@ struct LeafVisibilityOptions {
   /// Hemisphere radius over the minimum enclosing circle's radius (> 1).
   double hemisphere_radius_factor = 10.0;
   /// [deg] turns tried about each axis (non-zero, |a| <= 180).
-  std::vector<double> candidate_angles_deg = {-30.0, -15.0, 15.0, 30.0};
+  /// (+-20 on 2,000 apple leaves: a higher total than -30 -15 15 30 for 62 %
+  /// of the segment tests, bench/leaf_visibility_bench.cc.)
+  std::vector<double> candidate_angles_deg = {-20.0, 20.0};
   /// [deg] a leaf never ends more than this far from its input orientation.
   double max_rotation_deg = 60.0;
   /// Greedy passes at most (0: count only, move nothing).
   int max_passes = 4;
   RayEngine engine = RayEngine::kEmbree;
+  /// Threads the ray engine builds its hierarchies with (RayQuery::Options;
+  /// 0: one per core). The queries are single-threaded either way.
+  int build_threads = 1;
 
   /// False with a message naming the bad field.
   bool IsValid(std::string* error) const;

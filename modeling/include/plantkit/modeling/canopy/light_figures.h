@@ -62,6 +62,8 @@ struct LightFiguresOptions {
   int cells_across_smallest_leaf = 10;
   int max_grid_side = 2048;
   RayEngine engine = RayEngine::kEmbree;
+  /// Threads the ray engine builds its hierarchy with (0: one per core).
+  int build_threads = 1;
 
   bool IsValid(std::string* error) const;
 };
