@@ -16,6 +16,7 @@ int RunFit(int argc, char** argv);
 int RunFlower(int argc, char** argv);
 int RunInflorescence(int argc, char** argv);
 int RunInfo(int argc, char** argv);
+int RunLight(int argc, char** argv);
 int RunMeasure(int argc, char** argv);
 int RunMesh(int argc, char** argv);
 int RunReconstruct(int argc, char** argv);

@@ -38,6 +38,8 @@ const Command kCommands[] = {
      "build an inflorescence (raceme, umbel, cyme, ...) carrying flowers by age"},
     {"info", plantkit::cli::RunInfo,
      "summarize a plant (nodes, axes, orders, length) or a mesh"},
+    {"light", plantkit::cli::RunLight,
+     "light figures of a leafy plant: leaf visibility, STAR over the sky"},
     {"measure", plantkit::cli::RunMeasure,
      "extract internode lengths or leaf inclinations by rank from a plant"},
     {"mesh", plantkit::cli::RunMesh,
