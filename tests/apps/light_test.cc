@@ -115,10 +115,12 @@ TEST(LightCommand, ModelReportHtmlAndOptimizedModel) {
 
   // The optimized model, analysed again without turning: its count is the
   // first run's "after".
+  // (-o: the captured output interleaves the summary on stderr with stdout.)
   const CommandResult again =
-      Light("'" + dir + "/optimized.glb' --no-optimize --cells 20");
+      Light("'" + dir + "/optimized.glb' --no-optimize --cells 20 -o '" + dir +
+            "/again.json'");
   ASSERT_EQ(again.exit_code, 0) << again.output;
-  const nlohmann::json k = nlohmann::json::parse(again.output);
+  const nlohmann::json k = nlohmann::json::parse(Slurp(dir + "/again.json"));
   EXPECT_EQ(k["visibility"]["total_before"].get<long>(), after);
   EXPECT_EQ(k["visibility"]["total_after"].get<long>(), after);
 }
