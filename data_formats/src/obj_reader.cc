@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "plantkit/data_formats/atomic_file.h"
 #include "scene_io_internal.h"
@@ -67,6 +69,62 @@ struct TripleHash {
          (h >> 2);
     return static_cast<size_t>(h);
   }
+};
+
+// Local vertex ids of one node by (v, vt, vn). Most files use a position with
+// one or a few vt/vn, so each position index heads a short chain in flat
+// arrays (no allocation per vertex, unlike a node-based map); a position used
+// with more than kChain combinations continues in a hash map, so a hostile
+// file cannot make the chains quadratic. A generation stamp empties the
+// arrays for the next node in O(1).
+class VertexIds {
+ public:
+  // The id of `key` among keys[0 .. next_id), or next_id (inserted = true).
+  std::pair<std::uint32_t, bool> FindOrAdd(const Triple& key,
+                                           std::uint32_t next_id,
+                                           const std::vector<Triple>& keys) {
+    const size_t v = static_cast<size_t>(key.v);
+    if (v >= head_.size()) {
+      const size_t size = std::max(v + 1, 2 * head_.size());
+      head_.resize(size, kNone);
+      stamp_.resize(size, 0);
+      length_.resize(size, 0);
+    }
+    if (stamp_[v] != generation_) {
+      stamp_[v] = generation_;
+      head_[v] = kNone;
+      length_[v] = 0;
+    }
+    for (std::uint32_t id = head_[v]; id != kNone; id = next_[id]) {
+      if (keys[id] == key) return {id, false};
+    }
+    if (next_.size() <= next_id) next_.resize(next_id + 1, kNone);
+    if (length_[v] >= kChain) {
+      const auto [it, inserted] = overflow_.try_emplace(key, next_id);
+      return {it->second, inserted};
+    }
+    next_[next_id] = head_[v];
+    head_[v] = next_id;
+    ++length_[v];
+    return {next_id, true};
+  }
+
+  void Clear() {
+    if (++generation_ == 0) {  // wrapped: stamps of 0 would look current
+      std::fill(stamp_.begin(), stamp_.end(), 0);
+      generation_ = 1;
+    }
+    next_.clear();
+    overflow_.clear();
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  static constexpr std::uint8_t kChain = 8;
+  std::uint32_t generation_ = 1;
+  std::vector<std::uint32_t> head_, stamp_, next_;
+  std::vector<std::uint8_t> length_;
+  std::unordered_map<Triple, std::uint32_t, TripleHash> overflow_;
 };
 
 class ObjParser {
@@ -242,8 +300,8 @@ class ObjParser {
       if (!status.ok()) return status;
       status = Resolve(ns, normals_.size(), "normal", &key.n);
       if (!status.ok()) return status;
-      const auto [it, inserted] = local_.try_emplace(
-          key, static_cast<std::uint32_t>(mesh.positions.size()));
+      const auto [id, inserted] = local_.FindOrAdd(
+          key, static_cast<std::uint32_t>(mesh.positions.size()), keys_);
       if (inserted) {
         keys_.push_back(key);
         mesh.positions.push_back(positions_[key.v]);
@@ -253,7 +311,7 @@ class ObjParser {
         missing_uv_ |= key.t < 0;
         missing_normal_ |= key.n < 0;
       }
-      face_.push_back(it->second);
+      face_.push_back(id);
     }
     if (face_.size() < 3) {
       return Error("face with " + std::to_string(face_.size()) +
@@ -291,7 +349,7 @@ class ObjParser {
       }
       CurrentMesh().name = scene_->nodes[current_].name;
     }
-    local_.clear();
+    local_.Clear();
     keys_.clear();
     missing_uv_ = false;
     missing_normal_ = false;
@@ -346,7 +404,7 @@ class ObjParser {
   bool named_by_o_ = false;
   bool missing_uv_ = false;
   bool missing_normal_ = false;
-  std::unordered_map<Triple, std::uint32_t, TripleHash> local_;
+  VertexIds local_;
   std::vector<std::uint32_t> face_;
   std::vector<Triple> keys_;  // of each vertex of the current node
 };

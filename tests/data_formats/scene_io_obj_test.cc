@@ -135,6 +135,40 @@ TEST(SceneIoObj, ParsesHandWrittenObj) {
   EXPECT_EQ(scene.MeshOf(1).normals[0], Eigen::Vector3f(0, 0, -1));
 }
 
+TEST(SceneIoObj, PositionSharedByManyTextureCoordinates) {
+  // Position 1 is used with 30 texture coordinates (past the reader's short
+  // per-position chain), each combination twice: 30 vertices, each face's
+  // corner keeps its own uv, the repeated combinations share a vertex.
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (int t = 0; t < 30; ++t) text += "vt " + std::to_string(t) + " 0\n";
+  text += "vt 0 1\n";  // 31: for positions 2 and 3
+  for (int rep = 0; rep < 2; ++rep) {
+    for (int t = 1; t <= 30; ++t) {
+      text += "f 1/" + std::to_string(t) + " 2/31 3/31\n";
+    }
+  }
+  Scene scene;
+  const Status status = ParseObj(text, "fan.obj", &scene);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(scene.nodes.size(), 1u);
+  const TriangleMesh& mesh = scene.MeshOf(0);
+  EXPECT_EQ(mesh.num_vertices(), 32);
+  ASSERT_EQ(mesh.num_triangles(), 60);
+  for (int f = 0; f < 60; ++f) {
+    const std::uint32_t corner = mesh.indices[3 * f];
+    EXPECT_EQ(mesh.positions[corner], Eigen::Vector3f(0, 0, 0));
+    EXPECT_EQ(mesh.uvs[corner].x(), static_cast<float>(f % 30)) << f;
+    EXPECT_EQ(mesh.indices[3 * f + 1], mesh.indices[1]);
+  }
+  // A second object reuses the same indices afresh.
+  Scene two;
+  ASSERT_TRUE(
+      ParseObj(text + "o second\nf 1/5 2/31 3/31\n", "two.obj", &two).ok());
+  ASSERT_EQ(two.nodes.size(), 2u);
+  EXPECT_EQ(two.MeshOf(1).num_vertices(), 3);
+  EXPECT_EQ(two.MeshOf(1).uvs[0].x(), 4.0f);
+}
+
 TEST(SceneIoObj, ErrorsNameFileAndLine) {
   Scene scene;
   Status status =
