@@ -5,6 +5,11 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/mtg.h"
+#include "plantkit/data_formats/plant_graph_json.h"
+#include "plantkit/data_formats/ply_skeleton.h"
+
 namespace plantkit {
 namespace cli {
 
@@ -36,6 +41,22 @@ int Fail(const std::string& command, const Status& status) {
     default:
       return kExitFailure;
   }
+}
+
+Status WritePlantFile(const std::string& path,
+                      const PlantGraph& graph,
+                      bool ply_binary) {
+  const std::string ext = FileExtension(path);
+  if (ext == "json") return WritePlantGraphJson(path, graph);
+  if (ext == "mtg") return WriteMtg(path, graph);
+  if (ext == "ply") {
+    return WritePlySkeleton(
+        path, graph,
+        ply_binary ? PlyEncoding::kBinaryLittleEndian : PlyEncoding::kAscii);
+  }
+  return Status::InvalidInput(path +
+                              ": unknown output extension (expected "
+                              ".json, .mtg or .ply)");
 }
 
 std::string FindBundledData(const std::string& name) {

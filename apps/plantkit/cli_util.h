@@ -24,6 +24,12 @@ bool ParseArgs(CLI::App& app, int argc, char** argv, int* exit_code);
 /// for the status: 2 for bad input or a missing file, 1 otherwise, 0 when ok.
 int Fail(const std::string& command, const Status& status);
 
+/// Writes a skeleton as PlantGraph JSON, MTG or PLY by the path's extension
+/// (the outputs of reconstruct, for plants and point clouds alike).
+Status WritePlantFile(const std::string& path,
+                      const PlantGraph& graph,
+                      bool ply_binary);
+
 /// Path of a file bundled with plantkit (examples/data): looked up in
 /// $PLANTKIT_DATA_DIR, the source tree, then the install prefix; empty when
 /// none has it.

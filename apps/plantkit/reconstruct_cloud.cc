@@ -70,22 +70,6 @@ bool IsCloudInput(const std::string& path, const CloudCliOptions& o) {
 
 namespace {
 
-Status WriteSkeleton(const std::string& path,
-                     const PlantGraph& graph,
-                     bool ply_binary) {
-  const std::string ext = FileExtension(path);
-  if (ext == "json") return WritePlantGraphJson(path, graph);
-  if (ext == "mtg") return WriteMtg(path, graph);
-  if (ext == "ply") {
-    return WritePlySkeleton(
-        path, graph,
-        ply_binary ? PlyEncoding::kBinaryLittleEndian : PlyEncoding::kAscii);
-  }
-  return Status::InvalidInput(path +
-                              ": unknown output extension (expected "
-                              ".json, .mtg or .ply)");
-}
-
 bool ParseBase(const std::string& text, Eigen::Vector3d* base) {
   std::istringstream in(text);
   in.imbue(std::locale::classic());
@@ -154,7 +138,7 @@ int ReconstructCloud(const std::string& command,
         o.cylinders, CylindersFromPlantGraph(graph, summary.origin));
     if (!status.ok()) return Fail(command, status);
   }
-  status = WriteSkeleton(output, graph, ply_binary);
+  status = WritePlantFile(output, graph, ply_binary);
   if (!status.ok()) return Fail(command, status);
   const SkeletonMetrics m = ComputeSkeletonMetrics(graph);
   std::cerr << input << ": point cloud, " << summary.BriefReport() << " -> "

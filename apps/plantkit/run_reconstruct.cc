@@ -23,22 +23,6 @@ namespace {
 
 constexpr char kCommand[] = "reconstruct";
 
-Status WritePlant(const std::string& path,
-                  const PlantGraph& graph,
-                  bool ply_binary) {
-  const std::string ext = FileExtension(path);
-  if (ext == "json") return WritePlantGraphJson(path, graph);
-  if (ext == "mtg") return WriteMtg(path, graph);
-  if (ext == "ply") {
-    return WritePlySkeleton(
-        path, graph,
-        ply_binary ? PlyEncoding::kBinaryLittleEndian : PlyEncoding::kAscii);
-  }
-  return Status::InvalidInput(path +
-                              ": unknown output extension (expected "
-                              ".json, .mtg or .ply)");
-}
-
 }  // namespace
 
 int RunReconstruct(int argc, char** argv) {
@@ -154,7 +138,7 @@ int RunReconstruct(int argc, char** argv) {
     if (!status.ok()) return Fail(kCommand, status);
   }
 
-  status = WritePlant(output, graph, ply_binary);
+  status = WritePlantFile(output, graph, ply_binary);
   if (!status.ok()) return Fail(kCommand, status);
 
   const size_t axes = graph.Axes().size();
@@ -166,7 +150,8 @@ int RunReconstruct(int argc, char** argv) {
     std::cerr << "; " << segment << " segmentation: " << graph.size()
               << " nodes";
   }
-  if (read_summary.format == "svg_sketch" || read_summary.format == "json_sketch") {
+  if (read_summary.format == "svg_sketch" ||
+      read_summary.format == "json_sketch") {
     std::cerr << " from " << read_summary.sketch.strokes << " strokes (scale "
               << read_summary.sketch.scale << " m per unit, from "
               << read_summary.sketch.scale_source << "; "
