@@ -143,5 +143,39 @@ Status LoadSpecies(const std::string& name_or_path,
   return s;
 }
 
+void AddUnitOptions(CLI::App& app, ReadPlantOptions* options) {
+  app.add_option("--units", options->length_unit,
+                 "unit of the plant file's coordinates when the file does not "
+                 "declare one (digitizer '# units:', an MTG units comment): "
+                 "mm, cm, m or in [default: mm for MTG, m for digitizer text "
+                 "and point clouds, printed when assumed]")
+      ->check(CLI::IsMember({"auto", "mm", "cm", "m", "in"}));
+  app.add_option("--diameter-units", options->diameter_unit,
+                 "unit of MTG diameters when neither the file nor its .drf "
+                 "dressing file (DiameterUnit) says: 0.1mm, mm, cm, m or in "
+                 "[default: the length unit, a tenth of it for INT "
+                 "diameters]")
+      ->check(CLI::IsMember({"auto", "0.1mm", "mm", "cm", "m", "in"}));
+  app.add_option_function<std::string>(
+         "--mtg-interpolation",
+         [options](const std::string& name) {
+           FromString(name, &options->mtg.interpolation);
+         },
+         "MTG vertices without XX YY ZZ between two digitized ones: "
+         "homogeneous (even steps per vertex, OpenAlea's PlantFrame) or "
+         "axis_indexes (by index gaps, AMAPmod UseAxisIndexes) [default: "
+         "homogeneous]")
+      ->check(CLI::IsMember({"homogeneous", "axis_indexes"}));
+}
+
+void ReportUnits(const ReadPlantSummary& summary) {
+  if (!summary.assumed_units.empty()) {
+    std::cerr << "plantkit: " << summary.assumed_units << "\n";
+  }
+  if (!summary.option_overridden.empty()) {
+    std::cerr << "plantkit: " << summary.option_overridden << "\n";
+  }
+}
+
 }  // namespace cli
 }  // namespace plantkit

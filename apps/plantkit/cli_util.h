@@ -56,6 +56,16 @@ void AddSketchOptions(CLI::App& app,
 /// input naming the flag.
 Status FinishSketchOptions(const SketchFlags& flags, ReadPlantOptions* options);
 
+/// Adds --units and --diameter-units (the units of a plant file that does
+/// not declare its own) bound to options->length_unit / diameter_unit, and
+/// --mtg-interpolation (options->mtg.interpolation).
+void AddUnitOptions(CLI::App& app, ReadPlantOptions* options);
+
+/// Prints, once per plant read, the line naming the assumed unit(s) when the
+/// file declared none, and the line saying a --units option was overridden
+/// by the file's own declaration (stderr).
+void ReportUnits(const ReadPlantSummary& summary);
+
 }  // namespace cli
 }  // namespace plantkit
 

@@ -24,9 +24,6 @@ void AddCloudOptions(CLI::App& app, CloudCliOptions* o) {
   app.add_flag("--cloud", o->force_cloud,
                "treat INPUT as a point cloud (needed for a .txt cloud; .xyz "
                ".pts .asc .pcd .las and a .ply without edges are clouds)");
-  app.add_option("--units", o->units, "cloud: unit of the coordinates")
-      ->check(CLI::IsMember({"mm", "cm", "m", "in"}))
-      ->capture_default_str();
   app.add_option("--bin-width", o->skeleton.bin_width,
                  "cloud: [m] geodesic level-set width; 0 = 5 x point spacing")
       ->capture_default_str();

@@ -14,7 +14,7 @@ namespace cli {
 
 struct CloudCliOptions {
   bool force_cloud = false;
-  std::string units = "m";
+  std::string units = "m";  ///< --units of reconstruct (shared with plants)
   std::string base;       // "x,y,z" [m] or empty
   std::string cylinders;  // TreeQSM cylinder table output, or empty
   CloudSkeletonOptions skeleton;

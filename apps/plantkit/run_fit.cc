@@ -16,6 +16,7 @@
 #include "plantkit/data_formats/output_staging.h"
 #include "plantkit/data_formats/species.h"
 #include "plantkit/fitting/curve_fit.h"
+#include "plantkit/fitting/fit_quality.h"
 #include "plantkit/fitting/fit_report.h"
 #include "plantkit/fitting/model.h"
 #include "plantkit/fitting/plant_law_fit.h"
@@ -36,11 +37,14 @@ bool IsTableFile(const std::string& path) {
 Status LoadTable(const std::string& path,
                  const std::string& what,
                  const PlantMeasurementOptions& measure,
+                 const ReadPlantOptions& read_options,
                  MeasurementTable* table) {
   if (IsTableFile(path)) return ReadCsvTable(path, table);
   PlantGraph plant;
-  Status st = ReadPlant(path, ReadPlantOptions(), &plant);
+  ReadPlantSummary read_summary;
+  Status st = ReadPlant(path, read_options, &plant, &read_summary);
   if (!st.ok()) return st;
+  ReportUnits(read_summary);
   st = what == "leaf-inclination"
            ? MeasureLeafInclinations(plant, measure, table)
            : MeasureInternodeLengths(plant, measure, table);
@@ -118,6 +122,8 @@ int RunFit(int argc, char** argv) {
   app.add_option("--y-unit", y_unit,
                  "unit of y for the report and species file");
   app.add_flag("--json", json, "print the FIT.json object to stdout");
+  ReadPlantOptions read_options;
+  AddUnitOptions(app, &read_options);
   int exit_code = 0;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
 
@@ -166,11 +172,15 @@ int RunFit(int argc, char** argv) {
   measure.branch_order = order;
   measure.branch_type = branch_type;
   MeasurementTable table;
-  st = LoadTable(data_path, what, measure, &table);
+  st = LoadTable(data_path, what, measure, read_options, &table);
   if (!st.ok()) return Fail("fit", st);
   if (!IsTableFile(data_path)) {
     if (x_col.empty()) x_col = "rank";
     if (y_col.empty()) y_col = table.columns.back();
+    // A divided digitized segment is the mean of `count` internodes.
+    if (weight_col.empty() && table.ColumnIndex("count") >= 0) {
+      weight_col = "count";
+    }
   }
   // A two-column table needs no flags: x is "rank" or the first column.
   if (table.columns.size() == 2) {
@@ -243,6 +253,7 @@ int RunFit(int argc, char** argv) {
     ro.data_source = data_path;
     ro.x_unit = x_col == "rank" ? "rank" : "";
     ro.y_unit = y_unit;
+    ro.pooling = PoolingOfTable(table, group_col);
     st =
         WriteFitReport(staged_report, *model, data, fit.pooled, fit.groups, ro);
     if (!st.ok()) return Fail("fit", st);
@@ -250,6 +261,23 @@ int RunFit(int argc, char** argv) {
   if (!species_path.empty()) {
     st = WriteSpecies(staged_species, species);
     if (!st.ok()) return Fail("fit", st);
+  }
+  {
+    // The same poor-fit warning as the report, on the terminal.
+    std::vector<double> xs, pred;
+    const int d = model->NumInputs();
+    const int n = static_cast<int>(data.y.size());
+    for (int i = 0; i < n; ++i) {
+      xs.push_back(data.x[static_cast<size_t>(i) * d]);
+      pred.push_back(fit.pooled.Predict(
+          *model, data.x.data() + static_cast<size_t>(i) * d));
+    }
+    const FitPooling pooling = PoolingOfTable(table, group_col);
+    const FitQuality quality =
+        AssessFitQuality(xs, data.y, pred, fit.pooled.r2, &pooling);
+    for (const std::string& w : quality.warnings) {
+      std::cerr << "plantkit fit: warning: " << w << "\n";
+    }
   }
   st = staging.Commit();
   if (!st.ok()) return Fail("fit", st);

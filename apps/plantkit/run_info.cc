@@ -2,6 +2,7 @@
 // holds. Plants: nodes, axes, maximum branch order, total length; meshes:
 // vertices, triangles. A .ply is a skeleton when its header has an `edge`
 // element and no faces, a mesh when it has faces.
+#include <algorithm>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -85,11 +86,23 @@ std::string Fixed(double value, int digits) {
   return s.str();
 }
 
-int InfoPlant(const std::string& path, bool json, const ReadPlantOptions& read_options) {
+// [m] height of the plant: highest node above the base of the trunk.
+double PlantHeight(const PlantGraph& graph) {
+  if (graph.empty()) return 0.0;
+  double top = graph.node(0).position.z();
+  for (const PlantNode& n : graph.nodes()) top = std::max(top, n.position.z());
+  return top - graph.node(0).position.z();
+}
+
+int InfoPlant(const std::string& path,
+              const ReadPlantOptions& options,
+              bool json) {
   PlantGraph graph;
   ReadPlantSummary summary;
-  Status status = ReadPlant(path, read_options, &graph, &summary);
+  Status status = ReadPlant(path, options, &graph, &summary);
   if (!status.ok()) return Fail(kCommand, status);
+  ReportUnits(summary);
+  const double height = PlantHeight(graph);
   const int nodes = graph.size();
   const int axes = graph.empty() ? 0 : static_cast<int>(graph.Axes().size());
   const int max_order = graph.empty() ? 0 : graph.MaxBranchOrder();
@@ -110,6 +123,11 @@ int InfoPlant(const std::string& path, bool json, const ReadPlantOptions& read_o
     out["branches"] = metrics.branches;
     if (metrics.has_dbh) out["dbh_m"] = metrics.dbh;
     out["volume_m3"] = metrics.volume;
+    out["height_m"] = height;
+    out["units"] = summary.units;
+    out["length_unit"] = summary.length_unit;
+    out["length_unit_source"] = summary.length_unit_source;
+    out["units_assumed"] = !summary.assumed_units.empty();
     std::cout << out.dump() << "\n";
   } else {
     std::vector<std::pair<std::string, std::string>> rows = {
@@ -119,6 +137,8 @@ int InfoPlant(const std::string& path, bool json, const ReadPlantOptions& read_o
         {"axes", std::to_string(axes)},
         {"max_order", std::to_string(max_order)},
         {"total_length_m", Fixed(length, 4)},
+        {"height_m", Fixed(height, 4)},
+        {"units", summary.units},
         {"tips", std::to_string(metrics.tips)},
         {"branches", std::to_string(metrics.branches)}};
     if (metrics.has_dbh) rows.push_back({"dbh_m", Fixed(metrics.dbh, 4)});
@@ -201,10 +221,11 @@ int RunInfo(int argc, char** argv) {
       kCommand);
   std::string input;
   bool json = false;
+  ReadPlantOptions read_options;
   app.add_option("FILE", input, "plant or mesh file")->required();
   app.add_flag("--json", json, "print one JSON object to stdout");
+  AddUnitOptions(app, &read_options);
   int exit_code = kExitOk;
-  ReadPlantOptions read_options;
   SketchFlags sketch_flags;
   AddSketchOptions(app, &read_options, &sketch_flags);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
@@ -216,7 +237,7 @@ int RunInfo(int argc, char** argv) {
   FileKind kind;
   Status status = Classify(input, &kind);
   if (!status.ok()) return Fail(kCommand, status);
-  return kind == FileKind::kPlant ? InfoPlant(input, json, read_options)
+  return kind == FileKind::kPlant ? InfoPlant(input, read_options, json)
                                   : InfoMesh(input, json);
 }
 

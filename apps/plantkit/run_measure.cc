@@ -24,6 +24,8 @@ int RunMeasure(int argc, char** argv) {
                                     leaf_feature = "leaf_inclination_deg";
   int order = -1;
   double leaf_factor = 1.0;
+  bool include_interpolated = false;
+  ReadPlantOptions read_options;
   app.add_option("PLANT", plant_path,
                  "plant file (" + ReadPlantExtensions() + ")")
       ->required();
@@ -43,8 +45,13 @@ int RunMeasure(int argc, char** argv) {
                  "factor from the feature to degrees (0.1 for tenths)");
   std::vector<std::string> organ_class_specs;
   app.add_option("--organ-class", organ_class_specs, kOrganClassHelp);
+  app.add_flag("--include-interpolated", include_interpolated,
+               "internode-length: one row per internode, interpolated and "
+               "extrapolated ones too (default: measured observations only, "
+               "a divided digitized segment as one row of its mean with its "
+               "internode count in the `count` column)");
+  AddUnitOptions(app, &read_options);
   int exit_code = 0;
-  ReadPlantOptions read_options;
   SketchFlags sketch_flags;
   AddSketchOptions(app, &read_options, &sketch_flags);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
@@ -85,16 +92,20 @@ int RunMeasure(int argc, char** argv) {
     const Status sketch_status = FinishSketchOptions(sketch_flags, &read_options);
     if (!sketch_status.ok()) return Fail("measure", sketch_status);
   }
-  st = ReadPlant(plant_path, read_options, &plant);
+  options.include_interpolated = include_interpolated;
+  ReadPlantSummary read_summary;
+  st = ReadPlant(plant_path, read_options, &plant, &read_summary);
   if (!st.ok()) return Fail("measure", st);
+  ReportUnits(read_summary);
   MeasurementTable table;
+  InternodeMeasurementSummary summary;
   // Leaf organs when the plant has them; the older node feature otherwise.
   bool has_leaves = false;
   for (OrganId id : plant.organ_ids()) {
     has_leaves |= plant.organ(id).type == OrganType::kLeaf;
   }
   if (what == "internode-length") {
-    st = MeasureInternodeLengths(plant, options, &table);
+    st = MeasureInternodeLengths(plant, options, &table, &summary);
   } else if (what == "leaf-inclination" && !has_leaves) {
     st = MeasureLeafInclinations(plant, options, &table);
   } else {
@@ -106,6 +117,19 @@ int RunMeasure(int argc, char** argv) {
   }
   if (!st.ok())
     return Fail("measure", Status(st.code(), plant_path + ": " + st.message()));
+  if (what == "internode-length") {
+    std::cerr << "plantkit measure: " << plant_path << ": "
+              << summary.BriefReport() << "\n";
+  }
+  // Every output records the unit the plant was read in.
+  table.columns.insert(table.columns.end() - 1, "source_units");
+  for (auto& row : table.rows) {
+    row.insert(row.end() - 1, read_summary.length_unit + " (" +
+                                  (read_summary.assumed_units.empty()
+                                       ? std::string("declared")
+                                       : std::string("assumed")) +
+                                  ")");
+  }
   st = WriteCsvTable(out_path, table);
   if (!st.ok()) return Fail("measure", st);
   std::cerr << "plantkit measure: " << table.num_rows() << " rows written to "

@@ -169,6 +169,10 @@ void Report(const MeshFlags& f,
             const PlantModelOptions& o,
             const PlantModelSummary& sum) {
   const BranchMeshSummary& mesh = sum.mesh;
+  std::cerr << "plantkit mesh: " << sum.plant_radii.BriefReport() << "\n";
+  for (const std::string& w : sum.plant_radii.warnings) {
+    std::cerr << "plantkit mesh: warning: " << w << "\n";
+  }
   std::cerr << f.input << ": " << read.format << ", " << input.size()
             << " nodes";
   if (sum.segmented) {
@@ -199,6 +203,10 @@ void Report(const MeshFlags& f,
   j["axes"] = mesh.num_axes;
   j["meshed_axes"] = mesh.num_meshed_axes;
   j["radii_from_pipe_model"] = sum.radii.num_assigned;
+  j["radii_measured"] = sum.plant_radii.measured;
+  j["laterals_limited"] = sum.plant_radii.laterals_limited;
+  j["units"] = read.units;
+  j["units_assumed"] = !read.assumed_units.empty();
   j["scene_nodes"] = mesh.num_scene_nodes;
   j["vertices"] = mesh.num_vertices;
   j["triangles"] = mesh.num_triangles;
@@ -237,6 +245,7 @@ int RunMesh(int argc, char** argv) {
   ReadPlantOptions read_options;
   SketchFlags sketch_flags;
   AddSketchOptions(app, &read_options, &sketch_flags);
+  AddUnitOptions(app, &read_options);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
 
   const std::string ext = FileExtension(f.output);
@@ -268,6 +277,7 @@ int RunMesh(int argc, char** argv) {
   if (!status.ok()) return Fail(kCommand, status);
   status = ReadPlant(f.input, read_options, &plant, &read_summary);
   if (!status.ok()) return Fail(kCommand, About(f.input, status));
+  ReportUnits(read_summary);
 
   // 3. The pipeline, with a progress bar on a terminal.
   int last_percent = -1;
@@ -294,8 +304,10 @@ int RunMesh(int argc, char** argv) {
   model.scene.metadata["source"] =
       std::filesystem::path(f.input).filename().string();
   model.scene.metadata["species"] = species.name;
+  model.scene.metadata["source_units"] = read_summary.units;
   SceneWriteOptions write_options;
-  write_options.generator = "plantkit mesh";
+  // OBJ and PLY keep no scene metadata: the generator line records the units.
+  write_options.generator = "plantkit mesh; input " + read_summary.units;
   status = WriteScene(f.output, model.scene, write_options);
   if (!status.ok()) return Fail(kCommand, About(f.output, status));
   Report(f, read_summary, plant, species, options, summary);

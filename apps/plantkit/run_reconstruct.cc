@@ -13,7 +13,9 @@
 #include "plantkit/data_formats/mtg.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
+#include "plantkit/data_formats/species.h"
 #include "plantkit/modeling/internode_segmentation.h"
+#include "plantkit/modeling/plant_radii.h"
 #include "plantkit/reconstruct/read_plant.h"
 #include "reconstruct_cloud.h"
 
@@ -43,6 +45,8 @@ int RunReconstruct(int argc, char** argv) {
   bool ply_binary = false;
   bool json_output = false;
   SketchFlags sketch_flags;
+  std::string radii;
+  std::string species_path;
   app.add_option("INPUT", input, "plant file: " + ReadPlantExtensions())
       ->required();
   app.add_option("-o,--output", output, "output file: .json, .mtg or .ply")
@@ -94,10 +98,24 @@ int RunReconstruct(int argc, char** argv) {
   AddCloudOptions(app, &cloud_options);
   std::vector<std::string> organ_class_specs;
   app.add_option("--organ-class", organ_class_specs, kOrganClassHelp);
+  app.add_option("--radii", radii,
+                 "write the radii the mesh will use: keep (the file's radii, "
+                 "pipe model where missing) or pipe (every radius from the "
+                 "pipe model); tip radii estimated from the plant's measured "
+                 "radii, laterals never thicker than their bearer [default: "
+                 "the radii as read]")
+      ->check(CLI::IsMember({"keep", "pipe"}));
+  app.add_option("--species", species_path,
+                 "species JSON for --radii (tip radii, taper); default: the "
+                 "built-in apple");
+  AddUnitOptions(app, &read_options);
 
   int exit_code = kExitOk;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
   if (IsCloudInput(input, cloud_options)) {
+    // One --units for every input: a cloud without it is in metres.
+    if (read_options.length_unit != "auto")
+      cloud_options.units = read_options.length_unit;
     return ReconstructCloud(kCommand, input, output, cloud_options, ply_binary,
                             json_output);
   }
@@ -122,6 +140,7 @@ int RunReconstruct(int argc, char** argv) {
   if (!status.ok()) return Fail(kCommand, status);
   status = ReadPlant(input, read_options, &graph, &read_summary);
   if (!status.ok()) return Fail(kCommand, status);
+  ReportUnits(read_summary);
   const int read_nodes = graph.size();
 
   InternodeSegmentationSummary seg_summary;
@@ -138,8 +157,47 @@ int RunReconstruct(int argc, char** argv) {
     if (!status.ok()) return Fail(kCommand, status);
   }
 
+  PlantRadiiSummary radii_summary;
+  if (!radii.empty()) {
+    Species species = DefaultAppleSpecies();
+    if (!species_path.empty()) {
+      status = ReadSpecies(species_path, &species);
+      if (!status.ok()) return Fail(kCommand, status);
+    }
+    PlantRadiiOptions ro;
+    ro.pipe = PipeModelOptions::FromSpecies(species);
+    if (species.meshing.taper) ro.pipe.taper = *species.meshing.taper;
+    ro.pipe.keep_measured_radii = radii == "keep";
+    if (!ro.pipe.IsValid(&error)) {
+      return Fail(kCommand, Status::InvalidInput(
+                                "invalid pipe-model parameter: " + error));
+    }
+    ro.species_name = species.name;
+    const auto sp = graph.node(0).features.find("species");
+    if (sp != graph.node(0).features.end()) ro.plant_species = sp->second;
+    radii_summary = AssignPlantRadii(ro, &graph);
+  }
+
   status = WritePlantFile(output, graph, ply_binary);
   if (!status.ok()) return Fail(kCommand, status);
+
+  // After the output: a failure above stays one line.
+  if (read_summary.mtg.unplaced > 0) {
+    std::cerr << "plantkit reconstruct: " << input << ": "
+              << read_summary.mtg.unplaced << " MTG vertices without a place "
+              << "left out:";
+    for (const auto& kv : read_summary.mtg.unplaced_reasons) {
+      std::cerr << " " << kv.second << " " << kv.first << ";";
+    }
+    std::cerr << " (see --json)\n";
+  }
+  if (!radii.empty()) {
+    std::cerr << "plantkit reconstruct: " << radii_summary.BriefReport()
+              << "\n";
+    for (const std::string& w : radii_summary.warnings) {
+      std::cerr << "plantkit reconstruct: warning: " << w << "\n";
+    }
+  }
 
   const size_t axes = graph.Axes().size();
   char length[64];
@@ -170,6 +228,20 @@ int RunReconstruct(int argc, char** argv) {
     j["axes"] = axes;
     j["max_branch_order"] = graph.MaxBranchOrder();
     j["total_length_m"] = graph.TotalLength();
+    j["units"] = read_summary.units;
+    j["length_unit"] = read_summary.length_unit;
+    j["length_unit_source"] = read_summary.length_unit_source;
+    j["units_assumed"] = !read_summary.assumed_units.empty();
+    if (!radii.empty()) {
+      j["radii"] = radii;
+      j["radii_measured"] = radii_summary.measured;
+      j["radii_from_pipe_model"] = radii_summary.pipe.num_assigned;
+      j["laterals_limited"] = radii_summary.laterals_limited;
+    }
+    if (read_summary.format == "mtg") {
+      j["mtg_unplaced"] = read_summary.mtg.unplaced;
+      j["mtg_unplaced_reasons"] = read_summary.mtg.unplaced_reasons;
+    }
     if (segmented) {
       nlohmann::json s;
       s["mode"] = segment;

@@ -24,12 +24,15 @@ namespace {
 
 Status LoadTable(const std::string& path,
                  const std::string& what,
+                 const ReadPlantOptions& read_options,
                  MeasurementTable* table) {
   const std::string ext = FileExtension(path);
   if (ext == "csv" || ext == "tsv") return ReadCsvTable(path, table);
   PlantGraph plant;
-  Status st = ReadPlant(path, ReadPlantOptions(), &plant);
+  ReadPlantSummary read_summary;
+  Status st = ReadPlant(path, read_options, &plant, &read_summary);
   if (!st.ok()) return st;
+  ReportUnits(read_summary);
   PlantMeasurementOptions measure;
   st = what == "leaf-inclination"
            ? MeasureLeafInclinations(plant, measure, table)
@@ -68,6 +71,8 @@ int RunValidate(int argc, char** argv) {
                  "for a plant file: internode-length or leaf-inclination "
                  "(default from the law)");
   app.add_flag("--json", json, "print one JSON object to stdout");
+  ReadPlantOptions read_options;
+  AddUnitOptions(app, &read_options);
   int exit_code = 0;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
 
@@ -108,7 +113,7 @@ int RunValidate(int argc, char** argv) {
     what = fit.model == "exp-decay" ? "leaf-inclination" : "internode-length";
 
   MeasurementTable table;
-  st = LoadTable(data_path, what, &table);
+  st = LoadTable(data_path, what, read_options, &table);
   if (!st.ok()) return Fail("validate", st);
   if (x_col.empty()) x_col = fit.x_name.empty() ? "rank" : fit.x_name;
   if (y_col.empty()) y_col = fit.y_name;

@@ -21,10 +21,11 @@ namespace plantkit {
 namespace {
 
 // Features this writer owns; a node feature of the same name is not written.
-const char* const kOwnFeatures[] = {
-    "XX",          "YY",         "ZZ",
-    "Diameter",    "BranchType", "BottomDiameter",
-    "branch_type", "TopDia",     "TopDiameter"};
+const char* const kOwnFeatures[] = {"XX",          "YY",
+                                    "ZZ",          "Diameter",
+                                    "BranchType",  "BottomDiameter",
+                                    "branch_type", "TopDia",
+                                    "TopDiameter", "PositionSource"};
 
 bool IsOwnFeature(const std::string& name) {
   for (const char* f : kOwnFeatures) {
@@ -281,7 +282,8 @@ std::string MtgToString(const PlantGraph& graph,
       {"ZZ", "REAL"},
       {"Diameter", "REAL"},
       {"BottomDiameter", "REAL"},
-      {"BranchType", "STRING"}};
+      {"BranchType", "STRING"},
+      {"PositionSource", "STRING"}};
   for (const auto& kv : node_feature_type) features.push_back(kv);
   const size_t first_organ_feature = features.size();
   if (!organ_ids.empty()) {
@@ -359,9 +361,18 @@ std::string MtgToString(const PlantGraph& graph,
     out << code;
     for (int c = column + 1; c < columns; ++c) out << "\t";
     const PlantNode& nd = graph.node(node);
-    out << "\t" << FormatNumber(nd.position.x() * scale, precision) << "\t"
-        << FormatNumber(nd.position.y() * scale, precision) << "\t"
-        << FormatNumber(nd.position.z() * scale, precision);
+    // Positions a reader placed by PlantFrame's rule are not written back as
+    // measurements: their XX YY ZZ stay empty and a reader places them again.
+    const bool placed_by_rule =
+        node != 0 && (nd.position_source == PositionSource::kInterpolated ||
+                      nd.position_source == PositionSource::kExtrapolated);
+    if (placed_by_rule) {
+      out << "\t\t\t";
+    } else {
+      out << "\t" << FormatNumber(nd.position.x() * scale, precision) << "\t"
+          << FormatNumber(nd.position.y() * scale, precision) << "\t"
+          << FormatNumber(nd.position.z() * scale, precision);
+    }
     const std::string diameter =
         nd.radius > 0.0 ? FormatNumber(2.0 * nd.radius * scale, precision) : "";
     // The root's diameter is the plant's BottomDiameter.
@@ -370,6 +381,10 @@ std::string MtgToString(const PlantGraph& graph,
     const bool axis_start =
         node != 0 && (nd.parent == 0 || nd.edge == EdgeType::kBranch);
     if (axis_start) out << ToString(nd.branch_type);
+    out << "\t";
+    if (nd.position_source != PositionSource::kMeasured) {
+      out << ToString(nd.position_source);
+    }
     for (const auto& kv : node_feature_type) {
       out << "\t";
       const auto it = nd.features.find(kv.first);

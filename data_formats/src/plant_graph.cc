@@ -35,6 +35,36 @@ bool FromString(const std::string& name, ValueSource* source) {
   return false;
 }
 
+namespace {
+constexpr PositionSource kPositionSources[] = {
+    PositionSource::kMeasured, PositionSource::kInterpolated,
+    PositionSource::kExtrapolated, PositionSource::kDerived};
+}  // namespace
+
+const char* ToString(PositionSource source) {
+  switch (source) {
+    case PositionSource::kMeasured:
+      return "measured";
+    case PositionSource::kInterpolated:
+      return "interpolated";
+    case PositionSource::kExtrapolated:
+      return "extrapolated";
+    case PositionSource::kDerived:
+      return "derived";
+  }
+  return "measured";
+}
+
+bool FromString(const std::string& name, PositionSource* source) {
+  for (PositionSource s : kPositionSources) {
+    if (name == ToString(s)) {
+      *source = s;
+      return true;
+    }
+  }
+  return false;
+}
+
 // One inverse step of an edit. Each kind is an atomic change of the tree
 // whose own inverse is another kind, so an edit's undo is its steps replayed
 // last to first.
@@ -1017,6 +1047,7 @@ bool SameNode(const PlantNode& a, const PlantNode& b) {
          a.parent == b.parent && a.edge == b.edge &&
          a.branch_type == b.branch_type && a.label == b.label &&
          a.features == b.features && a.radius_source == b.radius_source &&
+         a.position_source == b.position_source &&
          a.measured_length == b.measured_length &&
          a.inclination == b.inclination && a.azimuth == b.azimuth &&
          a.complex == b.complex;

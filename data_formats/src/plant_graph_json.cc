@@ -68,6 +68,7 @@ bool NeedsVersion2(const PlantGraph& graph) {
   for (int i = 0; i < graph.size(); ++i) {
     const PlantNode& n = graph.node(i);
     if (graph.id_of(i).value != i || n.radius_source != ValueSource::kUnknown ||
+        n.position_source != PositionSource::kMeasured ||
         n.measured_length || n.inclination || n.azimuth || n.complex >= 0) {
       return true;
     }
@@ -137,6 +138,8 @@ Status PlantGraphToJson(const PlantGraph& graph,
     node["features"] = FeaturesJson(n.features);
     if (n.radius_source != ValueSource::kUnknown)
       node["radius_source"] = ToString(n.radius_source);
+    if (n.position_source != PositionSource::kMeasured)
+      node["position_source"] = ToString(n.position_source);
     if (n.measured_length) node["measured_length"] = *n.measured_length;
     if (n.inclination) node["inclination"] = *n.inclination;
     if (n.azimuth) node["azimuth"] = *n.azimuth;
@@ -525,6 +528,13 @@ Status ParsePlantGraphJson(const std::string& text,
                       &data.radius_source))
         return bad(where + ".radius_source",
                    "must be unknown, measured or derived");
+    }
+    if (n.contains("position_source")) {
+      if (!n["position_source"].is_string() ||
+          !FromString(n["position_source"].get<std::string>(),
+                      &data.position_source))
+        return bad(where + ".position_source",
+                   "must be measured, interpolated, extrapolated or derived");
     }
     if (!GetOptionalNumber(n, "measured_length", &data.measured_length, &why) ||
         (data.measured_length && *data.measured_length < 0.0))

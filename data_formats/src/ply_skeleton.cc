@@ -81,6 +81,21 @@ Status PlySkeletonToString(const PlantGraph& graph,
       "comment edge_type 0 = successor, 1 = branch; branch_type 0 trunk, 1 "
       "main_branch, 2 lateral_branch, 3 leaf_cluster_branch, 4 shoot, >=100 "
       "user\n";
+  {
+    // The unit the plant was read in (ReadPlant's root features), which PLY
+    // cannot carry as a property.
+    const auto& f = graph.node(0).features;
+    const auto unit = f.find("source_units");
+    if (unit != f.end()) {
+      std::string text = unit->second;
+      const auto from = f.find("source_units_from");
+      if (from != f.end()) text += " (" + from->second + ")";
+      for (char& c : text) {
+        if (c == '\n' || c == '\r') c = ' ';
+      }
+      out += "comment source_units " + text + "\n";
+    }
+  }
   out += "element vertex " + std::to_string(graph.size()) + "\n";
   out += "property double x\nproperty double y\nproperty double z\n";
   out += "property double radius\nproperty int branch_type\n";

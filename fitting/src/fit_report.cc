@@ -165,6 +165,7 @@ body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:24p
 h1{font-size:1.6em;margin:0 0 4px}h2{font-size:1.15em;margin:28px 0 8px;border-bottom:2px solid #cfe0c3;padding-bottom:3px}
 .sub{color:#5a6b55;margin:0 0 12px}.law{font-size:1.25em;background:#eef5e8;border-left:5px solid #4f8a3c;padding:10px 14px;margin:12px 0;font-family:ui-monospace,Menlo,monospace}
 .bad{background:#fdecea;border-left-color:#c0392b}
+.warning{background:#fdecea;border:2px solid #c0392b;border-radius:6px;padding:8px 14px;margin:12px 0;color:#6b1d14}
 .plots{display:flex;flex-wrap:wrap;gap:18px}.plot{flex:1 1 360px;max-width:560px;background:#fff;border:1px solid #dde5d6;border-radius:6px;padding:8px}
 .plot h3{font-size:.95em;margin:2px 4px 4px;color:#34502a}svg{width:100%;height:auto}
 table{border-collapse:collapse;margin:6px 0 10px;background:#fff}td,th{border:1px solid #dde5d6;padding:4px 10px;text-align:right;font-variant-numeric:tabular-nums}
@@ -211,20 +212,33 @@ std::string FitReportHtml(const Model& model,
       << ". No law is reported.</div></body></html>\n";
     return h.str();
   }
-  // The law with the fitted numbers.
-  h << "<div class=\"law\">" << Esc(fit.formula);
-  h << "<br>";
-  for (int k = 0; k < p; ++k)
-    h << (k ? ", &nbsp; " : "") << Esc(fit.parameter_names[k]) << " = "
-      << Num(fit.parameters[k], 6);
-  h << "</div>\n";
-
   // Evaluate the model at every point; plots use an even subsample.
   std::vector<double> pred(n), res(n), xs(n);
   for (int i = 0; i < n; ++i) {
     xs[i] = data.x[static_cast<size_t>(i) * d];
     pred[i] = fit.Predict(model, data.x.data() + static_cast<size_t>(i) * d);
     res[i] = data.y[i] - pred[i];
+  }
+  const FitQuality quality = AssessFitQuality(
+      xs, data.y, pred, fit.r2, &options.pooling, options.quality);
+
+  // The law with the fitted numbers; red when the fit is poor.
+  h << "<div class=\"law" << (quality.poor ? " bad" : "") << "\">"
+    << Esc(fit.formula);
+  h << "<br>";
+  for (int k = 0; k < p; ++k)
+    h << (k ? ", &nbsp; " : "") << Esc(fit.parameter_names[k]) << " = "
+      << Num(fit.parameters[k], 6);
+  h << "</div>\n";
+  if (quality.poor) {
+    h << "<div class=\"warning\"><b>Warning: poor fit.</b><ul>";
+    for (const std::string& w : quality.warnings) {
+      h << "<li>" << Esc(w) << "</li>";
+    }
+    h << "</ul></div>\n";
+  } else if (!options.pooling.Description().empty()) {
+    h << "<p class=\"note\">" << Esc(options.pooling.Description())
+      << ".</p>\n";
   }
   const int stride = std::max(1, (n + options.max_plotted_points - 1) /
                                      std::max(1, options.max_plotted_points));

@@ -42,7 +42,11 @@ Status FitPlantLaw(const PlantGraph& plant,
   const std::string model_name = internodes ? "quadratic" : "exp-decay";
   auto model = CreateModel(model_name);
   FitData data;
-  st = FitDataFromTable(out.table, "rank", out.table.columns.back(), "", &data);
+  // A divided digitized segment is one mean of `count` internodes: weight it
+  // by its count.
+  const std::string weight = out.table.ColumnIndex("count") >= 0 ? "count" : "";
+  st = FitDataFromTable(out.table, "rank", out.table.columns.back(), weight,
+                        &data);
   if (!st.ok()) return st;
   st = FitCurve(*model, data, options.fit, &out.fit);
   if (!st.ok()) return st;
@@ -62,6 +66,7 @@ Status FitPlantLaw(const PlantGraph& plant,
     }
     if (!options.report_path.empty()) {
       FitReportOptions ro;
+      ro.pooling = PoolingOfTable(out.table, "");
       ro.title = internodes ? "Internode length by rank from the axis top"
                             : "Leaf inclination by leaf rank";
       ro.x_unit = "rank";

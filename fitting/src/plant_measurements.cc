@@ -93,9 +93,28 @@ bool PlantMeasurementOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::string InternodeMeasurementSummary::BriefReport() const {
+  std::ostringstream out;
+  out << rows << " observations from " << internodes << " internodes on "
+      << axes << " axes (orders";
+  for (size_t i = 0; i < orders.size(); ++i)
+    out << (i ? "," : " ") << orders[i];
+  out << "): " << measured << " end at a measured point";
+  if (interpolated > 0) {
+    out << ", " << interpolated << " interpolated";
+    if (divided_segments > 0) {
+      out << " (" << divided_segments << " divided segments)";
+    }
+  }
+  if (extrapolated > 0) out << ", " << extrapolated << " extrapolated/derived";
+  if (zero_length > 0) out << ", " << zero_length << " of zero length";
+  return out.str();
+}
+
 Status MeasureInternodeLengths(const PlantGraph& plant,
                                const PlantMeasurementOptions& options,
-                               MeasurementTable* table) {
+                               MeasurementTable* table,
+                               InternodeMeasurementSummary* summary) {
   MeasurementTable out;
   out.columns = {"axis",
                  "order",
@@ -103,18 +122,94 @@ Status MeasureInternodeLengths(const PlantGraph& plant,
                  "node",
                  "label",
                  "rank",
+                 "count",
+                 "position_source",
                  "internode_length_" + options.length_unit_name};
+  InternodeMeasurementSummary sum;
+  std::vector<char> order_seen;
+  int last_axis = -1;
+  // The current run of interpolated internodes on the axis being walked.
+  int run_axis = -1, run_count = 0;
+  double run_length = 0.0, run_rank = 0.0;
+  auto add_row = [&](int a, const Axis& axis, int node, double rank,
+                     double length, int count, PositionSource source) {
+    std::vector<std::string> cells = BaseCells(plant, a, axis, node, 0);
+    cells[5] = Number(rank);
+    cells.push_back(std::to_string(count));
+    cells.push_back(ToString(source));
+    cells.push_back(Number(length / options.length_unit));
+    out.rows.push_back(std::move(cells));
+    if (a != last_axis) {
+      ++sum.axes;
+      last_axis = a;
+    }
+    if (axis.order >= static_cast<int>(order_seen.size())) {
+      order_seen.resize(axis.order + 1, 0);
+    }
+    order_seen[axis.order] = 1;
+  };
   Status st = ForSelectedNodes(
       plant, options, [&](int a, const Axis& axis, int node, int rank) {
-        std::vector<std::string> cells = BaseCells(plant, a, axis, node, rank);
-        cells.push_back(
-            Number(plant.InternodeLength(node) / options.length_unit));
-        out.rows.push_back(std::move(cells));
+        const PlantNode& n = plant.node(node);
+        const double length = plant.InternodeLength(node);
+        ++sum.internodes;
+        if (a != run_axis) {  // a run never spans two axes
+          run_axis = a;
+          run_count = 0;
+          run_length = run_rank = 0.0;
+        }
+        if (n.position_source == PositionSource::kInterpolated) {
+          ++sum.interpolated;
+        } else if (n.position_source == PositionSource::kMeasured) {
+          ++sum.measured;
+        } else {
+          ++sum.extrapolated;
+        }
+        if (options.include_interpolated) {
+          if (length > 0.0) {
+            add_row(a, axis, node, rank, length, 1, n.position_source);
+          } else {
+            ++sum.zero_length;
+          }
+          return;
+        }
+        if (n.position_source == PositionSource::kInterpolated) {
+          ++run_count;
+          run_length += length;
+          run_rank += rank;
+          return;
+        }
+        if (n.position_source == PositionSource::kMeasured) {
+          const int count = run_count + 1;
+          const double total = run_length + length;
+          if (count > 1) ++sum.divided_segments;
+          if (total > 0.0) {
+            add_row(a, axis, node, (run_rank + rank) / count, total / count,
+                    count, PositionSource::kMeasured);
+          } else {
+            sum.zero_length += count;
+          }
+        }
+        // Extrapolated or derived: not an observation; a run before it was
+        // not closed by a measured point either.
+        run_count = 0;
+        run_length = run_rank = 0.0;
       });
   if (!st.ok()) return st;
-  if (out.rows.empty())
-    return Status::InvalidInput("plant: no internode on an axis" +
-                                Selection(options));
+  for (size_t o = 0; o < order_seen.size(); ++o) {
+    if (order_seen[o]) sum.orders.push_back(static_cast<int>(o));
+  }
+  sum.rows = out.num_rows();
+  if (summary) *summary = sum;
+  if (out.rows.empty()) {
+    return Status::InvalidInput(
+        "plant: no measured internode on an axis" + Selection(options) +
+        (options.include_interpolated || sum.internodes == 0
+             ? std::string()
+             : " (" + std::to_string(sum.internodes) +
+                   " internodes, none ending at a measured point of nonzero "
+                   "length; --include-interpolated keeps the others)"));
+  }
   *table = std::move(out);
   return Status::Ok();
 }

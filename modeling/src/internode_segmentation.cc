@@ -317,6 +317,8 @@ Status SegmentInternodes(const PlantGraph& input,
         }
         out.mutable_node(index).label = src.label;
         out.mutable_node(index).features = src.features;
+        out.mutable_node(index).position_source = src.position_source;
+        out.mutable_node(index).radius_source = src.radius_source;
       } else {
         // A point on the polyline at arc nn.s, radius interpolated.
         while (segment + 2 < static_cast<int>(poly.s.size()) &&
@@ -335,6 +337,7 @@ Status SegmentInternodes(const PlantGraph& input,
                             j == 0 ? EdgeType::kBranch : EdgeType::kSuccessor,
                             p, r, type);
         out.mutable_node(index).features["segmented"] = "1";
+        out.mutable_node(index).position_source = PositionSource::kDerived;
       }
       emitted.push_back(index);
     }

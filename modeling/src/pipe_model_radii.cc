@@ -91,6 +91,7 @@ PipeModelSummary AssignPipeModelRadii(const PipeModelOptions& options,
         r = std::sqrt(sum_sq[i]);
       }
       node.radius = r;
+      node.radius_source = ValueSource::kDerived;
       ++summary.num_assigned;
     }
     if (node.parent >= 0) sum_sq[node.parent] += r * r;

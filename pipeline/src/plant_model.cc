@@ -165,13 +165,21 @@ Status SegmentStage(const PlantGraph& input,
 // Pipe-model radii where the plant has none (or everywhere with kPipe). With
 // fill_missing_radii off and kKeep the mesh reports a node without radius.
 void RadiiStage(const PlantModelOptions& options,
+                const std::string& species_name,
                 PlantGraph* plant,
                 PlantModelSummary* summary) {
   if (options.radii == RadiiMode::kKeep && !options.mesh.fill_missing_radii)
     return;
-  PipeModelOptions pipe = options.pipe;
-  pipe.keep_measured_radii = options.radii == RadiiMode::kKeep;
-  summary->radii = AssignPipeModelRadii(pipe, plant);
+  // The plant's own measured radii first: tip radii estimated from them,
+  // laterals never thicker than their bearer (modeling/plant_radii.h).
+  PlantRadiiOptions radii;
+  radii.pipe = options.pipe;
+  radii.pipe.keep_measured_radii = options.radii == RadiiMode::kKeep;
+  radii.species_name = species_name;
+  const auto sp = plant->node(0).features.find("species");
+  if (sp != plant->node(0).features.end()) radii.plant_species = sp->second;
+  summary->plant_radii = AssignPlantRadii(radii, plant);
+  summary->radii = summary->plant_radii.pipe;
 }
 
 Status MeshStage(const PlantGraph& plant,
@@ -219,7 +227,7 @@ Status BuildPlantModel(const PlantGraph& input,
   Status s = SegmentStage(input, options, &out.plant, &sum);
   if (!s.ok()) return s;
   if (!progress.Report(PlantModelStage::kRadii, 0.0)) return Cancelled();
-  RadiiStage(options, &out.plant, &sum);
+  RadiiStage(options, species.name, &out.plant, &sum);
   s = MeshStage(out.plant, species, options, progress, &out.scene, &sum);
   if (!s.ok()) return s;
   *model = std::move(out);

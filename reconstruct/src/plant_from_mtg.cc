@@ -52,7 +52,18 @@ double MetresPerUnit(const std::string& unit) {
   if (unit == "cm") return 0.01;
   if (unit == "mm") return 0.001;
   if (unit == "0.1mm") return 0.0001;
+  if (unit == "in") return 0.0254;
   return 0.0;
+}
+
+// "0.1mm", "mm", ... for a known factor, else "<f> m".
+std::string UnitName(double metres) {
+  for (const char* name : {"0.1mm", "mm", "cm", "m", "in"}) {
+    if (std::abs(MetresPerUnit(name) - metres) <= 1e-12 * metres) return name;
+  }
+  std::ostringstream out;
+  out << metres << " m";
+  return out.str();
 }
 
 std::string Lower(std::string s) {
@@ -107,7 +118,7 @@ int UnitFromComments(const MtgDocument& doc, bool diameter, std::string* unit) {
              (IsWordChar(text[j]) || text[j] == '.'))
         ++j;
       const std::string value = text.substr(i, j - i);
-      if (value == "mm" || value == "cm" || value == "m" ||
+      if (value == "mm" || value == "cm" || value == "m" || value == "in" ||
           (diameter && value == "0.1mm")) {
         *unit = value;
         return comment.first;
@@ -157,14 +168,14 @@ bool PlantFromMtgOptions::IsValid(std::string* error) const {
   }
   if (length_unit != "auto" && MetresPerUnit(length_unit) == 0.0) {
     return fail("length_unit = '" + length_unit +
-                "' (must be auto, mm, cm or m)");
+                "' (must be auto, mm, cm, m or in)");
   }
   if (length_unit == "0.1mm") {
-    return fail("length_unit = '0.1mm' (must be auto, mm, cm or m)");
+    return fail("length_unit = '0.1mm' (must be auto, mm, cm, m or in)");
   }
   if (diameter_unit != "auto" && MetresPerUnit(diameter_unit) == 0.0) {
     return fail("diameter_unit = '" + diameter_unit +
-                "' (must be auto, 0.1mm, mm, cm or m)");
+                "' (must be auto, 0.1mm, mm, cm, m or in)");
   }
   if (plant_index < -1) {
     return fail("plant_index = " + std::to_string(plant_index) +
@@ -193,6 +204,44 @@ std::string PlantFromMtgSummary::BriefReport() const {
   }
   out << "; root at " << root_origin;
   return out.str();
+}
+
+std::string PlantFromMtgSummary::UnitsReport() const {
+  std::string out =
+      "XX YY ZZ in " + length_unit + " (" + length_unit_source + ")";
+  if (!diameter_feature.empty()) {
+    out += ", " + diameter_feature + " in " + diameter_unit + " (" +
+           diameter_unit_source + ")";
+  }
+  return out;
+}
+
+std::string PlantFromMtgSummary::AssumedUnitsLine() const {
+  if (!length_unit_assumed && !diameter_unit_assumed) return "";
+  std::string out = "no unit declared for";
+  if (length_unit_assumed) out += " XX YY ZZ";
+  if (diameter_unit_assumed) {
+    out +=
+        std::string(length_unit_assumed ? " and" : "") + " " + diameter_feature;
+  }
+  out += " (no units comment";
+  out += dressing_file.empty() ? ", no .drf dressing file" : "";
+  out += "): assuming";
+  // The sources read "assumed: <why>"; keep the why.
+  auto why = [](const std::string& source) {
+    const std::string prefix = "assumed: ";
+    return source.rfind(prefix, 0) == 0 ? source.substr(prefix.size()) : source;
+  };
+  if (length_unit_assumed) {
+    out += " XX YY ZZ in " + length_unit + " (" + why(length_unit_source) + ")";
+  }
+  if (diameter_unit_assumed) {
+    out += std::string(length_unit_assumed ? "," : "") + " " +
+           diameter_feature + " in " + diameter_unit + " (" +
+           why(diameter_unit_source) + ")";
+  }
+  out += "; use --units / --diameter-units to say otherwise";
+  return out;
 }
 
 namespace {
@@ -239,6 +288,7 @@ class Builder {
   std::vector<char> placed_;
   std::vector<Eigen::Vector3d> position_;
   std::vector<double> radius_;
+  std::vector<char> radius_measured_;  // the vertex's own diameter was read
   std::vector<MtgPlacement> how_;
   std::vector<int> successor_;      // first '<' child among the selected
   std::vector<char> collapsed_;     // put at its base (keep_unplaced_axes)
@@ -247,24 +297,34 @@ class Builder {
 
   Eigen::Vector3d root_position_ = Eigen::Vector3d::Zero();
   double root_radius_ = 0.0;
+  bool root_radius_measured_ = false;
 };
 
 Status Builder::ResolveUnits() {
-  if (options_.length_unit != "auto") {
+  std::string unit;
+  const int line = UnitFromComments(doc_, false, &unit);
+  if (line > 0) {
+    summary_->length_unit = unit;
+    summary_->length_unit_source = "comment line " + std::to_string(line);
+    if (options_.length_unit != "auto" && options_.length_unit != unit) {
+      summary_->unit_option_overridden =
+          "length unit " + options_.length_unit +
+          " ignored: " + doc_.source_name + " declares " + unit +
+          " (comment line " + std::to_string(line) + ")";
+    }
+  } else if (options_.length_unit != "auto") {
     summary_->length_unit = options_.length_unit;
     summary_->length_unit_source = "option";
   } else {
-    std::string unit;
-    const int line = UnitFromComments(doc_, false, &unit);
-    if (line > 0) {
-      summary_->length_unit = unit;
-      summary_->length_unit_source = "comment line " + std::to_string(line);
-    } else {
-      summary_->length_unit = "mm";
-      summary_->length_unit_source = "default (digitized MTG files are in mm)";
-    }
+    summary_->length_unit = "mm";
+    summary_->length_unit_source =
+        "assumed: the unit of digitized MTG files such as agraf";
+    summary_->length_unit_assumed = true;
   }
   length_factor_ = MetresPerUnit(summary_->length_unit);
+  if (options_.dressing_found) {
+    summary_->dressing_file = options_.dressing.source_name;
+  }
 
   // The diameter feature.
   const MtgFeature* feature = nullptr;
@@ -298,26 +358,50 @@ Status Builder::ResolveUnits() {
   }
   if (!feature) return Status::Ok();
   summary_->diameter_feature = feature->name;
-  if (options_.diameter_unit != "auto") {
-    summary_->diameter_unit = options_.diameter_unit;
-  } else {
-    std::string unit;
-    if (UnitFromComments(doc_, true, &unit) > 0) {
-      summary_->diameter_unit = unit;
-    } else if (feature->type == "INT") {
-      // agraf.drf and walnut.drf: DiameterUnit = 10, diameters in tenths of
-      // the length unit.
-      static const char* const kTenth[][2] = {
-          {"mm", "0.1mm"}, {"cm", "mm"}, {"m", "cm"}};
-      summary_->diameter_unit = summary_->length_unit;
-      for (const auto& pair : kTenth) {
-        if (summary_->length_unit == pair[0]) summary_->diameter_unit = pair[1];
-      }
-    } else {
-      summary_->diameter_unit = summary_->length_unit;
+  const DressingFile& drf = options_.dressing;
+  std::string dunit;
+  const int dline = UnitFromComments(doc_, true, &dunit);
+  if (dline > 0) {
+    diameter_factor_ = MetresPerUnit(dunit);
+    summary_->diameter_unit_source = "comment line " + std::to_string(dline);
+  } else if (options_.dressing_found &&
+             (drf.diameter_unit > 0.0 || drf.length_unit > 0.0)) {
+    diameter_factor_ = length_factor_ * drf.DiameterPerLengthUnit();
+    std::ostringstream why;
+    // The file name only: this text goes into outputs.
+    const size_t slash = drf.source_name.find_last_of('/');
+    why << (slash == std::string::npos ? drf.source_name
+                                       : drf.source_name.substr(slash + 1));
+    if (drf.diameter_unit_line > 0) {
+      why << " line " << drf.diameter_unit_line
+          << ": DiameterUnit = " << drf.diameter_unit;
     }
+    if (drf.length_unit_line > 0) {
+      why << (drf.diameter_unit_line > 0 ? ", " : " ") << "line "
+          << drf.length_unit_line << ": LengthUnit = " << drf.length_unit;
+    }
+    summary_->diameter_unit_source = why.str();
+  } else if (options_.diameter_unit != "auto") {
+    diameter_factor_ = MetresPerUnit(options_.diameter_unit);
+    summary_->diameter_unit_source = "option";
+  } else if (feature->type == "INT") {
+    // agraf.drf and walnut.drf: DiameterUnit = 10, integer diameters in
+    // tenths of the length unit.
+    diameter_factor_ = 0.1 * length_factor_;
+    summary_->diameter_unit_source =
+        "assumed: integer diameters in tenths of the length unit, as agraf.drf "
+        "and walnut.drf say (DiameterUnit = 10)";
+    summary_->diameter_unit_assumed = true;
+  } else {
+    diameter_factor_ = length_factor_;
+    summary_->diameter_unit_source =
+        "the length unit: OpenAlea's default DiameterUnit = 1";
   }
-  diameter_factor_ = MetresPerUnit(summary_->diameter_unit);
+  if (diameter_is_radius_) {
+    summary_->diameter_unit_source += "; a radius, doubled";
+  }
+  summary_->diameter_unit = UnitName(diameter_factor_);
+  summary_->diameter_metres_per_unit = diameter_factor_;
   return Status::Ok();
 }
 
@@ -505,6 +589,7 @@ void Builder::PlaceAxis(const std::vector<int>& axis,
     placed_[axis[i]] = 1;
     position_[axis[i]] = p[i];
     radius_[axis[i]] = r[i];
+    radius_measured_[axis[i]] = known_r[i];
   }
 }
 
@@ -712,7 +797,10 @@ Status Builder::Build(PlantGraph* graph) {
     double r = 0.0;
     status = ReadDiameter(c, &known_r, &r);
     if (!status.ok()) return status;
-    if (known_r) root_radius_ = r;
+    if (known_r) {
+      root_radius_ = r;
+      root_radius_measured_ = true;
+    }
     break;
   }
   {
@@ -725,6 +813,7 @@ Status Builder::Build(PlantGraph* graph) {
           ParseNumber(it->second, &value) && value > 0.0 &&
           diameter_factor_ > 0.0) {
         root_radius_ = 0.5 * value * diameter_factor_;
+        root_radius_measured_ = true;
         break;
       }
     }
@@ -735,6 +824,7 @@ Status Builder::Build(PlantGraph* graph) {
   placed_.assign(n, 0);
   position_.assign(n, Eigen::Vector3d::Zero());
   radius_.assign(n, 0.0);
+  radius_measured_.assign(n, 0);
   how_.assign(n, MtgPlacement::kMeasured);
   collapsed_.assign(n, 0);
   for (int v = 0; v < n; ++v) {
@@ -765,6 +855,11 @@ Status Builder::Build(PlantGraph* graph) {
   // The graph, in file order (fathers come first).
   PlantGraph g;
   g.AddRoot(root_position_, root_radius_, BranchType::kTrunk);
+  if (root_radius_measured_) {
+    g.mutable_node(0).radius_source = ValueSource::kMeasured;
+  } else if (root_radius_ > 0.0) {
+    g.mutable_node(0).radius_source = ValueSource::kDerived;
+  }
   summary_->placement.assign(1, MtgPlacement::kRoot);
   summary_->vertex_of_node.assign(1, -1);
   std::vector<int> node_of(n, -1);
@@ -824,10 +919,33 @@ Status Builder::Build(PlantGraph* graph) {
     type_of[v] = type;
     PlantNode& node = g.mutable_node(id);
     node.label = vertex.label;
+    switch (how_[v]) {
+      case MtgPlacement::kInterpolated:
+        node.position_source = PositionSource::kInterpolated;
+        break;
+      case MtgPlacement::kExtrapolated:
+        node.position_source = PositionSource::kExtrapolated;
+        break;
+      default:
+        node.position_source = PositionSource::kMeasured;
+    }
+    // A diameter of the vertex itself is measured; one spread from a
+    // neighbour is derived.
+    node.radius_source = radius_measured_[v] ? ValueSource::kMeasured
+                         : node.radius > 0.0 ? ValueSource::kDerived
+                                             : ValueSource::kUnknown;
     for (const auto& kv : vertex.features) {
       if (kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ" ||
           kv.first == dia || kv.first == "BranchType" ||
           kv.first == "branch_type") {
+        continue;
+      }
+      // Our writer's flag for positions that were not measured.
+      PositionSource source;
+      if (kv.first == "PositionSource" && FromString(kv.second, &source)) {
+        if (node.position_source == PositionSource::kMeasured) {
+          node.position_source = source;
+        }
         continue;
       }
       node.features[kv.first] = kv.second;
@@ -967,7 +1085,17 @@ Status ReadPlantGraphFromMtgFile(const std::string& path,
   MtgDocument document;
   Status status = ReadMtg(path, &document);
   if (!status.ok()) return status;
-  return PlantGraphFromMtg(document, options, graph, summary);
+  if (options.dressing_found) {
+    return PlantGraphFromMtg(document, options, graph, summary);
+  }
+  PlantFromMtgOptions with_dressing = options;
+  const std::string drf = FindDressingFileFor(path);
+  if (!drf.empty()) {
+    status = ReadDressingFile(drf, &with_dressing.dressing);
+    if (!status.ok()) return status;
+    with_dressing.dressing_found = true;
+  }
+  return PlantGraphFromMtg(document, with_dressing, graph, summary);
 }
 
 }  // namespace plantkit

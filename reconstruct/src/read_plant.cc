@@ -4,14 +4,78 @@
 
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/coordinate_bounds.h"
+#include "plantkit/data_formats/digitizer_text.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
 #include "plantkit/reconstruct/plant_from_hydroshoot.h"
 
 namespace plantkit {
 
+const char kSourceUnitsFeature[] = "source_units";
+const char kSourceUnitsFromFeature[] = "source_units_from";
+
+namespace {
+
+bool IsUnitName(const std::string& unit, bool diameter) {
+  return unit == "auto" || unit == "mm" || unit == "cm" || unit == "m" ||
+         unit == "in" || (diameter && unit == "0.1mm");
+}
+
+// Digitizer text: the file's `# units:` wins, else the option, else metres
+// (the format's documented default), assumed.
+Status ReadDigitizer(const std::string& path,
+                     const ReadPlantOptions& options,
+                     PlantGraph* graph,
+                     ReadPlantSummary* s) {
+  DigitizerRecording recording;
+  Status status = ReadDigitizerText(path, &recording);
+  if (!status.ok()) return status;
+  if (recording.unit_declared) {
+    s->length_unit = ToString(recording.declared_unit);
+    s->length_unit_source = "declared: '# units: " + s->length_unit + "'";
+    if (options.length_unit != "auto" &&
+        options.length_unit != s->length_unit) {
+      s->option_overridden = path + ": --units " + options.length_unit +
+                             " ignored: the file declares " + s->length_unit;
+    }
+  } else if (options.length_unit != "auto") {
+    LengthUnit unit;
+    FromString(options.length_unit, &unit);
+    // Points were read as metres (the format's default); rescale them.
+    const double f = MetresPerUnit(unit);
+    for (DigitizerPoint& p : recording.points) p.position *= f;
+    s->length_unit = options.length_unit;
+    s->length_unit_source = "option";
+  } else {
+    s->length_unit = "m";
+    s->length_unit_source =
+        "assumed: a digitizer text file without '# units:' is in metres";
+    s->assumed_units = path +
+                       ": no '# units:' line: assuming x y z in m (the "
+                       "format's default); use --units to say otherwise";
+  }
+  s->units = "x y z in " + s->length_unit + " (" + s->length_unit_source + ")";
+  return PlantGraphFromDigitizer(recording, options.regulation, graph);
+}
+
+}  // namespace
+
 bool ReadPlantOptions::IsValid(std::string* error) const {
   std::string why;
+  if (!IsUnitName(length_unit, false)) {
+    if (error) {
+      *error =
+          "length_unit = '" + length_unit + "' (must be auto, mm, cm, m or in)";
+    }
+    return false;
+  }
+  if (!IsUnitName(diameter_unit, true)) {
+    if (error) {
+      *error = "diameter_unit = '" + diameter_unit +
+               "' (must be auto, 0.1mm, mm, cm, m or in)";
+    }
+    return false;
+  }
   if (!regulation.IsValid(&why)) {
     if (error) *error = "regulation." + why;
     return false;
@@ -80,22 +144,46 @@ Status ReadPlant(const std::string& path,
   Status status;
   if (ext == "txt") {
     s->format = "digitizer";
-    status = ReadPlantGraphFromDigitizerFile(path, options.regulation, &result);
+    status = ReadDigitizer(path, options, &result, s);
   } else if (ext == "mtg") {
     s->format = "mtg";
-    status = ReadPlantGraphFromMtgFile(path, options.mtg, &result, &s->mtg);
-  } else if (ext == "svg") {
-    s->format = "svg_sketch";
-    status = ReadSketch(path, true, options, &result, s);
-  } else if (ext == "json" && EndsWith(path, ".sketch.json")) {
-    s->format = "json_sketch";
-    status = ReadSketch(path, false, options, &result, s);
-  } else if (ext == "json") {
-    s->format = "plant_graph_json";
-    status = ReadPlantGraphJson(path, &result);
-  } else if (ext == "ply") {
-    s->format = "ply_skeleton";
-    status = ReadPlySkeleton(path, &result);
+    PlantFromMtgOptions mtg = options.mtg;
+    if (mtg.length_unit == "auto") mtg.length_unit = options.length_unit;
+    if (mtg.diameter_unit == "auto") mtg.diameter_unit = options.diameter_unit;
+    status = ReadPlantGraphFromMtgFile(path, mtg, &result, &s->mtg);
+    if (status.ok()) {
+      s->length_unit = s->mtg.length_unit;
+      s->length_unit_source = s->mtg.length_unit_source;
+      s->units = s->mtg.UnitsReport();
+      const std::string assumed = s->mtg.AssumedUnitsLine();
+      if (!assumed.empty()) s->assumed_units = path + ": " + assumed;
+      if (!s->mtg.unit_option_overridden.empty()) {
+        s->option_overridden = path + ": " + s->mtg.unit_option_overridden;
+      }
+    }
+  } else if (ext == "svg" || (ext == "json" && EndsWith(path, ".sketch.json"))) {
+    const bool svg = ext == "svg";
+    s->format = svg ? "svg_sketch" : "json_sketch";
+    status = ReadSketch(path, svg, options, &result, s);
+    s->length_unit = "m";
+    s->length_unit_source =
+        "format: a sketch is scaled to metres by --scale or its data-scale";
+    s->units = "positions in m (" + s->length_unit_source + ")";
+    if (options.length_unit != "auto") {
+      s->option_overridden = path + ": --units " + options.length_unit +
+                             " ignored: a sketch is scaled by --scale";
+    }
+  } else if (ext == "json" || ext == "ply") {
+    s->format = ext == "json" ? "plant_graph_json" : "ply_skeleton";
+    status = ext == "json" ? ReadPlantGraphJson(path, &result)
+                           : ReadPlySkeleton(path, &result);
+    s->length_unit = "m";
+    s->length_unit_source = "format: plantkit " + s->format + " is in metres";
+    s->units = "positions and radii in m (" + s->length_unit_source + ")";
+    if (options.length_unit != "auto" && options.length_unit != "m") {
+      s->option_overridden = path + ": --units " + options.length_unit +
+                             " ignored: the format is in metres";
+    }
   } else if (ext == "csv") {
     s->format = "hydroshoot_csv";
     std::string text;
@@ -110,6 +198,13 @@ Status ReadPlant(const std::string& path,
       status =
           ParseHydroShootCsv(text, path, PlantFromHydroShootOptions(), &result);
     }
+    s->length_unit = "cm";
+    s->length_unit_source = "format: HydroShoot CSV coordinates are in cm";
+    s->units = "Xabs Yabs Zabs and DIAM in cm (" + s->length_unit_source + ")";
+    if (options.length_unit != "auto" && options.length_unit != "cm") {
+      s->option_overridden = path + ": --units " + options.length_unit +
+                             " ignored: HydroShoot CSV is in cm";
+    }
   } else {
     return Status::InvalidInput(
         path + ": unknown plant file extension '" +
@@ -119,6 +214,18 @@ Status ReadPlant(const std::string& path,
   // Every format: no NaN, inf or absurd coordinate (kMaxAbsCoordinate).
   if (status.ok()) status = CheckPlantCoordinates(result, path);
   if (!status.ok()) return status;
+  if (!result.empty()) {
+    // Recorded on the root so that every output of the plant says it.
+    auto& f = result.mutable_node(0).features;
+    if (f.count(kSourceUnitsFeature) == 0) {
+      f[kSourceUnitsFeature] = s->length_unit;
+      const std::string& why = s->length_unit_source;
+      f[kSourceUnitsFromFeature] = why.rfind("assumed", 0) == 0  ? "assumed"
+                                   : why.rfind("option", 0) == 0 ? "option"
+                                   : why.rfind("format", 0) == 0 ? "format"
+                                                                 : "declared";
+    }
+  }
   *graph = std::move(result);
   return Status::Ok();
 }

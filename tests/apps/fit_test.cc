@@ -96,6 +96,9 @@ TEST(FitCommandTest, QuadraticFromCsvWithReportAndSpecies) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find("http://cdn"), std::string::npos);
   EXPECT_NE(html.find("Fuji"), std::string::npos);
+  // A good fit (the seed's law plus small noise) carries no warning.
+  EXPECT_EQ(html.find("Warning: poor fit"), std::string::npos);
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
   // Species file: the law as internode_length, the seed's branch types kept.
   Species species;
   ASSERT_TRUE(ReadSpecies(dir + "/species.json", &species).ok());
@@ -145,8 +148,27 @@ TEST(FitCommandTest, PlantFileIsMeasuredThenFitted) {
   const auto j = nlohmann::json::parse(Slurp(dir + "/fit.json"));
   EXPECT_EQ(j["x"], "rank");
   EXPECT_EQ(j["y"], "internode_length_cm");
-  EXPECT_GT(j["n"].get<int>(), 2900);
+  // Measured observations only: a divided segment is one weighted mean.
+  EXPECT_GT(j["n"].get<int>(), 300);
+  EXPECT_LT(j["n"].get<int>(), 1000);
   EXPECT_TRUE(j["converged"].get<bool>());
+}
+
+// agraf's internodes of every order pooled into one quadratic: a poor fit,
+// and the report and the terminal say so, with what was pooled and --group.
+TEST(FitCommandTest, AgrafPooledFitCarriesThePoorFitWarning) {
+  const std::string dir = TempDir("fit_agraf_report");
+  const auto r = RunCommand(
+      PlantkitExecutable() + " fit " + DataPath("mtg/agraf.mtg") + " -o " +
+      dir + "/fit.json --model quadratic --report " + dir + "/report.html");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string html = Slurp(dir + "/report.html");
+  EXPECT_NE(html.find("Warning: poor fit"), std::string::npos);
+  EXPECT_NE(html.find("class=\"law bad\""), std::string::npos);
+  EXPECT_NE(html.find("axes of branch orders 0, 1"), std::string::npos);
+  EXPECT_NE(html.find("--group order"), std::string::npos);
+  EXPECT_NE(r.output.find("plantkit fit: warning: Poor fit"), std::string::npos)
+      << r.output;
 }
 
 TEST(FitCommandTest, BadInputExitsTwoWithoutOutput) {

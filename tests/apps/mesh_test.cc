@@ -241,5 +241,69 @@ TEST(MeshCommandTest, HelpListsTheMeshingFlags) {
   }
 }
 
+// Units across commands: the same walnut-like plant in cm declared by a
+// comment, and in mm with no declaration. info and mesh give the same
+// height in metres; the assumed unit is printed once per command, only when
+// nothing says; the GLB records the unit it was read in.
+TEST(MeshCommandTest, UnitsDeclaredOrAssumedOncePerCommand) {
+  const std::string dir = TempDir("mesh_units");
+  auto plant = [](const std::string& comment, double scale) {
+    auto n = [&](double cm) { return std::to_string(cm * scale); };
+    return comment +
+           "CODE:\tFORM-A\nCLASSES:\nSYMBOL\tSCALE\tDECOMPOSITION\t"
+           "INDEXATION\tDEFINITION\n$\t0\tFREE\tFREE\tIMPLICIT\nP\t1\t"
+           "CONNECTED\tFREE\tEXPLICIT\nE\t2\tNONE\tFREE\tEXPLICIT\n"
+           "DESCRIPTION:\nLEFT\tRIGHT\tRELTYPE\tMAX\nFEATURES:\nNAME\tTYPE\n"
+           "XX\tREAL\nYY\tREAL\nZZ\tREAL\nMTG:\nENTITY-CODE\t\tXX\tYY\tZZ\n"
+           "/P1\t\t0\t0\t0\n^/E1\t\t0\t0\t" +
+           n(40) + "\n^<E2\t\t0\t0\t" + n(80) + "\n\t+E3\t" + n(20) + "\t0\t" +
+           n(100) + "\n^<E4\t\t0\t0\t" + n(120) + "\n";
+  };
+  std::ofstream(dir + "/cm.mtg") << plant("# units: cm\n", 1.0);
+  std::ofstream(dir + "/none.mtg") << plant("", 10.0);
+  auto count = [](const std::string& text, const std::string& what) {
+    int n = 0;
+    for (size_t p = text.find(what); p != std::string::npos;
+         p = text.find(what, p + 1)) {
+      ++n;
+    }
+    return n;
+  };
+  for (const char* name : {"cm", "none"}) {
+    const std::string mtg = dir + "/" + name + ".mtg";
+    const CommandResult info =
+        RunCommand("'" + PlantkitExecutable() + "' info '" + mtg + "'");
+    ASSERT_EQ(info.exit_code, 0) << info.output;
+    EXPECT_NE(info.output.find("height_m        1.2000"), std::string::npos)
+        << info.output;
+    EXPECT_EQ(count(info.output, "assuming"), std::string(name) == "none")
+        << info.output;
+    const CommandResult mesh =
+        Mesh("'" + mtg + "' -o '" + dir + "/" + name + ".glb'");
+    ASSERT_EQ(mesh.exit_code, 0) << mesh.output;
+    EXPECT_EQ(count(mesh.output, "assuming"), std::string(name) == "none")
+        << mesh.output;
+    EXPECT_EQ(ValidateGltf(dir + "/" + name + ".glb").exit_code, 0);
+    Scene scene;
+    ASSERT_TRUE(ReadScene(dir + "/" + name + ".glb", &scene).ok());
+    ASSERT_TRUE(scene.metadata.count("source_units"));
+    EXPECT_EQ(scene.metadata["source_units"].rfind(
+                  std::string("XX YY ZZ in ") +
+                      (std::string(name) == "cm" ? "cm" : "mm"),
+                  0),
+              0u)
+        << scene.metadata["source_units"];
+  }
+  // --units on the undeclared file: no assumption, same plant.
+  const CommandResult info =
+      RunCommand("'" + PlantkitExecutable() + "' info '" + dir +
+                 "/none.mtg' --units mm --json");
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  const nlohmann::json j = nlohmann::json::parse(info.output);
+  EXPECT_NEAR(j["height_m"].get<double>(), 1.2, 1e-9);
+  EXPECT_FALSE(j["units_assumed"].get<bool>());
+  EXPECT_EQ(j["length_unit"], "mm");
+}
+
 }  // namespace
 }  // namespace plantkit

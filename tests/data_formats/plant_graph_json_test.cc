@@ -127,5 +127,33 @@ TEST(PlantGraphJson, NumberOverflowIsInvalidInput) {
   EXPECT_EQ(t.code(), StatusCode::kInvalidInput) << t.ToString();
 }
 
+// Measured vs interpolated positions and measured radii survive a round
+// trip; files without the fields read as measured positions, unknown radii.
+TEST(PlantGraphJson, PositionSourceAndRadiusMeasuredRoundTrip) {
+  PlantGraph g;
+  g.AddRoot({0, 0, 0}, 0.01);
+  g.mutable_node(0).radius_source = ValueSource::kMeasured;
+  g.AddNode(0, EdgeType::kSuccessor, {0, 0, 0.1});
+  g.mutable_node(1).position_source = PositionSource::kInterpolated;
+  g.AddNode(1, EdgeType::kSuccessor, {0, 0, 0.2});
+  g.AddNode(2, EdgeType::kSuccessor, {0, 0, 0.3});
+  g.mutable_node(3).position_source = PositionSource::kExtrapolated;
+  std::string text;
+  ASSERT_TRUE(PlantGraphToJson(g, &text).ok());
+  PlantGraph back;
+  ASSERT_TRUE(ParsePlantGraphJson(text, "rt.json", &back).ok());
+  for (int i = 0; i < g.size(); ++i) {
+    EXPECT_EQ(back.node(i).position_source, g.node(i).position_source) << i;
+    EXPECT_EQ(back.node(i).radius_source, g.node(i).radius_source) << i;
+  }
+  const Status bad = ParsePlantGraphJson(
+      R"({"format": "plantkit.plant_graph", "version": 1, "nodes": [)"
+      R"({"id": 0, "position": [0,0,0], "parent": -1, "position_source": "guessed"}]})",
+      "bad.json", &back);
+  EXPECT_EQ(bad.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(bad.message().find("nodes[0].position_source"), std::string::npos)
+      << bad.message();
+}
+
 }  // namespace
 }  // namespace plantkit

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <iomanip>
 #include <map>
 #include <regex>
@@ -17,13 +18,15 @@
 namespace plantkit {
 namespace {
 
-// agraf.mtg fit recorded from this test's run on 2026-12-13 (printed as
-// "agraf n=..."); they depend on the PlantFrame interpolation of
+// agraf.mtg fit recorded on 2026-12-17 from `plantkit measure agraf.mtg`
+// (measured segments, weighted by their internode count; the same numbers
+// came from a weighted least-squares solve of that CSV in Python with exact
+// fractions); they depend on the PlantFrame interpolation of
 // reconstruct/plant_from_mtg.h, hence the 1e-4 relative tolerance below.
-constexpr int kAgrafN = 2937;
-constexpr double kAgrafP1 = -0.00024400949452280538;
-constexpr double kAgrafP2 = 0.033924999073846947;
-constexpr double kAgrafP3 = 0.98297174464653903;
+constexpr int kAgrafN = 734;
+constexpr double kAgrafP1 = -0.0002892223712254433;
+constexpr double kAgrafP2 = 0.03815612730945761;
+constexpr double kAgrafP3 = 0.9223902909391531;
 
 // Leaf blade length [cm] by rank from the shoot top for the shoots with at
 // least 10 leaves. Rank from the top = (highest label k on the shoot) - k + 1
@@ -89,30 +92,46 @@ TEST(RealDataTest, AgrafInternodeLengthQuadratic) {
   ASSERT_TRUE(
       MeasureInternodeLengths(plant, PlantMeasurementOptions(), &t).ok());
   FitData d;
-  ASSERT_TRUE(FitDataFromTable(t, "rank", "internode_length_cm", "", &d).ok());
-  // Every internode of the tree is a row; their lengths add up to the tree.
-  EXPECT_EQ(t.num_rows(), plant.size() - 1);
+  ASSERT_TRUE(
+      FitDataFromTable(t, "rank", "internode_length_cm", "count", &d).ok());
+  // One row per digitized segment (a mean of `count` internodes); the
+  // measured and interpolated internodes add up to the same length.
+  int placed_by_rule = 0;
+  double measured_length = 0.0;
+  for (int i = 1; i < plant.size(); ++i) {
+    const PositionSource src = plant.node(i).position_source;
+    if (src == PositionSource::kMeasured ||
+        src == PositionSource::kInterpolated) {
+      measured_length += plant.InternodeLength(i);
+    }
+    placed_by_rule += src != PositionSource::kMeasured;
+  }
+  EXPECT_LE(t.num_rows(), plant.size() - 1 - placed_by_rule);
   double total = 0.0;
-  for (double v : d.y) total += v;
-  EXPECT_NEAR(total, plant.TotalLength() * 100.0, 1e-6 * total);
+  for (size_t i = 0; i < d.y.size(); ++i) total += d.y[i] * d.weights[i];
+  EXPECT_NEAR(total, measured_length * 100.0, 1e-6 * total);
   auto m = CreateModel("quadratic");
   FitSummary s;
   ASSERT_TRUE(FitCurve(*m, d, FitOptions(), &s).ok());
   ASSERT_TRUE(s.converged) << s.message;
-  // Oracle: closed-form least squares on the extracted table.
+  // Oracle: closed-form weighted least squares on the extracted table.
   const int n = static_cast<int>(d.y.size());
   Eigen::MatrixXd a(n, 3);
-  for (int i = 0; i < n; ++i) a.row(i) << d.x[i] * d.x[i], d.x[i], 1.0;
-  const Eigen::Vector3d c =
-      a.householderQr().solve(Eigen::Map<const Eigen::VectorXd>(d.y.data(), n));
+  Eigen::VectorXd b(n);
+  for (int i = 0; i < n; ++i) {
+    const double w = std::sqrt(d.weights[i]);
+    a.row(i) << w * d.x[i] * d.x[i], w * d.x[i], w;
+    b[i] = w * d.y[i];
+  }
+  const Eigen::Vector3d c = a.householderQr().solve(b);
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(s.parameters[k], c[k], 1e-9 * std::abs(c[k]));
   std::cout << std::setprecision(17) << "agraf n=" << s.n
             << " p1=" << s.parameters[0] << " p2=" << s.parameters[1]
             << " p3=" << s.parameters[2] << "\n";
   std::cout << s.FullReport();
-  // Recorded values (agraf.mtg with the PlantFrame interpolation of
-  // reconstruct/plant_from_mtg.h); see the report printed above.
+  // Recorded values (agraf.mtg, measured segments weighted by their
+  // internode count); see the report printed above.
   EXPECT_EQ(s.n, kAgrafN);
   EXPECT_NEAR(s.parameters[0], kAgrafP1, 1e-4 * std::abs(kAgrafP1));
   EXPECT_NEAR(s.parameters[1], kAgrafP2, 1e-4 * std::abs(kAgrafP2));

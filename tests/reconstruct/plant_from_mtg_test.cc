@@ -299,7 +299,16 @@ TEST_F(AgrafTest, RoundTripThroughTheWriter) {
       ReadPlantGraphFromMtgFile(path, PlantFromMtgOptions(), &back, &s);
   ASSERT_TRUE(status.ok()) << status.ToString();
   ASSERT_EQ(back.size(), graph_.size());
-  EXPECT_EQ(s.with_coordinates, graph_.size() - 1);
+  // Only the measured positions are written as XX YY ZZ; the others are
+  // placed again by PlantFrame's rule and come back where they were (below).
+  int measured = 0;
+  for (int i = 1; i < graph_.size(); ++i) {
+    measured += graph_.node(i).position_source == PositionSource::kMeasured;
+    EXPECT_EQ(back.node(i).position_source, graph_.node(i).position_source)
+        << i;
+  }
+  EXPECT_LT(measured, graph_.size() / 2);
+  EXPECT_EQ(s.with_coordinates, measured);
   EXPECT_EQ(s.length_unit, "mm");
   EXPECT_EQ(s.diameter_feature, "Diameter");
   ExpectSameTree(graph_, back, "agraf");
@@ -324,7 +333,9 @@ TEST(PlantFromMtgTest, AxisIndexesSplitLikeAmapmod) {
   ASSERT_TRUE(ParseMtg(text, "idx.mtg", &doc).ok());
   PlantGraph g;
   PlantFromMtgSummary s;
-  ASSERT_TRUE(PlantGraphFromMtg(doc, PlantFromMtgOptions(), &g, &s).ok());
+  PlantFromMtgOptions by_index;
+  by_index.interpolation = MtgInterpolation::kAxisIndexes;
+  ASSERT_TRUE(PlantGraphFromMtg(doc, by_index, &g, &s).ok());
   ASSERT_EQ(g.size(), 5);
   const double d = 0.120;  // m
   EXPECT_NEAR(g.InternodeLength(1), 0.010, 1e-12);
@@ -335,9 +346,9 @@ TEST(PlantFromMtgTest, AxisIndexesSplitLikeAmapmod) {
   EXPECT_EQ(s.with_coordinates, 2);
   EXPECT_EQ(s.axes, 1);
 
-  PlantFromMtgOptions homogeneous;
-  homogeneous.interpolation = MtgInterpolation::kHomogeneous;
-  ASSERT_TRUE(PlantGraphFromMtg(doc, homogeneous, &g, &s).ok());
+  // PlantFrame's rule (OpenAlea compute_missing_points), the default: even
+  // steps per vertex.
+  ASSERT_TRUE(PlantGraphFromMtg(doc, PlantFromMtgOptions(), &g, &s).ok());
   EXPECT_NEAR(g.InternodeLength(2), d / 3, 1e-12);
   EXPECT_NEAR(g.InternodeLength(4), d / 3, 1e-12);
 }
@@ -407,13 +418,21 @@ TEST(PlantFromMtgTest, DiameterUnitFromCommentAndIntTenths) {
   EXPECT_EQ(s.diameter_unit, "mm");
   EXPECT_NEAR(g.node(1).radius, 0.020, 1e-12);
   EXPECT_NEAR(g.node(1).position.z(), 0.10, 1e-12);
-  // Options win over comments.
+  // The file's declaration wins over options, and the summary says so.
   PlantFromMtgOptions options;
   options.length_unit = "m";
   options.diameter_unit = "cm";
   ASSERT_TRUE(PlantGraphFromMtg(doc, options, &g, &s).ok());
+  EXPECT_NEAR(g.node(1).position.z(), 0.10, 1e-12);
+  EXPECT_NEAR(g.node(1).radius, 0.020, 1e-12);
+  EXPECT_NE(s.unit_option_overridden.find("declares cm"), std::string::npos)
+      << s.unit_option_overridden;
+  // Options are used where the file says nothing.
+  ASSERT_TRUE(ParseMtg(body, "d.mtg", &doc).ok());
+  ASSERT_TRUE(PlantGraphFromMtg(doc, options, &g, &s).ok());
   EXPECT_NEAR(g.node(1).position.z(), 10.0, 1e-12);
   EXPECT_NEAR(g.node(1).radius, 0.20, 1e-12);
+  EXPECT_FALSE(s.length_unit_assumed);
 }
 
 TEST(PlantFromMtgTest, BranchTypeFeatureAndBadCoordinates) {

@@ -144,12 +144,16 @@ struct MtgWriteOptions {
 /// classes (2); features XX YY ZZ (REAL, length_unit; the TOP of each node's
 /// internode, as PlantFrame reads them), Diameter (REAL, length_unit, 2 x
 /// radius; 0 = unknown is left empty), BranchType (STRING, ToString of the
-/// axis' type), then the nodes' own features. The root of the graph (the base
-/// of the first internode) is the plant's XX YY ZZ and BottomDiameter, which
-/// PlantFrame uses as the origin of a component without a father. Branches
-/// borne by the root are further components of the plant without a father.
-/// Characters that cannot be written (TAB, CR, LF, '#') in feature names or
-/// values are replaced by '_' here; WriteMtg rejects them instead.
+/// axis' type), PositionSource (STRING: empty for a measured position, else
+/// ToString(PositionSource)), then the nodes' own features. An interpolated
+/// or extrapolated node gets no XX YY ZZ (it was not measured; a reader
+/// places it again by PlantFrame's rule); a derived one keeps them. The root of
+/// the graph (the base of the first internode) is the plant's XX YY ZZ and
+/// BottomDiameter, which PlantFrame uses as the origin of a component without a
+/// father. Branches borne by the root are further components of the plant
+/// without a father. Characters that cannot be written (TAB, CR, LF, '#') in
+/// feature names or values are replaced by '_' here; WriteMtg rejects them
+/// instead.
 std::string MtgToString(const PlantGraph& graph,
                         const MtgWriteOptions& options = MtgWriteOptions());
 

@@ -80,6 +80,24 @@ struct OrganId {
   constexpr bool operator<(OrganId o) const { return value < o.value; }
 };
 
+/// Where a node's position comes from. A digitizer or an MTG file records
+/// some points; the others are placed by a rule, and a law fitted to them
+/// would fit the rule, not the plant.
+enum class PositionSource : unsigned char {
+  kMeasured,  ///< read from the file (digitized), the default
+  /// Placed between two measured points of its axis: the internode ending
+  /// here is an equal (or index-weighted) part of one digitized segment
+  /// (MTG `E6<<E10` with XX YY ZZ on E10 only).
+  kInterpolated,
+  kExtrapolated,  ///< after the last measured point of its axis
+  kDerived,       ///< made by an algorithm (segmentation, sketch, cloud)
+};
+
+/// "measured", "interpolated", "extrapolated", "derived".
+const char* ToString(PositionSource source);
+/// Inverse of ToString; false for an unknown name.
+bool FromString(const std::string& name, PositionSource* source);
+
 /// One node of the skeleton: a point where an internode ends (MTG: the top of a
 /// component).
 struct PlantNode {
@@ -99,6 +117,9 @@ struct PlantNode {
   // Typed attributes (known meaning, SI units).
   /// Where `radius` comes from (kUnknown when radius is 0 or unflagged).
   ValueSource radius_source = ValueSource::kUnknown;
+  /// Where `position` comes from; kMeasured unless a reader or an algorithm
+  /// placed the node by a rule.
+  PositionSource position_source = PositionSource::kMeasured;
   /// [m] internode length as measured (e.g. a tape along a curved internode),
   /// when it was; InternodeLength() stays the chord between the node points.
   std::optional<double> measured_length;

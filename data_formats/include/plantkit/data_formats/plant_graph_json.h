@@ -36,8 +36,9 @@
 ///   the nodes are still listed parent first. Ids are below
 ///   8 * (number of nodes) + 2^20.
 /// * optional node keys: "radius_source" ("measured" | "derived"),
-///   "measured_length" [m], "inclination" [rad], "azimuth" [rad],
-///   "complex" (index into "complexes").
+///   "position_source" ("interpolated" | "extrapolated" | "derived"; absent
+///   = "measured"), "measured_length" [m], "inclination" [rad],
+///   "azimuth" [rad], "complex" (index into "complexes").
 /// * "organs": [{"id", "type" (leaf | leaflet | bud | flower | fruit |
 ///   inflorescence | other), "node" (node id), "position" [m],
 ///   "orientation" [w, x, y, z] (unit quaternion), "length" [m], "width" [m],

@@ -6,6 +6,7 @@
 
 #include "plantkit/data_formats/status.h"
 #include "plantkit/fitting/curve_fit.h"
+#include "plantkit/fitting/fit_quality.h"
 #include "plantkit/fitting/model.h"
 #include "plantkit/fitting/validation_statistics.h"
 
@@ -19,6 +20,11 @@ struct FitReportOptions {
   /// At most this many points are drawn per plot (an even subsample; the
   /// statistics always use every point).
   int max_plotted_points = 4000;
+  /// What the law pools (axes, branch orders; PoolingOfTable); shown under
+  /// the law and in the poor-fit warning. Default: unknown, not shown.
+  FitPooling pooling;
+  /// Thresholds of the poor-fit warning (AssessFitQuality).
+  FitQualityOptions quality;
 };
 
 /// One self-contained HTML page (inline SVG and CSS, no scripts, no network):
@@ -26,7 +32,9 @@ struct FitReportOptions {
 /// mean, the residuals against x, observed against predicted with the 1:1
 /// line, the parameter table with standard errors and confidence intervals,
 /// goodness of fit, the validation statistics of the law on its own data,
-/// and, when given, one row per group fit.
+/// and, when given, one row per group fit. A poor fit (AssessFitQuality: low
+/// R²/EF, patterned residuals) is shown in a red warning box, with what was
+/// pooled and the --group suggestion, instead of the green law box.
 std::string FitReportHtml(const Model& model,
                           const FitData& data,
                           const FitSummary& fit,

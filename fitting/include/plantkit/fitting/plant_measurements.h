@@ -2,6 +2,7 @@
 #define PLANTKIT_FITTING_PLANT_MEASUREMENTS_H_
 
 #include <string>
+#include <vector>
 
 #include "plantkit/data_formats/measurement_table.h"
 #include "plantkit/data_formats/plant_graph.h"
@@ -26,19 +27,48 @@ struct PlantMeasurementOptions {
   /// carry e.g. "Inc" in tenths of a degree: factor 0.1).
   std::string leaf_inclination_feature = "leaf_inclination_deg";
   double leaf_inclination_factor = 1.0;
+  /// Internode lengths: false (default) writes measured observations only (a
+  /// run of interpolated internodes closed by a measured node is one
+  /// digitized segment: one row of its mean length, at the mean rank, with
+  /// `count` = its internodes; extrapolated internodes are left out); true
+  /// writes every internode (count 1) with its position source.
+  bool include_interpolated = false;
 
   bool IsValid(std::string* error) const;
 };
 
-/// Internode length by rank from the axis top: one row per internode (node
-/// with a parent) of every selected axis, columns
-/// axis, order, branch_type, node, label, rank, internode_length_<unit>.
+/// What MeasureInternodeLengths kept and left out.
+struct InternodeMeasurementSummary {
+  int internodes = 0;        ///< internodes on the selected axes
+  int measured = 0;          ///< ending at a measured node
+  int interpolated = 0;      ///< parts of a divided digitized segment
+  int extrapolated = 0;      ///< extrapolated or derived, left out by default
+  int zero_length = 0;       ///< never observations
+  int divided_segments = 0;  ///< segments of 2 or more internodes
+  int rows = 0;              ///< observations written
+  int axes = 0;              ///< axes with at least one row
+  std::vector<int> orders;   ///< branch orders with at least one row, sorted
+  /// "2179 interpolated internodes folded into 412 segment means, ...".
+  std::string BriefReport() const;
+};
+
+/// Internode length by rank from the axis top, columns
+/// axis, order, branch_type, node, label, rank, count, position_source,
+/// internode_length_<unit> (the value stays the last column).
 /// rank = PlantGraph::RanksFromTop() (tip internode = 1); the length is the
-/// distance from the node to its parent. InvalidInput when the plant is
-/// invalid or nothing matches the selection.
+/// distance from the node to its parent. By default only measured
+/// observations: a digitized segment divided into k internodes (MTG
+/// `E6<<E10`, PositionSource::kInterpolated nodes closed by a measured one)
+/// is one row of its mean length at the mean of its ranks with count = k
+/// (use count as the fit weight: the variance of a mean of k is 1/k);
+/// extrapolated and derived internodes are left out. With
+/// include_interpolated every internode is a row (count 1). A zero length
+/// is never an observation. InvalidInput when the plant is invalid or
+/// nothing matches the selection.
 Status MeasureInternodeLengths(const PlantGraph& plant,
                                const PlantMeasurementOptions& options,
-                               MeasurementTable* table);
+                               MeasurementTable* table,
+                               InternodeMeasurementSummary* summary = nullptr);
 
 /// Leaf inclination by rank from the axis top, from the nodes that carry the
 /// leaf-inclination feature: columns axis, order, branch_type, node, label,

@@ -22,6 +22,7 @@
 #include "plantkit/modeling/branch_mesh.h"
 #include "plantkit/modeling/internode_segmentation.h"
 #include "plantkit/modeling/pipe_model_radii.h"
+#include "plantkit/modeling/plant_radii.h"
 
 namespace plantkit {
 
@@ -84,6 +85,9 @@ struct PlantModelSummary {
   bool segmented = false;
   InternodeSegmentationSummary segmentation;  ///< when segmented
   PipeModelSummary radii;
+  /// Tip radii estimated from the plant's measured radii, laterals limited to
+  /// their bearer, species-default warnings (modeling/plant_radii.h).
+  PlantRadiiSummary plant_radii;
   BranchMeshSummary mesh;
   /// "young_apple: 21 -> 164 nodes (allometric), 19 radii from the pipe
   /// model, 13 axes, 12,345 triangles".

@@ -4,8 +4,10 @@
 // PlantGraph from an MTG document, with the AMAPmod/OpenAlea PlantFrame rules:
 // XX YY ZZ are the TOPS of the components, the base of a component is the top
 // of its father; components without coordinates are interpolated along their
-// axis (by index increments, AMAPmod "UseAxisIndexes") and trailing ones are
-// extrapolated with the last segment.
+// axis (evenly per vertex, as OpenAlea's PlantFrame, or by index increments,
+// AMAPmod "UseAxisIndexes") and trailing ones are extrapolated with the last
+// segment. Placed nodes are flagged PositionSource::kInterpolated /
+// kExtrapolated in the graph.
 //
 // What a node is: one PlantGraph node per MTG vertex of the chosen scale (the
 // top of that internode), plus the root, the base of the first internode. A
@@ -23,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "plantkit/data_formats/dressing_file.h"
 #include "plantkit/data_formats/mtg.h"
 #include "plantkit/data_formats/plant_graph.h"
 #include "plantkit/data_formats/status.h"
@@ -73,22 +76,34 @@ struct PlantFromMtgOptions {
   /// Which plant (scale-1 vertex) to build, by its label index (P1 -> 1); -1
   /// (default): the first plant of the file.
   int plant_index = -1;
-  /// Unit of XX YY ZZ: "mm", "cm", "m", or "auto" (default): a comment of the
-  /// file naming it ("# plantkit: length_unit=cm", "# units: cm",
-  /// "LengthUnit = ..."), else mm, the unit of digitized MTG files such as
-  /// agraf (OpenAlea's dressing default LengthUnit = 1 shows them in mm).
+  /// Unit of XX YY ZZ when the file declares none: "mm", "cm", "m", "in", or
+  /// "auto" (default): mm, the unit of digitized MTG files such as agraf
+  /// (assumed, and the summary says so). A declaration of the file always
+  /// wins: a comment naming it ("# units: cm", "# length_unit=cm", our
+  /// writer's "# plantkit MTG export: length_unit=mm ..."); the summary
+  /// then records that the option was overridden.
   std::string length_unit = "auto";
-  /// Unit of the diameter feature: "0.1mm", "mm", "cm", "m", or "auto"
-  /// (default): a comment of the file naming it ("diameter_unit=mm"), else,
-  /// for an INT-typed diameter (agraf's TopDia), a tenth of the length unit,
-  /// as the dressing files shipped with agraf and walnut say (DiameterUnit =
-  /// 10); for a REAL one, the length unit.
+  /// Unit of the diameter feature when neither the file nor its dressing
+  /// file declares it: "0.1mm", "mm", "cm", "m", "in", or "auto" (default).
+  /// Order: a comment of the file ("diameter_unit=mm"); the dressing file
+  /// (`dressing`: LengthUnit / DiameterUnit of the length unit, agraf.drf and
+  /// walnut.drf: a tenth); this option; for a REAL diameter the length unit
+  /// (OpenAlea's default DiameterUnit = 1); for an INT one a tenth of the
+  /// length unit (assumed: the convention of agraf and walnut).
   std::string diameter_unit = "auto";
+  /// The dressing file of the MTG (LengthUnit, DiameterUnit); `dressing_found`
+  /// false when there is none. ReadPlantGraphFromMtgFile fills both from the
+  /// sibling `<stem>.drf` (or `dressing.drf`) unless `dressing_found` is
+  /// already set.
+  DressingFile dressing;
+  bool dressing_found = false;
   /// Feature holding the top diameter of each component; empty (default): the
   /// first declared of TopDia, TopDiameter, Diameter, diameter, topdiameter,
   /// TopDiam, Diam. A "radius" feature is used (x2) when none of them exists.
   std::string diameter_feature;
-  MtgInterpolation interpolation = MtgInterpolation::kAxisIndexes;
+  /// Default: PlantFrame's rule in OpenAlea (even steps per vertex between
+  /// two known tops); kAxisIndexes is AMAPmod's UseAxisIndexes option.
+  MtgInterpolation interpolation = MtgInterpolation::kHomogeneous;
   /// Axes without any XX YY ZZ (agraf's flowers F, some short shoots) cannot
   /// be placed. false (default): they are left out, with what they bear, and
   /// counted in the summary; true: their nodes are put at their base point
@@ -131,10 +146,20 @@ struct PlantFromMtgSummary {
   std::map<std::string, int> unplaced_reasons;
   int nodes = 0;  ///< graph.size(): one per placed vertex, plus the root
   int axes = 0;   ///< graph.Axes().size(), trunk included
-  std::string length_unit;         ///< the unit used for XX YY ZZ
-  std::string length_unit_source;  ///< "option", "comment line 3", "default"
-  std::string diameter_feature;    ///< the feature read, empty if none
-  std::string diameter_unit;       ///< the unit used for it
+  std::string length_unit;  ///< the unit used for XX YY ZZ ("mm", "in", ...)
+  /// Why: "comment line 3", "option", "assumed: ...".
+  std::string length_unit_source;
+  bool length_unit_assumed = false;  ///< nothing declared it
+  std::string diameter_feature;      ///< the feature read, empty if none
+  std::string diameter_unit;         ///< the unit used for it ("0.1mm", ...)
+  /// Why: "comment line 4", "agraf.drf line 52: DiameterUnit = 10", ...
+  std::string diameter_unit_source;
+  bool diameter_unit_assumed = false;     ///< nothing declared it
+  double diameter_metres_per_unit = 0.0;  ///< [m] per unit of the feature
+  std::string dressing_file;              ///< the .drf read, empty if none
+  /// A unit option the file's own declaration overrode, e.g. "--units m
+  /// ignored: the file declares cm (comment line 2)"; empty otherwise.
+  std::string unit_option_overridden;
   std::string root_origin;  ///< e.g. "XX YY ZZ of U94 (line 52)" or "origin"
   /// One per graph node: where its position came from.
   std::vector<MtgPlacement> placement;
@@ -145,6 +170,12 @@ struct PlantFromMtgSummary {
 
   /// One line: "agraf.mtg: P1 scale 3: 2971 nodes, 836 measured, ...".
   std::string BriefReport() const;
+  /// "XX YY ZZ in mm (assumed: ...), TopDia in 0.1mm (agraf.drf line 52:
+  /// DiameterUnit = 10)".
+  std::string UnitsReport() const;
+  /// One line naming what was assumed and why, empty when the file (or the
+  /// options) declared every unit used.
+  std::string AssumedUnitsLine() const;
 };
 
 /// Builds the PlantGraph of one plant of `document`. InvalidInput (naming the
