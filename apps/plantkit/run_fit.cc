@@ -254,6 +254,12 @@ int RunFit(int argc, char** argv) {
     ro.x_unit = x_col == "rank" ? "rank" : "";
     ro.y_unit = y_unit;
     ro.pooling = PoolingOfTable(table, group_col);
+    // An apple species: the seed's law beside the fitted one.
+    if (!species_path.empty() && IsAppleSpeciesName(species.name) &&
+        x_col == "rank") {
+      SeedAppleLaw(role, model_name, y_unit, &ro.reference_parameters,
+                   &ro.reference_label);
+    }
     st =
         WriteFitReport(staged_report, *model, data, fit.pooled, fit.groups, ro);
     if (!st.ok()) return Fail("fit", st);

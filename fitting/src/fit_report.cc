@@ -1,6 +1,7 @@
 #include "plantkit/fitting/fit_report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iomanip>
 #include <locale>
@@ -174,6 +175,7 @@ th{background:#eef5e8}td.l,th.l{text-align:left}.note{color:#5a6b55;font-size:.9
 .obs{fill:#2e6da4;fill-opacity:.55}.res{fill:#b5562a;fill-opacity:.6}.fit{fill:none;stroke:#2f7d1f;stroke-width:2.6}
 .one{fill:none;stroke:#555;stroke-dasharray:6 4;stroke-width:1.4}.zero{fill:none;stroke:#555;stroke-width:1.2}
 .band{fill:#2f7d1f;fill-opacity:.16;stroke:none}
+.ref{fill:none;stroke:#8e44ad;stroke-dasharray:8 5;stroke-width:2.2}.refbox{border-left-color:#8e44ad;background:#f4ecf7}
 )";
 
 }  // namespace
@@ -230,6 +232,16 @@ std::string FitReportHtml(const Model& model,
     h << (k ? ", &nbsp; " : "") << Esc(fit.parameter_names[k]) << " = "
       << Num(fit.parameters[k], 6);
   h << "</div>\n";
+  const bool has_reference =
+      static_cast<int>(options.reference_parameters.size()) == p;
+  if (has_reference) {
+    h << "<div class=\"law refbox\">" << Esc(options.reference_label)
+      << "<br>";
+    for (int k = 0; k < p; ++k)
+      h << (k ? ", &nbsp; " : "") << Esc(fit.parameter_names[k]) << " = "
+        << Num(options.reference_parameters[k], 6);
+    h << "</div>\n";
+  }
   if (quality.poor) {
     h << "<div class=\"warning\"><b>Warning: poor fit.</b><ul>";
     for (const std::string& w : quality.warnings) {
@@ -282,13 +294,30 @@ std::string FitReportHtml(const Model& model,
       ylo = std::min(ylo, blo[s]);
       yhi = std::max(yhi, bhi[s]);
     }
+    // The reference law over the same x range (dashed).
+    std::vector<double> rx, ry;
+    if (has_reference) {
+      for (int s = 0; s < kSamples; ++s) {
+        const double x = xlo + (xhi - xlo) * s / (kSamples - 1);
+        const double f = model.Evaluate(
+            &x, options.reference_parameters.data(), nullptr);
+        if (!std::isfinite(f)) continue;
+        rx.push_back(x);
+        ry.push_back(f);
+        ylo = std::min(ylo, f);
+        yhi = std::max(yhi, f);
+      }
+    }
     Chart c(xlo, xhi, ylo, yhi);
     c.Band(cx, blo, bhi);
     c.Points(px, py, "obs");
     c.Line(cx, cy, "fit");
+    if (!rx.empty()) c.Line(rx, ry, "ref");
     h << "<div class=\"plot\"><h3>Measurements and fitted law ("
       << Num(fit.confidence_level * 100, 3)
-      << "% confidence band of the mean)</h3>"
+      << "% confidence band of the mean"
+      << (has_reference ? "; dashed: " + Esc(options.reference_label) : "")
+      << ")</h3>"
       << c.Svg(xlabel, ylabel,
                "measurements and fitted curve against " + data.x_name)
       << "</div>\n";
@@ -324,7 +353,9 @@ std::string FitReportHtml(const Model& model,
   h << "<h2>Parameters</h2><table><tr><th class=\"l\">parameter</th><th "
        "class=\"l\">meaning</th>"
     << "<th class=\"l\">unit</th><th>estimate</th><th>std. error</th><th>"
-    << level << "% CI low</th><th>" << level << "% CI high</th></tr>\n";
+    << level << "% CI low</th><th>" << level << "% CI high</th>"
+    << (has_reference ? "<th>reference</th><th>in CI</th>" : "")
+    << "</tr>\n";
   const std::vector<ParameterInfo> info = model.Parameters();
   for (int k = 0; k < p; ++k) {
     h << "<tr><td class=\"l\">" << Esc(fit.parameter_names[k])
@@ -338,7 +369,15 @@ std::string FitReportHtml(const Model& model,
       << "</td><td>" << Num(fit.parameters[k], 7) << "</td><td>"
       << Num(fit.std_errors[k], 4) << "</td><td>"
       << Num(fit.confidence_intervals[k].first, 6) << "</td><td>"
-      << Num(fit.confidence_intervals[k].second, 6) << "</td></tr>\n";
+      << Num(fit.confidence_intervals[k].second, 6) << "</td>";
+    if (has_reference) {
+      const double r = options.reference_parameters[k];
+      const bool in = r >= fit.confidence_intervals[k].first &&
+                      r <= fit.confidence_intervals[k].second;
+      h << "<td>" << Num(r, 6) << "</td><td>" << (in ? "yes" : "no")
+        << "</td>";
+    }
+    h << "</tr>\n";
   }
   h << "</table>\n";
   if (!fit.covariance_message.empty())
@@ -444,6 +483,42 @@ Status WriteFitReport(const std::string& path,
     out << html;
     return Status::Ok();
   });
+}
+
+bool SeedAppleLaw(const std::string& role,
+                  const std::string& model,
+                  const std::string& y_unit,
+                  std::vector<double>* parameters,
+                  std::string* label) {
+  if (role == "leaf_inclination" && model == "exp-decay") {
+    // LI = a0 exp(-LP / a1) + a2: a0 and a2 carry y, a1 is in ranks.
+    double f = 0.0;
+    if (y_unit == "deg") f = 1.0;
+    if (y_unit == "rad") f = 3.14159265358979323846 / 180.0;
+    if (f == 0.0) return false;
+    *parameters = {116.7 * f, 1.525, -29.11 * f};
+    *label = "seed apple law: LI = 116.7 exp(-LP / 1.525) - 29.11 [deg]";
+    return true;
+  }
+  if (role == "internode_length" && model == "quadratic") {
+    double f = 0.0;  // from cm
+    if (y_unit == "cm") f = 1.0;
+    if (y_unit == "mm") f = 10.0;
+    if (y_unit == "m") f = 0.01;
+    if (f == 0.0) return false;
+    *parameters = {-0.06 * f, 0.821 * f, 3.707 * f};
+    *label = "seed apple law: y = -0.06 x^2 + 0.821 x + 3.707 [cm]";
+    return true;
+  }
+  return false;
+}
+
+bool IsAppleSpeciesName(const std::string& name) {
+  std::string s;
+  for (char c : name) s += static_cast<char>(std::tolower(
+                          static_cast<unsigned char>(c)));
+  return s == "apple" || s.rfind("malus", 0) == 0 ||
+         s.find("apple") != std::string::npos;
 }
 
 }  // namespace plantkit

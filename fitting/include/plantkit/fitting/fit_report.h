@@ -25,7 +25,28 @@ struct FitReportOptions {
   FitPooling pooling;
   /// Thresholds of the poor-fit warning (AssessFitQuality).
   FitQualityOptions quality;
+  /// A published law to show beside the fitted one (e.g. the seed's apple
+  /// law, SeedAppleLaw): its curve dashed on the plot, its values in the
+  /// parameter table with whether each lies in the fitted CI. Same model and
+  /// y unit as the fit; empty parameters: none.
+  std::string reference_label;
+  std::vector<double> reference_parameters;
 };
+
+/// The seed's apple laws in the units the measure tables use: role
+/// "leaf_inclination" (exp-decay, LI = 116.7 exp(-LP / 1.525) - 29.11, deg)
+/// and "internode_length" (quadratic, y = -0.06 x^2 + 0.821 x + 3.707, cm),
+/// x = rank from the shoot top. False for another role, model or a y unit
+/// the law cannot be converted to ("deg"/"rad"; "cm"/"mm"/"m").
+bool SeedAppleLaw(const std::string& role,
+                  const std::string& model,
+                  const std::string& y_unit,
+                  std::vector<double>* parameters,
+                  std::string* label);
+
+/// True when a species name means apple: "apple", "Malus domestica",
+/// "Malus x domestica", "Malus" ... (case-insensitive).
+bool IsAppleSpeciesName(const std::string& name);
 
 /// One self-contained HTML page (inline SVG and CSS, no scripts, no network):
 /// the data and the fitted law against x with the confidence band of the
