@@ -1,4 +1,5 @@
 // plantkit validate --fit FIT.json DATA [--cv K] [--x COL --y COL] [--json]
+// plantkit validate --modelled MODEL_PLANT DIGITIZED_PLANT [--json]
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -13,6 +14,7 @@
 #include "plantkit/data_formats/csv_table.h"
 #include "plantkit/fitting/cross_validation.h"
 #include "plantkit/fitting/curve_fit.h"
+#include "plantkit/fitting/leaf_comparison.h"
 #include "plantkit/fitting/model.h"
 #include "plantkit/fitting/plant_measurements.h"
 #include "plantkit/fitting/validation_statistics.h"
@@ -42,19 +44,54 @@ Status LoadTable(const std::string& path,
   return Status::Ok();
 }
 
+// validate --modelled: the model's leaves against the digitized ones.
+int CompareLeafByLeaf(const std::string& modelled_path,
+                      const std::string& digitized_path,
+                      const ReadPlantOptions& read_options,
+                      bool json) {
+  PlantGraph modelled, digitized;
+  ReadPlantSummary summary;
+  Status st = ReadPlant(digitized_path, read_options, &digitized, &summary);
+  if (!st.ok()) return Fail("validate", st);
+  ReportUnits(summary);
+  st = ReadPlant(modelled_path, read_options, &modelled, &summary);
+  if (!st.ok()) return Fail("validate", st);
+  ReportUnits(summary);
+  LeafComparison comparison;
+  st = CompareLeaves(modelled, digitized, &comparison);
+  if (!st.ok())
+    return Fail("validate",
+                Status(st.code(), modelled_path + " against " +
+                                      digitized_path + ": " + st.message()));
+  if (json) {
+    std::cout << comparison.ToJson() << "\n";
+  } else {
+    std::cout << "Leaves of " << modelled_path << " (modelled) against "
+              << digitized_path << " (digitized), matched by axis and rank:\n"
+              << comparison.Report();
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int RunValidate(int argc, char** argv) {
   CLI::App app{
       "Compare a fitted law with measurements: Bias, MSD and its "
-      "decompositions, RMSD, EF, d, ...; optionally cross-validate",
+      "decompositions, RMSD, EF, d, ...; optionally cross-validate. Or "
+      "compare a modelled plant with the digitized one leaf by leaf "
+      "(--modelled)",
       "validate"};
   std::string fit_path, data_path, x_col, y_col, cv_group, what;
   int cv = 0;
   std::uint64_t seed = 1;
   bool json = false;
-  app.add_option("--fit", fit_path, "FIT.json written by 'plantkit fit'")
-      ->required();
+  std::string modelled_path;
+  app.add_option("--fit", fit_path, "FIT.json written by 'plantkit fit'");
+  app.add_option("--modelled", modelled_path,
+                 "a modelled plant to compare with DATA (the digitized plant) "
+                 "leaf by leaf, matched by axis and leaf rank: Bias, RMSD and "
+                 "the MSD decompositions of inclination and length");
   app.add_option("DATA", data_path, "measurements: CSV table or plant file")
       ->required();
   app.add_option("--x", x_col,
@@ -75,6 +112,12 @@ int RunValidate(int argc, char** argv) {
   AddUnitOptions(app, &read_options);
   int exit_code = 0;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
+  if (fit_path.empty() == modelled_path.empty())
+    return Fail("validate", Status::InvalidInput(
+                                "give exactly one of --fit FIT.json (a law) "
+                                "and --modelled PLANT (a modelled plant)"));
+  if (!modelled_path.empty())
+    return CompareLeafByLeaf(modelled_path, data_path, read_options, json);
 
   std::string text;
   Status st = ReadFileToString(fit_path, &text);
