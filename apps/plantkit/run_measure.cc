@@ -96,7 +96,6 @@ int RunMeasure(int argc, char** argv) {
   ReadPlantSummary read_summary;
   st = ReadPlant(plant_path, read_options, &plant, &read_summary);
   if (!st.ok()) return Fail("measure", st);
-  ReportUnits(read_summary);
   MeasurementTable table;
   InternodeMeasurementSummary summary;
   // Leaf organs when the plant has them; the older node feature otherwise.
@@ -117,10 +116,6 @@ int RunMeasure(int argc, char** argv) {
   }
   if (!st.ok())
     return Fail("measure", Status(st.code(), plant_path + ": " + st.message()));
-  if (what == "internode-length") {
-    std::cerr << "plantkit measure: " << plant_path << ": "
-              << summary.BriefReport() << "\n";
-  }
   // Every output records the unit the plant was read in.
   table.columns.insert(table.columns.end() - 1, "source_units");
   for (auto& row : table.rows) {
@@ -131,7 +126,14 @@ int RunMeasure(int argc, char** argv) {
                                   ")");
   }
   st = WriteCsvTable(out_path, table);
+  // A failure is one line (the error); what was assumed and measured is
+  // said only with a table written.
   if (!st.ok()) return Fail("measure", st);
+  ReportUnits(read_summary);
+  if (what == "internode-length") {
+    std::cerr << "plantkit measure: " << plant_path << ": "
+              << summary.BriefReport() << "\n";
+  }
   std::cerr << "plantkit measure: " << table.num_rows() << " rows written to "
             << out_path << "\n";
   return kExitOk;

@@ -89,8 +89,9 @@ TEST(MeasureLeavesCommand, DigitizedLeavesReconstructToMtgAndMeasure) {
   ASSERT_TRUE(ReadCsvTable(dir + "/li.csv", &t).ok());
   ASSERT_EQ(t.num_rows(), 2);
   EXPECT_EQ(t.rows[0][6], "2");  // the lower leaf is rank 2 from the top
-  EXPECT_NEAR(std::stod(t.rows[0][7]), 45.0, 1e-6);
-  EXPECT_NEAR(std::stod(t.rows[1][7]), 0.0, 1e-6);
+  ASSERT_EQ(t.columns.back(), "leaf_inclination_deg");
+  EXPECT_NEAR(std::stod(t.rows[0].back()), 45.0, 1e-6);
+  EXPECT_NEAR(std::stod(t.rows[1].back()), 0.0, 1e-6);
 }
 
 }  // namespace
