@@ -301,11 +301,22 @@ TEST_F(AgrafTest, RoundTripThroughTheWriter) {
   ASSERT_EQ(back.size(), graph_.size());
   // Only the measured positions are written as XX YY ZZ; the others are
   // placed again by PlantFrame's rule and come back where they were (below).
+  // The writer may put subtrees in another order: nodes are matched by a
+  // walk of both trees (as ExpectSameTree does), not by index.
   int measured = 0;
-  for (int i = 1; i < graph_.size(); ++i) {
-    measured += graph_.node(i).position_source == PositionSource::kMeasured;
-    EXPECT_EQ(back.node(i).position_source, graph_.node(i).position_source)
-        << i;
+  std::vector<std::pair<int, int>> stack = {{0, 0}};
+  while (!stack.empty()) {
+    const auto [i, j] = stack.back();
+    stack.pop_back();
+    if (i > 0) {
+      measured += graph_.node(i).position_source == PositionSource::kMeasured;
+      EXPECT_EQ(back.node(j).position_source, graph_.node(i).position_source)
+          << i;
+    }
+    const std::vector<int> ca = graph_.Children(i);
+    const std::vector<int> cb = back.Children(j);
+    ASSERT_EQ(ca.size(), cb.size()) << i;
+    for (size_t k = 0; k < ca.size(); ++k) stack.push_back({ca[k], cb[k]});
   }
   EXPECT_LT(measured, graph_.size() / 2);
   EXPECT_EQ(s.with_coordinates, measured);
