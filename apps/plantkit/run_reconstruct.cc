@@ -106,8 +106,8 @@ int RunReconstruct(int argc, char** argv) {
                  "the radii as read]")
       ->check(CLI::IsMember({"keep", "pipe"}));
   app.add_option("--species", species_path,
-                 "species JSON for --radii (tip radii, taper); default: the "
-                 "built-in apple");
+                 "species for --radii (tip radii, taper): a bundled name "
+                 "(apple) or a species JSON; default: the built-in apple");
   AddUnitOptions(app, &read_options);
 
   int exit_code = kExitOk;
@@ -161,7 +161,8 @@ int RunReconstruct(int argc, char** argv) {
   if (!radii.empty()) {
     Species species = DefaultAppleSpecies();
     if (!species_path.empty()) {
-      status = ReadSpecies(species_path, &species);
+      std::string source;
+      status = LoadSpecies(species_path, &species, &source);
       if (!status.ok()) return Fail(kCommand, status);
     }
     PlantRadiiOptions ro;
