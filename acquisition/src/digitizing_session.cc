@@ -73,9 +73,37 @@ Status ParseJournal(const std::string& path,
   DigitizerRecording rec;
   s = ParseDigitizerText(*text, path, &rec);
   if (!s.ok()) return s;
-  for (const DigitizerPoint& p : rec.points) {
+  // Press order: each point, then the leaf records that follow it.
+  size_t next_leaf = 0;
+  for (size_t i = 0; i < rec.points.size(); ++i) {
+    const DigitizerPoint& p = rec.points[i];
     contents->points.push_back(p.position);
     contents->lines.push_back(p.line);
+    JournalRecord node;
+    node.point_m = p.position;
+    node.line = p.line;
+    contents->records.push_back(node);
+    for (; next_leaf < rec.leaves.size() &&
+           rec.leaves[next_leaf].after_points == static_cast<int>(i + 1);
+         ++next_leaf) {
+      const DigitizerLeaf& leaf = rec.leaves[next_leaf];
+      JournalRecord r;
+      r.role = PressRole::kLeafBase;
+      r.point_m = leaf.base;
+      r.has_angles = leaf.has_angles;
+      r.angles_deg = leaf.angles_deg;
+      r.line = leaf.line;
+      contents->records.push_back(r);
+      if (leaf.has_tip) {
+        contents->records.push_back({PressRole::kLeafTip, leaf.tip, false,
+                                     Eigen::Vector3d::Zero(), leaf.tip_line});
+      }
+      if (leaf.has_width_point) {
+        contents->records.push_back({PressRole::kLeafWidth, leaf.width_point,
+                                     false, Eigen::Vector3d::Zero(),
+                                     leaf.width_line});
+      }
+    }
   }
   std::istringstream lines(*text);
   std::string line;
@@ -147,6 +175,8 @@ Status SessionJournal::Open(const std::string& path,
       return Status::IoError(path + ": cannot open for appending: " + Errno());
     file_ = fdopen(fd, "a");
     num_points_ = static_cast<int>(contents->points.size());
+    roles_.clear();
+    for (const JournalRecord& r : contents->records) roles_.push_back(r.role);
     return file_ ? Status::Ok()
                  : Status::IoError(path + ": fdopen: " + Errno());
   }
@@ -190,13 +220,36 @@ Status SessionJournal::AppendPoint(const Eigen::Vector3d& point_m) {
   DigitizerPoint p;
   p.position = point_m;
   Status s = AppendLine(FormatDigitizerLine(p));
-  if (s.ok()) ++num_points_;
+  if (s.ok()) {
+    ++num_points_;
+    roles_.push_back(PressRole::kNode);
+  }
+  return s;
+}
+
+Status SessionJournal::AppendLeaf(PressRole role,
+                                  const Eigen::Vector3d& point_m,
+                                  const Eigen::Vector3d* angles_deg) {
+  if (role == PressRole::kNode) return AppendPoint(point_m);
+  // The same line FormatDigitizerLeafLines writes for this part.
+  DigitizerPoint p;
+  p.position = point_m;
+  if (role == PressRole::kLeafBase && angles_deg != nullptr) {
+    p.has_angles = true;
+    p.angles_deg = *angles_deg;
+  }
+  Status s =
+      AppendLine(std::string(ToString(role)) + " " + FormatDigitizerLine(p));
+  if (s.ok()) roles_.push_back(role);
   return s;
 }
 
 Status SessionJournal::AppendUndo() {
   Status s = AppendLine("# undo\n");
-  if (s.ok()) --num_points_;
+  if (s.ok() && !roles_.empty()) {
+    if (roles_.back() == PressRole::kNode) --num_points_;
+    roles_.pop_back();
+  }
   return s;
 }
 
@@ -223,6 +276,16 @@ Status SessionJournal::AppendComment(const std::string& text) {
 
 // ----------------------------------------------------------------- session --
 
+Status PressSink::AcceptLeaf(PressRole role,
+                             const Eigen::Vector3d&,
+                             const Eigen::Vector3d*,
+                             int,
+                             std::string*) {
+  return Status::InvalidInput(std::string("this session takes no leaf "
+                                          "presses (") +
+                              ToString(role) + ")");
+}
+
 bool DigitizingSessionOptions::IsValid(std::string* error) const {
   if (!origin_m.allFinite()) {
     *error = "origin_m: not finite";
@@ -245,6 +308,16 @@ bool DigitizingSessionOptions::IsValid(std::string* error) const {
   if (reference_timeout_ms <= 0) {
     *error = "reference_timeout_ms: " + std::to_string(reference_timeout_ms) +
              " must be > 0";
+    return false;
+  }
+  if (!(switch_click_s >= 0 && switch_click_s <= 2)) {
+    *error =
+        "switch_click_s: " + std::to_string(switch_click_s) + " not in [0, 2]";
+    return false;
+  }
+  if (!(switch_click_radius_m > 0 && switch_click_radius_m <= 1)) {
+    *error = "switch_click_radius_m: " + std::to_string(switch_click_radius_m) +
+             " not in (0, 1]";
     return false;
   }
   if (poll_interval_ms <= 0 || poll_interval_ms > 1000) {
@@ -286,18 +359,26 @@ void DigitizingSession::Emit(SessionEvent event) {
 Status DigitizingSession::Resume(const JournalContents& contents) {
   reference0_ = contents.reference;
   transform_ = contents.transform;
-  for (size_t i = 0; i < contents.points.size(); ++i) {
+  for (size_t i = 0; i < contents.records.size(); ++i) {
+    const JournalRecord& r = contents.records[i];
     std::string description;
-    Status s = sink_->Accept(contents.points[i], static_cast<int>(i + 1),
-                             &description);
+    const int number = static_cast<int>(i + 1);
+    Status s = r.role == PressRole::kNode
+                   ? sink_->Accept(r.point_m, number, &description)
+                   : sink_->AcceptLeaf(r.role, r.point_m,
+                                       r.has_angles ? &r.angles_deg : nullptr,
+                                       number, &description);
     if (!s.ok()) {
-      return Status::InvalidInput(FileLineMessage(
-          journal_ ? journal_->path() : "journal", contents.lines[i],
-          "cannot replay the journal: " + s.message()));
+      return Status::InvalidInput(
+          FileLineMessage(journal_ ? journal_->path() : "journal", r.line,
+                          "cannot replay the journal: " + s.message()));
     }
-    accepted_points_.push_back(contents.points[i]);
+    accepted_.push_back({r.role, r.point_m});
   }
-  summary_.resumed = static_cast<int>(contents.points.size());
+  summary_.resumed = static_cast<int>(contents.records.size());
+  leaf_mode_.RestoreAfter(
+      accepted_.empty() ? std::nullopt
+                        : std::optional<PressRole>(accepted_.back().role));
   return Status::Ok();
 }
 
@@ -462,9 +543,16 @@ Status DigitizingSession::HandlePress(const PolhemusRecord& stylus,
     }
   }
   const Eigen::Vector3d p = ToPlantFrame(stylus, reference);
-  const int number = static_cast<int>(accepted_points_.size()) + 1;
+  const int number = static_cast<int>(accepted_.size()) + 1;
+  const PressRole role = leaf_mode_.next();
+  Eigen::Vector3d angles = Eigen::Vector3d::Zero();
+  const bool has_angles =
+      role == PressRole::kLeafBase && StylusAngles(stylus, reference, &angles);
   std::string description;
-  Status s = sink_->Accept(p, number, &description);
+  Status s = role == PressRole::kNode
+                 ? sink_->Accept(p, number, &description)
+                 : sink_->AcceptLeaf(role, p, has_angles ? &angles : nullptr,
+                                     number, &description);
   if (!s.ok()) {
     if (s.code() != StatusCode::kInvalidInput) return s;
     rejected.point_m = p;
@@ -474,7 +562,9 @@ Status DigitizingSession::HandlePress(const PolhemusRecord& stylus,
     return Status::Ok();
   }
   // Nothing measured is lost: on disk before it is confirmed.
-  s = journal_->AppendPoint(p);
+  s = role == PressRole::kNode
+          ? journal_->AppendPoint(p)
+          : journal_->AppendLeaf(role, p, has_angles ? &angles : nullptr);
   if (!s.ok()) {
     sink_->Undo();
     return s;
@@ -482,18 +572,98 @@ Status DigitizingSession::HandlePress(const PolhemusRecord& stylus,
   SessionEvent accepted;
   accepted.kind = SessionEvent::Kind::kAccepted;
   accepted.press_number = number;
+  accepted.role = role;
   accepted.point_m = p;
   accepted.distance_m =
-      accepted_points_.empty() ? -1.0 : (p - accepted_points_.back()).norm();
+      accepted_.empty() ? -1.0 : (p - accepted_.back().point_m).norm();
   accepted.message = description;
-  accepted_points_.push_back(p);
+  accepted_.push_back({role, p});
+  leaf_mode_.Accepted(role);
   ++summary_.accepted;
+  if (role != PressRole::kNode) ++summary_.leaf_records;
   Emit(accepted);
   return Status::Ok();
 }
 
+bool DigitizingSession::StylusAngles(const PolhemusRecord& stylus,
+                                     const PolhemusRecord* reference,
+                                     Eigen::Vector3d* angles_deg) const {
+  if (!stylus.quaternion) return false;
+  const Eigen::Vector4d& q = *stylus.quaternion;
+  Eigen::Matrix3d r = Eigen::Quaterniond(q[0], q[1], q[2], q[3])
+                          .normalized()
+                          .toRotationMatrix();
+  if (options_.use_reference && reference != nullptr && reference0_) {
+    // As the position: relative to the reference sensor, put back at its
+    // first pose.
+    const ReferencePose now = PoseOf(*reference);
+    r = reference0_->orientation.toRotationMatrix() *
+        now.orientation.conjugate().toRotationMatrix() * r;
+  }
+  // The relocation rotates the Z-up frame; express it in the source frame.
+  r = ZFlip() * transform_.linear() * ZFlip() * r;
+  *angles_deg = PolhemusEulerDeg(r);
+  return angles_deg->allFinite();
+}
+
+void DigitizingSession::SwitchMode(const std::string& how) {
+  leaf_mode_.Toggle();
+  ++summary_.mode_switches;
+  SessionEvent e;
+  e.kind = SessionEvent::Kind::kMode;
+  e.role = leaf_mode_.next();
+  e.message = leaf_mode_.leaf_mode()
+                  ? "leaf mode (" + how +
+                        "): next press is the base of a leaf of the node "
+                        "pressed last, then its blade tip, then its margin "
+                        "at the widest"
+                  : "node mode (" + how + "): next press is a node";
+  Emit(e);
+}
+
+Status DigitizingSession::OfferPress(const PolhemusRecord& stylus,
+                                     const PolhemusRecord* reference) {
+  const bool clickable = options_.switch_click_s > 0 && stylus.position &&
+                         stylus.error == ' ' &&
+                         (!options_.use_reference ||
+                          (reference != nullptr && reference->position &&
+                           reference->error == ' '));
+  if (!clickable) {
+    Status s = FlushPendingPress();
+    if (!s.ok()) return s;
+    return HandlePress(stylus, reference);
+  }
+  const double now = Seconds();
+  const Eigen::Vector3d p = ToPlantFrame(stylus, reference);
+  if (pending_click_) {
+    if (now - pending_click_->time_s <= options_.switch_click_s &&
+        (p - pending_click_->point_m).norm() <=
+            options_.switch_click_radius_m) {
+      pending_click_.reset();
+      SwitchMode("double click");
+      return Status::Ok();
+    }
+    Status s = FlushPendingPress();
+    if (!s.ok()) return s;
+  }
+  PendingPress pending;
+  pending.stylus = stylus;
+  if (reference != nullptr) pending.reference = *reference;
+  pending.time_s = now;
+  pending.point_m = p;
+  pending_click_ = pending;
+  return Status::Ok();
+}
+
+Status DigitizingSession::FlushPendingPress() {
+  if (!pending_click_) return Status::Ok();
+  const PendingPress p = *pending_click_;
+  pending_click_.reset();
+  return HandlePress(p.stylus, p.reference ? &*p.reference : nullptr);
+}
+
 Status DigitizingSession::UndoLast() {
-  if (accepted_points_.empty()) {
+  if (accepted_.empty()) {
     Emit({SessionEvent::Kind::kWarning, 0, Eigen::Vector3d::Zero(), -1.0,
           "nothing to undo"});
     return Status::Ok();
@@ -504,10 +674,14 @@ Status DigitizingSession::UndoLast() {
   if (!s.ok()) return s;
   SessionEvent e;
   e.kind = SessionEvent::Kind::kUndone;
-  e.press_number = static_cast<int>(accepted_points_.size());
-  e.point_m = accepted_points_.back();
-  e.message = "last point undone";
-  accepted_points_.pop_back();
+  e.press_number = static_cast<int>(accepted_.size());
+  e.role = accepted_.back().role;
+  e.point_m = accepted_.back().point_m;
+  e.message = e.role == PressRole::kNode
+                  ? "last point undone"
+                  : std::string("last ") + ToString(e.role) + " undone";
+  leaf_mode_.Undone(e.role);
+  accepted_.pop_back();
   ++summary_.undone;
   Emit(e);
   return Status::Ok();
@@ -515,6 +689,13 @@ Status DigitizingSession::UndoLast() {
 
 Status DigitizingSession::Run(const std::atomic<bool>* stop,
                               const std::function<bool()>& undo_requested) {
+  std::function<char()> key;
+  if (undo_requested) key = [&] { return undo_requested() ? 'u' : '\0'; };
+  return RunWithKeys(stop, key);
+}
+
+Status DigitizingSession::RunWithKeys(const std::atomic<bool>* stop,
+                                      const std::function<char()>& key) {
   std::optional<PolhemusRecord> pending_stylus;
   double pending_since = 0.0;
   std::optional<PolhemusRecord> latest_reference;
@@ -522,9 +703,13 @@ Status DigitizingSession::Run(const std::atomic<bool>* stop,
   int64_t last_discarded = 0;
   Status result;
   while (stop == nullptr || !stop->load()) {
-    if (undo_requested && undo_requested()) {
-      Status s = UndoLast();
+    const char k = key ? key() : '\0';
+    if (k == 'u' || k == 'U' || k == 'l' || k == 'L') {
+      // A waiting press is older than the key: take it first.
+      Status s = FlushPendingPress();
+      if (s.ok()) s = (k == 'u' || k == 'U') ? UndoLast() : Status::Ok();
       if (!s.ok()) return s;
+      if (k == 'l' || k == 'L') SwitchMode("key l");
     }
     std::string bytes;
     Status s = transport_->Read(options_.poll_interval_ms, 4096, &bytes);
@@ -542,7 +727,7 @@ Status DigitizingSession::Run(const std::atomic<bool>* stop,
           if (pending_stylus) {
             // A second stylus record before the reference: the previous
             // press lost its reference record.
-            s = HandlePress(*pending_stylus, nullptr);
+            s = OfferPress(*pending_stylus, nullptr);
             if (!s.ok()) return s;
             pending_stylus.reset();
           }
@@ -550,11 +735,11 @@ Status DigitizingSession::Run(const std::atomic<bool>* stop,
             pending_stylus = r;
             pending_since = Seconds();
           } else {
-            s = HandlePress(r, nullptr);
+            s = OfferPress(r, nullptr);
             if (!s.ok()) return s;
           }
         } else if (r.station == 2 && pending_stylus) {
-          s = HandlePress(*pending_stylus, &r);
+          s = OfferPress(*pending_stylus, &r);
           if (!s.ok()) return s;
           pending_stylus.reset();
         }
@@ -563,7 +748,7 @@ Status DigitizingSession::Run(const std::atomic<bool>* stop,
           latest_reference = r;
           if (pending_stylus) {
             // The reference record of the same frame follows the stylus one.
-            s = HandlePress(*pending_stylus, &r);
+            s = OfferPress(*pending_stylus, &r);
             if (!s.ok()) return s;
             pending_stylus.reset();
           }
@@ -574,7 +759,7 @@ Status DigitizingSession::Run(const std::atomic<bool>* stop,
               pending_stylus = r;
               pending_since = Seconds();
             } else {
-              s = HandlePress(r, nullptr);
+              s = OfferPress(r, nullptr);
               if (!s.ok()) return s;
             }
           }
@@ -584,9 +769,14 @@ Status DigitizingSession::Run(const std::atomic<bool>* stop,
     }
     if (pending_stylus &&
         Seconds() - pending_since > options_.reference_timeout_ms / 1000.0) {
-      s = HandlePress(*pending_stylus, nullptr);
+      s = OfferPress(*pending_stylus, nullptr);
       if (!s.ok()) return s;
       pending_stylus.reset();
+    }
+    if (pending_click_ &&
+        Seconds() - pending_click_->time_s > options_.switch_click_s) {
+      s = FlushPendingPress();
+      if (!s.ok()) return s;
     }
     if (parser_.stats().bytes_discarded != last_discarded) {
       Emit({SessionEvent::Kind::kWarning, 0, Eigen::Vector3d::Zero(), -1.0,
@@ -598,6 +788,9 @@ Status DigitizingSession::Run(const std::atomic<bool>* stop,
       last_discarded = parser_.stats().bytes_discarded;
     }
   }
+  // A press still waiting for a possible second click was made: keep it.
+  Status flushed = FlushPendingPress();
+  if (!flushed.ok() && result.ok()) result = flushed;
   summary_.stream = parser_.stats();
   if (result.ok() && transport_ != nullptr) {
     // Leave the tracker quiet (stop continuous output); ignore failures.

@@ -25,14 +25,6 @@ constexpr int kBiasModes = 12;
 // Transmitter frame (+Z down, +Y right) <-> the same frame turned Z up.
 Eigen::Matrix3d ZFlip() { return Eigen::Vector3d(1, -1, -1).asDiagonal(); }
 
-Eigen::Vector3d EulerDeg(const Eigen::Matrix3d& r) {
-  // R = Rz(az) Ry(el) Rx(roll), the Polhemus order.
-  const double az = std::atan2(r(1, 0), r(0, 0));
-  const double el = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  const double roll = std::atan2(r(2, 1), r(2, 2));
-  return Eigen::Vector3d(az, el, roll) * 180.0 / kPi;
-}
-
 std::string Trim(const std::string& s) {
   size_t a = 0, b = s.size();
   while (a < b && (s[a] == ' ' || s[a] == '\n')) ++a;
@@ -106,6 +98,36 @@ bool PolhemusSimulatorOptions::IsValid(std::string* error) const {
       return false;
     }
   }
+  if (!(switch_click_gap_s > 0))
+    return bad("switch_click_gap_s", switch_click_gap_s, "must be > 0");
+  if (!(same_spot_interval_s >= 0))
+    return bad("same_spot_interval_s", same_spot_interval_s, "must be >= 0");
+  if (!press_roles.empty() && press_roles.size() != presses.size()) {
+    return bad("press_roles", static_cast<double>(press_roles.size()),
+               "entries; expected one per press or none");
+  }
+  if (!press_angles_deg.empty()) {
+    if (press_angles_deg.size() != presses.size()) {
+      return bad("press_angles_deg",
+                 static_cast<double>(press_angles_deg.size()),
+                 "entries; expected one per press or none");
+    }
+    for (size_t i = 0; i < press_angles_deg.size(); ++i) {
+      if (!press_angles_deg[i].allFinite()) {
+        *error = "press_angles_deg: press " + std::to_string(i + 1) +
+                 " is not finite";
+        return false;
+      }
+    }
+  }
+  if (!press_roles.empty()) {
+    std::vector<LeafModeStep> steps;
+    std::string why;
+    if (!PlanLeafModeSteps(press_roles, first_press, &steps, &why)) {
+      *error = "press_roles: " + why;
+      return false;
+    }
+  }
   return true;
 }
 
@@ -134,6 +156,23 @@ PolhemusSimulator::PolhemusSimulator(const PolhemusSimulatorOptions& options)
   for (auto& a : rot_amplitude_)
     a *= options_.orientation_bias_rms_deg * kPi / 180.0 / std::sqrt(rot_power);
   next_press_ = options_.first_press;
+  std::vector<LeafModeStep> plan;
+  std::string why;
+  if (options_.press_roles.empty()) {
+    for (int i = options_.first_press;
+         i < static_cast<int>(options_.presses.size()); ++i)
+      plan.push_back({false, i});
+  } else {
+    PlanLeafModeSteps(options_.press_roles, options_.first_press, &plan, &why);
+  }
+  for (const LeafModeStep& st : plan) {
+    if (st.is_switch) {
+      steps_.push_back({true, false, -1});
+      steps_.push_back({true, true, -1});
+    } else {
+      steps_.push_back({false, false, st.press});
+    }
+  }
   ResetDefaults();
 }
 
@@ -147,8 +186,7 @@ void PolhemusSimulator::ResetDefaults() {
 }
 
 bool PolhemusSimulator::script_done() const {
-  return next_press_ >= static_cast<int>(options_.presses.size()) &&
-         now_s_ >= marker_until_s_;
+  return next_step_ >= steps_.size() && now_s_ >= marker_until_s_;
 }
 
 Eigen::Vector3d PolhemusSimulator::Bias(const Eigen::Vector3d& s) const {
@@ -186,6 +224,17 @@ std::string PolhemusSimulator::Record(int station,
   Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();  // source frame
   if (station == 1) {
     plant_point = stylus_down ? marker_point_ : stylus_plant_;
+    // The stylus turns with the plant frame (yaw, a bumped pot).
+    Eigen::Matrix3d frame =
+        Eigen::AngleAxisd(options_.plant_yaw_deg * kPi / 180.0,
+                          Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+    if (bumped_) {
+      frame =
+          frame * Eigen::AngleAxisd(4.0 * kPi / 180.0, Eigen::Vector3d::UnitZ())
+                      .toRotationMatrix();
+    }
+    orientation = ZFlip() * frame * ZFlip() * stylus_orientation_;
   } else {
     plant_point = options_.reference_position_m;
     if (bumped_) {
@@ -222,7 +271,7 @@ std::string PolhemusSimulator::Record(int station,
   r.command = command;
   r.preamble = "PA";
   r.position = measured / MetresPerUnit(units_);
-  r.euler_deg = EulerDeg(orientation);
+  r.euler_deg = PolhemusEulerDeg(orientation);
   const Eigen::Quaterniond q(orientation);
   r.quaternion = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
   r.timestamp_ms =
@@ -455,8 +504,26 @@ std::string PolhemusSimulator::Tick(double now_s) {
       return out;
     }
   }
-  if (now_s_ < next_press_s_ ||
-      next_press_ >= static_cast<int>(options_.presses.size())) {
+  if (now_s_ < next_press_s_ || next_step_ >= steps_.size()) return out;
+  const Step step = steps_[next_step_];
+  if (step.click) {
+    // A click of a mode switch, in the air where the stylus hovers.
+    ++next_step_;
+    const double after = step.second_click ? options_.press_interval_s
+                                           : options_.switch_click_gap_s;
+    marker_point_ = stylus_plant_;
+    if (stylus_mode_ == StylusMode::kPoint) {
+      marker_until_s_ = now_s_ + 1e-3;
+      for (int st = 1; st <= options_.stations; ++st)
+        out += Record(st, st == 1, 'P');
+      ++frame_count_;
+      marker_until_s_ = -1.0;
+      next_press_s_ = now_s_ + after;
+    } else {
+      marker_until_s_ = now_s_ + 0.05;
+      next_press_s_ = marker_until_s_ + after;
+    }
+    if (step.second_click) ++summary_.switches_made;
     return out;
   }
   if (options_.hangup_after_presses > 0 &&
@@ -465,7 +532,20 @@ std::string PolhemusSimulator::Tick(double now_s) {
     summary_.hung_up = true;
     return out;
   }
-  const int index = next_press_++;
+  ++next_step_;
+  const int index = step.press;
+  next_press_ = index + 1;
+  stylus_orientation_ =
+      options_.press_angles_deg.empty()
+          ? Eigen::Matrix3d::Identity()
+          : PolhemusRotation(options_.press_angles_deg[index]);
+  // Re-pressing the same spot takes an operator longer than a double click.
+  double interval = options_.press_interval_s;
+  if (next_step_ < steps_.size() && !steps_[next_step_].click &&
+      (options_.presses[steps_[next_step_].press] - options_.presses[index])
+              .norm() < 0.01) {
+    interval = std::max(interval, options_.same_spot_interval_s);
+  }
   ++presses_made_;
   summary_.presses_made = presses_made_;
   marker_point_ = options_.presses[index];
@@ -477,11 +557,11 @@ std::string PolhemusSimulator::Tick(double now_s) {
       out += Record(st, false, 'P');
     ++frame_count_;
     marker_until_s_ = -1.0;
-    next_press_s_ = now_s_ + options_.press_interval_s;
+    next_press_s_ = now_s_ + interval;
   } else {
     marker_until_s_ = now_s_ + options_.marker_hold_s;
     summary_.fates.emplace_back(index, PressFate::kDelivered);
-    next_press_s_ = marker_until_s_ + options_.press_interval_s;
+    next_press_s_ = marker_until_s_ + interval;
   }
   // Between presses the stylus hovers above the last point.
   stylus_plant_ = options_.presses[index] + Eigen::Vector3d(0.0, 0.0, 0.05);

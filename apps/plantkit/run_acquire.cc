@@ -1,6 +1,7 @@
 // plantkit acquire: digitize a plant with a Polhemus stylus, one press per
-// node, following the measurement regulation; every accepted point is on disk
-// before it is confirmed.
+// node, following the measurement regulation, and in leaf mode the leaves of
+// the node pressed last; every accepted point is on disk before it is
+// confirmed.
 #include <fcntl.h>
 #include <poll.h>
 #include <unistd.h>
@@ -45,6 +46,24 @@ class RegulationSink : public PressSink {
     }
     return s;
   }
+  Status AcceptLeaf(PressRole role,
+                    const Eigen::Vector3d& p,
+                    const Eigen::Vector3d* angles_deg,
+                    int press_number,
+                    std::string* description) override {
+    const PressKind kind = role == PressRole::kLeafBase ? PressKind::kLeafBase
+                           : role == PressRole::kLeafTip
+                               ? PressKind::kLeafTip
+                               : PressKind::kLeafWidth;
+    PressOutcome outcome;
+    Status s = regulation_.AddLeafPoint(kind, p, angles_deg, press_number, "",
+                                        &outcome);
+    if (s.ok()) {
+      *description = std::string(plantkit::ToString(outcome.kind)) + ": " +
+                     outcome.ToString();
+    }
+    return s;
+  }
   Status Undo() override { return regulation_.Undo(); }
   const MeasurementRegulation& regulation() const { return regulation_; }
 
@@ -83,15 +102,16 @@ bool ParseVector(const std::string& text, Eigen::Vector3d* v) {
   return true;
 }
 
-// With an interactive terminal on stdin, a line "u" undoes the last point.
-// Never required: without a terminal nothing is read.
-bool UndoRequested() {
-  if (!isatty(STDIN_FILENO)) return false;
+// With an interactive terminal on stdin, a line "u" undoes the last point and
+// a line "l" switches node/leaf mode. Never required: without a terminal
+// nothing is read.
+char KeyPressed() {
+  if (!isatty(STDIN_FILENO)) return 0;
   pollfd p{STDIN_FILENO, POLLIN, 0};
-  if (poll(&p, 1, 0) <= 0 || !(p.revents & POLLIN)) return false;
+  if (poll(&p, 1, 0) <= 0 || !(p.revents & POLLIN)) return 0;
   char buf[64];
   const ssize_t n = read(STDIN_FILENO, buf, sizeof(buf));
-  return n > 0 && (buf[0] == 'u' || buf[0] == 'U');
+  return n > 0 ? buf[0] : 0;
 }
 
 }  // namespace
@@ -103,12 +123,15 @@ int RunAcquire(int argc, char** argv) {
       "end a branch; the first press of the next branch is its insertion "
       "point on a digitized axis. Each accepted point is appended to the "
       "session file (digitizer text, metres, Z up) and synced to disk before "
-      "it is confirmed. Ctrl-C ends the session; --resume continues it.",
+      "it is confirmed. Leaf mode (key l + Enter, or a double click of the "
+      "stylus button) records the leaves of the node pressed last: base, "
+      "blade tip, margin at the widest, next leaf; switch back for the next "
+      "node. Ctrl-C ends the session; --resume continues it.",
       "acquire"};
   std::string device, output, format = "binary", units = "cm", mode = "point",
                               origin = "0,0,0", relocate;
   bool resume = false, reference = false, marks = false, json = false;
-  double end_tol_mm = 5.0, insertion_tol_mm = 30.0;
+  double end_tol_mm = 5.0, insertion_tol_mm = 30.0, click_ms = 300.0;
   app.add_option("--device", device,
                  "serial:/dev/ttyUSB0, usb, usb:SERIAL or replay:FILE")
       ->required();
@@ -136,11 +159,16 @@ int RunAcquire(int argc, char** argv) {
                  "[mm] a press this close to the previous one ends the branch");
   app.add_option("--insertion-tolerance-mm", insertion_tol_mm,
                  "[mm] an insertion point must lie this close to an axis");
+  app.add_option("--click-ms", click_ms,
+                 "[ms] two stylus presses this close in time (and within 1 "
+                 "cm) are a double click that switches node/leaf mode; 0 = "
+                 "key only");
   app.add_flag("--json", json, "print a JSON summary on stdout at the end");
   int exit_code = 0;
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
 
   DigitizingSessionOptions options;
+  std::string error;
   if (!FromString(format, &options.format)) {
     return Fail("acquire", Status::InvalidInput("--format '" + format +
                                                 "': expected binary or ascii"));
@@ -158,10 +186,16 @@ int RunAcquire(int argc, char** argv) {
                                                 "': expected x,y,z"));
   }
   options.use_reference = reference;
+  // Reference marks are points only: no leaf mode, no switch pattern.
+  options.switch_click_s = marks ? 0.0 : click_ms / 1000.0;
+  if (!options.IsValid(&error)) {
+    return Fail("acquire",
+                Status::InvalidInput("--click-ms " + std::to_string(click_ms) +
+                                     ": " + error));
+  }
   MeasurementRegulationOptions reg;
   reg.end_of_branch_tolerance = end_tol_mm / 1000.0;
   reg.insertion_tolerance = insertion_tol_mm / 1000.0;
-  std::string error;
   if (!reg.IsValid(&error)) return Fail("acquire", Status::InvalidInput(error));
   if (!relocate.empty() && !resume) {
     return Fail("acquire", Status::InvalidInput(
@@ -248,6 +282,9 @@ int RunAcquire(int argc, char** argv) {
       case SessionEvent::Kind::kInfo:
         std::cerr << "plantkit acquire: " << e.message << std::endl;
         break;
+      case SessionEvent::Kind::kMode:
+        std::cout << "mode " << e.message << std::endl;
+        break;
     }
   };
   DigitizingSession session(options, transport.get(), sink.get(), &journal,
@@ -256,7 +293,12 @@ int RunAcquire(int argc, char** argv) {
   if (!s.ok()) return Fail("acquire", s);
   if (resume) {
     std::cerr << "plantkit acquire: resumed " << contents.points.size()
-              << " points from " << output << "\n";
+              << " points and "
+              << contents.records.size() - contents.points.size()
+              << " leaf records from " << output << " ("
+              << (session.leaf_mode().leaf_mode() ? "leaf" : "node")
+              << " mode, next press: "
+              << plantkit::ToString(session.leaf_mode().next()) << ")\n";
   }
   struct sigaction sa {};
   sa.sa_handler = OnSignal;
@@ -265,11 +307,12 @@ int RunAcquire(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
   s = session.Initialize();
-  if (s.ok()) s = session.Run(&g_stop, UndoRequested);
+  if (s.ok()) s = session.RunWithKeys(&g_stop, KeyPressed);
   const DigitizingSessionSummary& sum = session.summary();
-  std::cerr << "plantkit acquire: " << journal.num_points() << " points in "
-            << output << " (" << sum.accepted << " accepted this run, "
-            << sum.rejected << " rejected, " << sum.undone << " undone; "
+  std::cerr << "plantkit acquire: " << journal.num_points() << " points and "
+            << journal.num_leaf_records() << " leaf records in " << output
+            << " (" << sum.accepted << " accepted this run, " << sum.rejected
+            << " rejected, " << sum.undone << " undone; "
             << sum.stream.bytes_discarded << " unreadable bytes skipped)\n";
   if (json) {
     nlohmann::json j;
@@ -279,6 +322,8 @@ int RunAcquire(int argc, char** argv) {
     j["rejected"] = sum.rejected;
     j["undone"] = sum.undone;
     j["resumed"] = sum.resumed;
+    j["leaf_records"] = journal.num_leaf_records();
+    j["mode_switches"] = sum.mode_switches;
     j["bytes_discarded"] = sum.stream.bytes_discarded;
     j["device"] = sum.device;
     j["ok"] = s.ok();

@@ -55,8 +55,10 @@ int RunSimulatePolhemus(int argc, char** argv) {
   CLI::App app{
       "Simulate a Polhemus PATRIOT on a pseudo-terminal: it answers the "
       "command set and presses the stylus at each point of SCRIPT (a digitizer "
-      "text file, plant frame). Prints the terminal path on stdout, one event "
-      "per line on stderr, and exits by itself.",
+      "text file, plant frame); before leaf records it double-clicks the "
+      "button to switch the session to leaf mode, and back before the next "
+      "node. Prints the terminal path on stdout, one event per line on "
+      "stderr, and exits by itself.",
       "simulate-polhemus"};
   std::string script, link, origin = "0.4,0,-0.6", json_out;
   PolhemusSimulatorOptions o;
@@ -80,7 +82,10 @@ int RunSimulatePolhemus(int argc, char** argv) {
   app.add_option("--bump-after", o.bump_after_press,
                  "move the pot after this press (tests motion compensation)");
   app.add_option("--first-press", o.first_press,
-                 "0-based index of the first press (to resume)");
+                 "0-based index of the first press, leaf records counted (to "
+                 "resume)");
+  app.add_option("--click-gap", o.switch_click_gap_s,
+                 "[s] between the two clicks of a node/leaf mode switch");
   app.add_option("--press-interval", o.press_interval_s, "[s] between presses");
   app.add_option("--start-delay", o.start_delay_s,
                  "[s] of host silence before the first press");
@@ -108,7 +113,41 @@ int RunSimulatePolhemus(int argc, char** argv) {
   DigitizerRecording rec;
   Status s = ReadDigitizerText(script, &rec);
   if (!s.ok()) return Fail("simulate-polhemus", s);
-  for (const DigitizerPoint& p : rec.points) o.presses.push_back(p.position);
+  // Press order: each point, then the leaf records that follow it (the
+  // simulator switches the session to leaf mode and back as needed).
+  size_t next_leaf = 0;
+  bool any_leaf = !rec.leaves.empty();
+  auto press = [&](const Eigen::Vector3d& p, PressRole role,
+                   const Eigen::Vector3d& angles) {
+    o.presses.push_back(p);
+    if (any_leaf) {
+      o.press_roles.push_back(role);
+      o.press_angles_deg.push_back(angles);
+    }
+  };
+  for (size_t i = 0; i < rec.points.size(); ++i) {
+    const DigitizerPoint& p = rec.points[i];
+    press(p.position, PressRole::kNode,
+          p.has_angles ? p.angles_deg : Eigen::Vector3d::Zero());
+    for (; next_leaf < rec.leaves.size() &&
+           rec.leaves[next_leaf].after_points == static_cast<int>(i + 1);
+         ++next_leaf) {
+      const DigitizerLeaf& leaf = rec.leaves[next_leaf];
+      if (leaf.has_width_point && !leaf.has_tip) {
+        return Fail("simulate-polhemus",
+                    Status::InvalidInput(FileLineMessage(
+                        script, leaf.width_line,
+                        "leaf_width without a leaf_tip: a session records "
+                        "base, tip, width in this order")));
+      }
+      const Eigen::Vector3d angles =
+          leaf.has_angles ? leaf.angles_deg : Eigen::Vector3d::Zero();
+      press(leaf.base, PressRole::kLeafBase, angles);
+      if (leaf.has_tip) press(leaf.tip, PressRole::kLeafTip, angles);
+      if (leaf.has_width_point)
+        press(leaf.width_point, PressRole::kLeafWidth, angles);
+    }
+  }
   std::string error;
   if (!o.IsValid(&error)) {
     return Fail("simulate-polhemus", Status::InvalidInput(error));
@@ -147,6 +186,7 @@ int RunSimulatePolhemus(int argc, char** argv) {
   if (!json_out.empty()) {
     nlohmann::json j;
     j["presses_made"] = summary.presses_made;
+    j["switches_made"] = summary.switches_made;
     j["records_sent"] = summary.records_sent;
     j["garbage_bursts"] = summary.garbage_bursts;
     j["hung_up"] = summary.hung_up;

@@ -1021,6 +1021,9 @@ Status Builder::Build(PlantGraph* graph) {
     }
     if (base_known == 3) {
       organ.position = Eigen::Vector3d(b[0], b[1], b[2]) * length_factor_;
+      // The writer puts the base as the top of an organ without a tip (a
+      // measured tip is never on its base): no tip.
+      if (organ.tip && *organ.tip == organ.position) organ.tip.reset();
     }
     double value = 0.0;
     st = number("Length", &value);

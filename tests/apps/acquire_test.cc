@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "apps/child_process.h"
 #include "common/test_util.h"
 #include "plantkit/data_formats/digitizer_text.h"
 #include "plantkit/reconstruct/measurement_regulation.h"
@@ -26,107 +27,9 @@
 namespace plantkit {
 namespace {
 
-double Now() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
-// A child process with stdin from /dev/null, stdout on a pipe, stderr to a
-// file. Killed (SIGKILL) on destruction if still running.
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::string& stderr_path) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int in = open("/dev/null", O_RDONLY);
-      dup2(in, 0);
-      dup2(fds[1], 1);
-      const int err =
-          open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(err, 2);
-      close(fds[0]);
-      std::vector<char*> argv;
-      for (const std::string& a : args)
-        argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    close(fds[1]);
-    out_ = fds[0];
-    fcntl(out_, F_SETFL, O_NONBLOCK);
-  }
-  ~Child() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      Wait(5.0);
-    }
-    if (out_ >= 0) close(out_);
-  }
-  // Reads stdout until `pred(stdout)` holds or the timeout passes.
-  bool ReadUntil(const std::function<bool(const std::string&)>& pred,
-                 double timeout_s) {
-    const double end = Now() + timeout_s;
-    while (true) {
-      if (pred(stdout_)) return true;
-      if (Now() > end) return false;
-      pollfd p{out_, POLLIN, 0};
-      poll(&p, 1, 20);
-      char buf[4096];
-      const ssize_t n = read(out_, buf, sizeof(buf));
-      if (n > 0) stdout_.append(buf, static_cast<size_t>(n));
-      if (n == 0 && exited_) return pred(stdout_);
-      if (n == 0) {
-        int status;
-        if (waitpid(pid_, &status, WNOHANG) == pid_) {
-          exited_ = true;
-          exit_code_ =
-              WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        }
-      }
-    }
-  }
-  // Waits for exit (draining stdout); -1 on timeout.
-  int Wait(double timeout_s) {
-    const double end = Now() + timeout_s;
-    while (!exited_ && Now() < end) {
-      char buf[4096];
-      ssize_t n;
-      while ((n = read(out_, buf, sizeof(buf))) > 0) stdout_.append(buf, n);
-      int status;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        exit_code_ =
-            WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        while ((n = read(out_, buf, sizeof(buf))) > 0) stdout_.append(buf, n);
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return exited_ ? exit_code_ : -1;
-  }
-  void Signal(int sig) {
-    if (pid_ > 0 && !exited_) kill(pid_, sig);
-  }
-  const std::string& output() const { return stdout_; }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  bool exited_ = false;
-  int exit_code_ = -1;
-  std::string stdout_;
-};
-
-int CountLines(const std::string& text, const std::string& prefix) {
-  int n = 0;
-  std::istringstream s(text);
-  std::string line;
-  while (std::getline(s, line)) n += line.rfind(prefix, 0) == 0;
-  return n;
-}
+using testing_child::Child;
+using testing_child::CountLines;
+using testing_child::WaitForFile;
 
 // "accepted N at x y z m..." -> the printed coordinates, in order.
 std::vector<std::string> ConfirmedCoordinates(const std::string& text) {
@@ -150,16 +53,6 @@ std::vector<std::string> JournalPointLines(const std::string& path) {
     if (!line.empty() && line[0] != '#') out.push_back(line);
   }
   return out;
-}
-
-bool WaitForFile(const std::string& path, double timeout_s) {
-  const double end = Now() + timeout_s;
-  struct stat st;
-  while (Now() < end) {
-    if (lstat(path.c_str(), &st) == 0) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
 }
 
 std::string Script() { return testing::DataPath("digitizer/young_apple.txt"); }

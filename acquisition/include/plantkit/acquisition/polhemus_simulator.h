@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "plantkit/acquisition/leaf_mode.h"
 #include "plantkit/acquisition/polhemus_codec.h"
 #include "plantkit/data_formats/status.h"
 
@@ -52,13 +53,28 @@ struct PolhemusSimulatorOptions {
 
   /// The stylus presses [m] in the plant frame, in order (a digitizer file).
   std::vector<Eigen::Vector3d> presses;
-  /// 0-based index of the first press to make (to resume after a hang-up).
+  /// What each press records (empty: every press is a node). The simulator
+  /// double-clicks the button where the session must switch node/leaf mode
+  /// (PlanLeafModeSteps).
+  std::vector<PressRole> press_roles;
+  /// [deg] stylus azimuth, elevation, roll of each press in the plant's
+  /// source frame (as the Polhemus reports it with the plant at the origin);
+  /// empty: all 0.
+  std::vector<Eigen::Vector3d> press_angles_deg;
+  /// 0-based index of the first press to make (to resume after a hang-up);
+  /// the mode is the one a session resumed after press first_press - 1 is in.
   int first_press = 0;
   /// [s] between presses, and before the first one after the last command.
   double press_interval_s = 0.05;
   double start_delay_s = 0.3;
   /// [s] a marker-mode press holds the button this long.
   double marker_hold_s = 0.25;
+  /// [s] between the two clicks of a mode switch (double click, in the air
+  /// above the last press; a marker-mode click holds the button 0.05 s).
+  double switch_click_gap_s = 0.12;
+  /// [s] at least this long between two presses within 1 cm of each other
+  /// (an end of branch, a leaf base on its node): slower than a double click.
+  double same_spot_interval_s = 0.5;
   /// [Hz] continuous output rate (PATRIOT: 60).
   double rate_hz = 60.0;
 
@@ -84,6 +100,7 @@ const char* ToString(PressFate fate);
 
 struct PolhemusSimulatorSummary {
   int presses_made = 0;
+  int switches_made = 0;  ///< node/leaf mode switches (double clicks)
   int records_sent = 0;
   int garbage_bursts = 0;
   bool hung_up = false;
@@ -146,6 +163,15 @@ class PolhemusSimulator {
   double next_frame_s_ = 0.0;
   double next_press_s_ = -1.0;
   int next_press_ = 0;  // script index
+  // The stylus actions (presses and switches, each switch as two clicks).
+  struct Step {
+    bool click = false;
+    bool second_click = false;
+    int press = -1;
+  };
+  std::vector<Step> steps_;
+  size_t next_step_ = 0;
+  Eigen::Matrix3d stylus_orientation_ = Eigen::Matrix3d::Identity();  // plant
   int presses_made_ = 0;
   double marker_until_s_ = -1.0;
   Eigen::Vector3d marker_point_ = Eigen::Vector3d::Zero();
