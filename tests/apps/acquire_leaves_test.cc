@@ -6,6 +6,7 @@
 // nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -250,6 +251,35 @@ TEST(AcquireLeavesTest, SimulatedLeafSessionRoundTripsThroughJsonAndMtg) {
   EXPECT_EQ(summary.organs, leaves);
   EXPECT_EQ(from_mtg.size(), from_session.size());
   ExpectSameLeaves(from_session, from_mtg);
+}
+
+// Marker mode (60 Hz records, the button flag edge-detected: a double click
+// is two short holds) with the reference sensor on the pot, bumped (4 deg, 2
+// cm) after press 20: positions and stylus angles of the leaves pressed after
+// the bump are compensated like the nodes.
+TEST(AcquireLeavesTest, MarkerModeWithReferenceSensorCompensatesLeaves) {
+  const LeafRun r = MakeRun("marker");
+  int leaves = 0;
+  const int presses = ScriptPresses(&leaves);
+  std::vector<std::string> sim_args =
+      SimArgs(r, {"--seed", "41", "--bump-after", "20"});
+  sim_args[std::find(sim_args.begin(), sim_args.end(), "--stations") -
+           sim_args.begin() + 1] = "2";
+  Child sim(sim_args, r.dir + "/sim.log");
+  ASSERT_TRUE(WaitForFile(r.tty, 10.0));
+  Child acq(AcqArgs(r, {"--mode", "marker", "--reference"}),
+            r.dir + "/acq.log");
+  ASSERT_TRUE(acq.ReadUntil(
+      [&](const std::string& out) {
+        return CountLines(out, "accepted ") >= presses;
+      },
+      60.0))
+      << acq.output();
+  acq.Signal(SIGINT);
+  EXPECT_EQ(acq.Wait(10.0), 0);
+  EXPECT_EQ(sim.Wait(20.0), 0);
+  EXPECT_EQ(CountLines(acq.output(), "accepted "), presses);
+  ExpectSameLeavesAsScript(GraphOf(r.session), GraphOf(Script()), 0.008);
 }
 
 // "accepted N at x y z m; ..." -> x y z as printed, in order.
