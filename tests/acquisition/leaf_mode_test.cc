@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "common/test_util.h"
 #include "plantkit/acquisition/digitizing_session.h"
@@ -236,6 +239,116 @@ TEST(LeafModeTest, LeafPressesAreJournaledUndoneAndResumed) {
   ASSERT_TRUE(ReadDigitizerText(path, &rec).ok());
   ASSERT_EQ(rec.leaves.size(), 1u);
   EXPECT_FALSE(rec.leaves[0].has_width_point);
+}
+
+// Serves groups of stylus records (ASCII, the session's output list), one
+// group when the test releases it.
+class GroupTransport : public ByteTransport {
+ public:
+  Status Write(const std::string&) override { return Status::Ok(); }
+  Status Read(int, size_t, std::string* bytes) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    *bytes += pending_;
+    pending_.clear();
+    return Status::Ok();
+  }
+  std::string Describe() const override { return "groups"; }
+  void Release(const std::vector<Eigen::Vector3d>& points) {
+    PolhemusStreamOptions o;
+    o.items = {polhemus_item::kPosition, polhemus_item::kQuaternion,
+               polhemus_item::kStylus, polhemus_item::kCrLf};
+    for (const Eigen::Vector3d& p : points) {
+      PolhemusRecord r = StylusAt(p, Eigen::Vector3d(30, -20, 10));
+      r.stylus = 1;
+      pending_ += EncodeRecord(o, r);
+    }
+  }
+
+ private:
+  std::string pending_;
+};
+
+// The run loop: the key `l` switches (here with the stylus pattern off), and
+// a double click (two records within switch_click_s and 1 cm) switches
+// without recording a point.
+TEST(LeafModeTest, KeyAndDoubleClickSwitchInTheRunLoop) {
+  struct Group {
+    std::vector<Eigen::Vector3d> records;
+    bool key_after;        // press `l` once the group is handled
+    size_t records_after;  // sink records once it is handled
+  };
+  const Eigen::Vector3d n1(0, 0, 0), n2(0, 0, 0.1), base(0.003, 0, 0.102),
+      tip(0.06, 0.01, 0.13), width(0.03, 0.02, 0.11), n3(0, 0, 0.2),
+      air(0.05, 0.05, 0.25);
+  for (const bool pattern : {false, true}) {
+    SCOPED_TRACE(pattern ? "double click" : "key");
+    const std::vector<Group> groups =
+        pattern
+            ? std::vector<Group>{{{n1}, false, 1},       {{n2}, false, 2},
+                                 {{air, air}, false, 2}, {{base}, false, 3},
+                                 {{tip}, false, 4},      {{width}, false, 5},
+                                 {{air, air}, false, 5}, {{n3}, false, 6}}
+            : std::vector<Group>{{{n1}, false, 1},   {{n2}, true, 2},
+                                 {{base}, false, 3}, {{tip}, false, 4},
+                                 {{width}, true, 5}, {{n3}, false, 6}};
+    const std::string dir = testing::TempDir("leaf_mode_run");
+    RecordingSink sink;
+    SessionJournal journal;
+    JournalContents contents;
+    ASSERT_TRUE(journal.Open(dir + "/s.txt", false, &contents).ok());
+    GroupTransport transport;
+    DigitizingSessionOptions o;
+    o.format = PolhemusFormat::kAscii;
+    o.switch_click_s = pattern ? 0.3 : 0.0;
+    int switches = 0;
+    DigitizingSession session(o, &transport, &sink, &journal,
+                              [&](const SessionEvent& e) {
+                                switches += e.kind == SessionEvent::Kind::kMode;
+                              });
+    std::atomic<bool> stop{false};
+    size_t next = 0;  // groups released
+    size_t want_records = 0;
+    int want_switches = 0;
+    bool key_due = false;
+    int loops = 0;
+    const Status s = session.RunWithKeys(&stop, [&]() -> char {
+      if (++loops > 4000) stop = true;  // 20 s
+      // The next group goes out once the previous one is handled.
+      if (sink.log.size() != want_records || switches != want_switches)
+        return 0;
+      if (key_due) {
+        key_due = false;
+        ++want_switches;
+        return 'l';
+      }
+      if (next == groups.size()) {
+        stop = true;
+        return 0;
+      }
+      transport.Release(groups[next].records);
+      key_due = groups[next].key_after;
+      want_records = groups[next].records_after;
+      want_switches += groups[next].records.size() == 2;  // a double click
+      ++next;
+      return 0;
+    });
+    ASSERT_TRUE(s.ok()) << s.message();
+    ASSERT_EQ(next, groups.size());
+    EXPECT_EQ(switches, 2);
+    const R want[] = {R::kNode,    R::kNode,      R::kLeafBase,
+                      R::kLeafTip, R::kLeafWidth, R::kNode};
+    ASSERT_EQ(sink.log.size(), 6u);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(sink.log[i].role, want[i]) << i;
+    EXPECT_TRUE(sink.log[2].has_angles);
+    EXPECT_LT((sink.log[2].angles_deg - Eigen::Vector3d(30, -20, 10)).norm(),
+              0.01);
+    DigitizerRecording rec;
+    ASSERT_TRUE(ReadDigitizerText(dir + "/s.txt", &rec).ok());
+    EXPECT_EQ(rec.points.size(), 3u);  // no click is a point
+    ASSERT_EQ(rec.leaves.size(), 1u);
+    EXPECT_EQ(rec.leaves[0].after_points, 2);
+    EXPECT_TRUE(rec.leaves[0].has_tip && rec.leaves[0].has_width_point);
+  }
 }
 
 TEST(LeafModeTest, ASinkWithoutLeavesRejectsLeafPresses) {
