@@ -1,7 +1,9 @@
 // Scale run: read a digitizer session with n leaf records (base, tip, width)
 // and measure leaf inclination by rank, from 10^4 to 10^6 leaves. Prints time,
-// allocated memory after reading (mallinfo2) and the growth exponent between
-// sizes (time ~ n^k; linear is k ~ 1).
+// allocated memory after reading (mallinfo2), the process's peak resident
+// memory (VmHWM; sizes run in increasing order, so it is the peak of the
+// largest run so far) and the growth exponents between sizes (time ~ n^k,
+// peak memory ~ n^m; linear is k, m ~ 1).
 //
 //   build/bench/leaf_measure_scale_bench [max_leaves]
 #include <malloc.h>
@@ -10,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -56,7 +59,23 @@ struct Row {
   int leaves = 0;
   double seconds = 0.0;
   double megabytes = 0.0;
+  double peak_megabytes = 0.0;
 };
+
+// [MB] peak resident set size of this process so far (0 if unknown).
+double PeakResidentMegabytes() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kb = 0;
+      status >> kb;
+      return kb / 1e3;
+    }
+    status.ignore(1 << 12, '\n');
+  }
+  return 0.0;
+}
 
 Row Run(int n) {
   const std::string text = Session(n);
@@ -79,6 +98,7 @@ Row Run(int n) {
   row.leaves = static_cast<int>(table.rows.size());
   row.seconds = std::chrono::duration<double>(end - start).count();
   row.megabytes = (static_cast<double>(after) - before) / 1e6;
+  row.peak_megabytes = PeakResidentMegabytes();
   return row;
 }
 
@@ -88,20 +108,24 @@ Row Run(int n) {
 int main(int argc, char** argv) {
   const int max_leaves = argc > 1 ? std::atoi(argv[1]) : 1000000;
   std::printf("read digitizer leaves + regulation + MeasureLeaves, 1 thread\n");
-  std::printf("%10s %10s %12s %12s %9s\n", "leaves", "seconds", "us/leaf",
-              "MB (graph)", "exponent");
+  std::printf("%10s %10s %12s %12s %12s %9s %9s\n", "leaves", "seconds",
+              "us/leaf", "MB (graph)", "MB peak RSS", "exponent", "mem exp");
   plantkit::Row previous;
   for (int n = 10000; n <= max_leaves; n *= 10) {
     const plantkit::Row row = plantkit::Run(n);
-    char exponent[32] = "-";
+    char exponent[32] = "-", memory_exponent[32] = "-";
     if (previous.leaves > 0) {
+      const double growth =
+          std::log(static_cast<double>(row.leaves) / previous.leaves);
+      std::snprintf(exponent, sizeof(exponent), "%.3f",
+                    std::log(row.seconds / previous.seconds) / growth);
       std::snprintf(
-          exponent, sizeof(exponent), "%.3f",
-          std::log(row.seconds / previous.seconds) /
-              std::log(static_cast<double>(row.leaves) / previous.leaves));
+          memory_exponent, sizeof(memory_exponent), "%.3f",
+          std::log(row.peak_megabytes / previous.peak_megabytes) / growth);
     }
-    std::printf("%10d %10.3f %12.3f %12.1f %9s\n", row.leaves, row.seconds,
-                1e6 * row.seconds / row.leaves, row.megabytes, exponent);
+    std::printf("%10d %10.3f %12.3f %12.1f %12.1f %9s %9s\n", row.leaves,
+                row.seconds, 1e6 * row.seconds / row.leaves, row.megabytes,
+                row.peak_megabytes, exponent, memory_exponent);
     std::fflush(stdout);
     previous = row;
   }
