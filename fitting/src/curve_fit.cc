@@ -8,6 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -367,87 +370,187 @@ bool AllFinite(const double* v, size_t n) {
   return (a[0] + a[1]) + (a[2] + a[3]) == 0.0;
 }
 
-// Minimum and maximum of finite values in one pass (false for n = 0 or a
-// value that is not finite), four lanes as above.
-bool FiniteRange(const double* v, size_t n, double* lo, double* hi) {
-  if (n == 0) return false;
-  double mn[4] = {v[0], v[0], v[0], v[0]};
-  double mx[4] = {v[0], v[0], v[0], v[0]};
-  double probe[4] = {0.0, 0.0, 0.0, 0.0};
-  size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    for (int k = 0; k < 4; ++k) {
-      const double x = v[i + k];
-      mn[k] = x < mn[k] ? x : mn[k];
-      mx[k] = x > mx[k] ? x : mx[k];
-      probe[k] += x * 0.0;
-    }
-  }
-  for (; i < n; ++i) {
-    mn[0] = v[i] < mn[0] ? v[i] : mn[0];
-    mx[0] = v[i] > mx[0] ? v[i] : mx[0];
-    probe[0] += v[i] * 0.0;
-  }
-  if ((probe[0] + probe[1]) + (probe[2] + probe[3]) != 0.0) return false;
-  *lo = std::min(std::min(mn[0], mn[1]), std::min(mn[2], mn[3]));
-  *hi = std::max(std::max(mx[0], mx[1]), std::max(mx[2], mx[3]));
-  return true;
-}
+// Weight, shifted sum and shifted sum of squares of y of one rank (integer
+// x). The shift (the rank's first y) keeps the within-rank sum of squares
+// free of cancellation in one pass. One record per rank, so an update
+// touches one cache line.
+struct RankSums {
+  double sw = 0.0, sd = 0.0, sdd = 0.0, shift = 0.0;
+};
 
-// Per-group weight, shifted sum and shifted sum of squares of y for integer
-// x in [lo, lo + m). The shift c_g (the group's first y) keeps the
-// within-group sum of squares free of cancellation in one pass.
-struct GroupSums {
-  std::vector<double> sw, sd, sdd, shift;
-  explicit GroupSums(int m) : sw(m, 0.0), sd(m, 0.0), sdd(m, 0.0), shift(m) {}
+// Ranks the collapse accepts: |x| < 1e9, at most min(65536, n / 2) values
+// from the lowest to the highest.
+constexpr double kMaxRank = 1e9;
+constexpr size_t kMaxRankSpan = 65536;
 
-  // False when an x is not an integer. One loop per weighting so the
-  // unweighted one carries no multiply by 1.
-  template <bool kWeighted>
-  bool Add(
-      const double* x, const double* y, const double* w, size_t n, double lo) {
-    bool integral = true;
-    for (size_t i = 0; i < n; ++i) {
-      // Truncation instead of std::floor, a libm call on baseline x86-64;
-      // x - lo is in [0, 65536).
-      const int g = static_cast<int>(x[i] - lo);
-      integral &= lo + g == x[i];
-      const double wi = kWeighted ? w[i] : 1.0;
-      if (sw[g] == 0.0) shift[g] = y[i];
-      const double e = y[i] - shift[g];
-      sw[g] += wi;
-      sd[g] += kWeighted ? wi * e : e;
-      sdd[g] += kWeighted ? wi * e * e : e * e;
+// The rank table of the single pass over the observations: sums[g] belongs
+// to rank lo + g.
+struct RankTable {
+  double lo = 0.0;
+  std::vector<RankSums> sums;
+
+  // Widens the table to hold rank r: twice the span from the lowest to the
+  // highest rank seen (at least 64 slots, at most max_span), open on the
+  // side r lies on. False when r is not an integer in range or the ranks
+  // would span more than max_span.
+  bool Grow(double r, size_t max_span) {
+    if (!(std::abs(r) < kMaxRank) || std::trunc(r) != r) return false;
+    size_t a = 0, b = sums.size();  // the filled slots
+    while (a < b && sums[a].sw == 0.0) ++a;
+    while (b > a && sums[b - 1].sw == 0.0) --b;
+    double first = r, last = r;
+    if (a < b) {
+      first = std::min(r, lo + static_cast<double>(a));
+      last = std::max(r, lo + static_cast<double>(b - 1));
     }
-    return integral;
+    const double max = static_cast<double>(max_span);
+    const double need = last - first + 1.0;
+    if (need > max) return false;
+    const double span = std::min(std::max(2.0 * need, 64.0), max);
+    // Kept inside (-1e9, 1e9), so every x the table holds is a rank.
+    const double new_lo = a < b && r == first
+                              ? std::max(last - span + 1.0, 1.0 - kMaxRank)
+                              : first;
+    std::vector<RankSums> grown(
+        static_cast<size_t>(std::min(span, kMaxRank - new_lo)));
+    if (a < b) {
+      std::copy(sums.begin() + static_cast<ptrdiff_t>(a),
+                sums.begin() + static_cast<ptrdiff_t>(b),
+                grown.begin() + static_cast<ptrdiff_t>(
+                                    lo + static_cast<double>(a) - new_lo));
+    }
+    sums.swap(grown);
+    lo = new_lo;
+    return true;
   }
 };
 
-}  // namespace
+// Table indices of x[0, m) for the rank table [lo, lo + size); true when
+// every x is an integer inside it. Two values per instruction with SSE2 (the
+// scalar loop does not vectorize: the conversion may trap).
+bool IndexBlock(const double* x, size_t m, double lo, double size, int* index) {
+  size_t k = 0;
+  bool regular = true;
+#if defined(__SSE2__)
+  const __m128d vlo = _mm_set1_pd(lo), vsize = _mm_set1_pd(size);
+  const __m128d zero = _mm_setzero_pd(), half = _mm_set1_pd(0.5);
+  __m128d irregular = zero;
+  for (; k + 2 <= m; k += 2) {
+    const __m128d d = _mm_sub_pd(_mm_loadu_pd(x + k), vlo);
+    // Outside (or NaN, +-inf): index 0, flagged by its fraction 0.5.
+    const __m128d in =
+        _mm_and_pd(_mm_cmpge_pd(d, zero), _mm_cmplt_pd(d, vsize));
+    const __m128d c = _mm_or_pd(_mm_and_pd(in, d), _mm_andnot_pd(in, half));
+    const __m128i g = _mm_cvttpd_epi32(c);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(index + k), g);
+    irregular = _mm_or_pd(irregular, _mm_cmpneq_pd(_mm_cvtepi32_pd(g), d));
+  }
+  regular = _mm_movemask_pd(irregular) == 0;
+#endif
+  for (; k < m; ++k) {
+    const double d = x[k] - lo;
+    const bool in = d >= 0.0 && d < size;  // false for NaN and +-inf
+    // Truncation instead of std::floor, a libm call on baseline x86-64.
+    index[k] = in ? static_cast<int>(d) : 0;
+    regular &= in && static_cast<double>(index[k]) == d;
+  }
+  return regular;
+}
 
-namespace internal {
-
-bool CollapseRepeatedX(const FitData& data,
-                       int num_inputs,
-                       FitData* out,
-                       double* within_ss) {
+// Adds observations i, i + 1, ... to the rank sums while their x fall
+// inside the table [lo, lo + size); returns the index of the first that does
+// not (n when all did). Counts x that are not integers and weights that are
+// not positive. Blocks of x are checked and turned into table indices first,
+// so the loop over the sums has no tests.
+template <bool kWeighted>
+size_t AddInside(const FitData& data,
+                 size_t i,
+                 double lo,
+                 double size,
+                 RankSums* sums,
+                 size_t* fractional,
+                 size_t* not_positive) {
   const size_t n = data.y.size();
-  if (num_inputs != 1 || n < 8) return false;
-  double lo = 0.0, hi = 0.0;
-  if (!FiniteRange(data.x.data(), n, &lo, &hi)) return false;
-  if (!(std::abs(lo) < 1e9 && std::abs(hi) < 1e9)) return false;
-  const double range = hi - lo;
-  if (!(range < 65536.0) || range + 1 > 0.5 * n) return false;
-  const int m = static_cast<int>(range) + 1;
-  GroupSums sums(m);
-  const bool ok =
-      data.weights.empty()
-          ? sums.Add<false>(data.x.data(), data.y.data(), nullptr, n, lo)
-          : sums.Add<true>(data.x.data(), data.y.data(), data.weights.data(), n,
-                           lo);
-  if (!ok) return false;
+  constexpr size_t kBlock = 256;
+  int index[kBlock];
+  while (i < n) {
+    const size_t block = std::min(kBlock, n - i);
+    const double* x = data.x.data() + i;
+    const double* y = data.y.data() + i;
+    const double* w = kWeighted ? data.weights.data() + i : nullptr;
+    size_t m = block;
+    if (!IndexBlock(x, block, lo, size, index)) {
+      // Only the x before the first one outside the table count.
+      m = 0;
+      while (m < block && x[m] - lo >= 0.0 && x[m] - lo < size) {
+        *fractional += static_cast<double>(index[m]) != x[m] - lo;
+        ++m;
+      }
+    }
+    size_t bad = 0;
+    for (size_t k = 0; k < m; ++k) {
+      RankSums& r = sums[index[k]];
+      const double wi = kWeighted ? w[k] : 1.0;
+      if (kWeighted) bad += !(wi > 0.0);
+      if (r.sw == 0.0) r.shift = y[k];
+      const double e = y[k] - r.shift;
+      r.sw += wi;
+      r.sd += kWeighted ? wi * e : e;
+      r.sdd += kWeighted ? wi * e * e : e * e;
+    }
+    *not_positive += bad;
+    i += m;
+    if (m < block) break;
+  }
+  return i;
+}
+
+// One pass over x, y (and w) of a one-input fit: the per-rank sums for the
+// collapse of repeated x. True when the pass proved the input sound (every
+// x an integer of the table, every weight > 0, every sum finite, so every
+// y and weight finite: a NaN or infinity stays one through the sums).
+// False means nothing: search the input value by value.
+template <bool kWeighted>
+bool ScanRanks(const FitData& data, size_t max_span, RankTable* table) {
+  const size_t n = data.y.size();
+  size_t fractional = 0, not_positive = 0;
+  for (size_t i = 0; i < n;) {
+    i = AddInside<kWeighted>(data, i, table->lo,
+                             static_cast<double>(table->sums.size()),
+                             table->sums.data(), &fractional, &not_positive);
+    if (i < n && !table->Grow(data.x[i], max_span)) return false;
+  }
+  if (fractional > 0 || not_positive > 0) return false;
+  for (const RankSums& r : table->sums) {
+    if (!std::isfinite(r.sw) || !std::isfinite(r.sd) || !std::isfinite(r.sdd))
+      return false;  // a value that is not finite, or an overflow
+  }
+  return true;
+}
+
+// Repeated x of a one-input fit collapsed into weighted means (out) and the
+// sum of squares within the ranks. *input_finite is true when the pass
+// proved x, y and the weights sound, also when the ranks are too few
+// repeated to collapse.
+bool CollapseRanks(const FitData& data,
+                   int num_inputs,
+                   bool* input_finite,
+                   FitData* out,
+                   double* within_ss) {
+  *input_finite = false;
+  const size_t n = data.y.size();
+  if (num_inputs != 1 || n < 8 || data.x.size() != n ||
+      (!data.weights.empty() && data.weights.size() != n))
+    return false;
+  const size_t max_span = std::min(kMaxRankSpan, n / 2);
+  RankTable table;
+  const bool sound = data.weights.empty()
+                         ? ScanRanks<false>(data, max_span, &table)
+                         : ScanRanks<true>(data, max_span, &table);
+  if (!sound) return false;
+  *input_finite = true;
   int groups = 0;
-  for (int g = 0; g < m; ++g) groups += sums.sw[g] > 0.0;
+  for (const RankSums& r : table.sums) groups += r.sw > 0.0;
   if (2 * static_cast<size_t>(groups) > n) return false;
   double within = 0.0;
   out->x.clear();
@@ -455,13 +558,17 @@ bool CollapseRepeatedX(const FitData& data,
   out->weights.clear();
   out->x_name = data.x_name;
   out->y_name = data.y_name;
-  for (int g = 0; g < m; ++g) {
-    if (sums.sw[g] > 0.0) {
-      const double d = sums.sd[g] / sums.sw[g];
-      within += std::max(0.0, sums.sdd[g] - d * sums.sd[g]);
-      out->x.push_back(lo + g);
-      out->y.push_back(sums.shift[g] + d);
-      out->weights.push_back(sums.sw[g]);
+  out->x.reserve(groups);
+  out->y.reserve(groups);
+  out->weights.reserve(groups);
+  for (size_t g = 0; g < table.sums.size(); ++g) {
+    const RankSums& r = table.sums[g];
+    if (r.sw > 0.0) {
+      const double d = r.sd / r.sw;
+      within += std::max(0.0, r.sdd - d * r.sd);
+      out->x.push_back(table.lo + static_cast<double>(g));
+      out->y.push_back(r.shift + d);
+      out->weights.push_back(r.sw);
     }
   }
   if (!std::isfinite(within)) return false;  // overflow: fit point by point
@@ -469,92 +576,8 @@ bool CollapseRepeatedX(const FitData& data,
   return true;
 }
 
-}  // namespace internal
-
-namespace {
-
-// Step 1: the data and options can be fitted at all (counts, finite values,
-// positive weights, bound sizes).
-Status CheckFitInput(const Model& model,
-                     int p,
-                     const FitData& data,
-                     const FitOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error))
-    return Status::InvalidInput("fit options: " + error);
-  const int d = model.NumInputs();
-  const int n = static_cast<int>(data.y.size());
-  if (data.x.size() != static_cast<size_t>(n) * d) {
-    return Status::InvalidInput("fit data: " + std::to_string(data.x.size()) +
-                                " x values for " + std::to_string(n) +
-                                " observations of " + std::to_string(d) +
-                                " inputs");
-  }
-  if (n < p + 1) {
-    return Status::InvalidInput(
-        "model '" + model.Name() + "' has " + std::to_string(p) +
-        " parameters and needs at least " + std::to_string(p + 1) +
-        " observations, got " + std::to_string(n));
-  }
-  // One vectorized probe per column, and the row-by-row search only when
-  // something is wrong.
-  if (!AllFinite(data.x.data(), data.x.size()) ||
-      !AllFinite(data.y.data(), data.y.size())) {
-    for (int i = 0; i < n; ++i) {
-      for (int k = 0; k < d; ++k) {
-        if (!std::isfinite(data.x[static_cast<size_t>(i) * d + k]))
-          return Status::InvalidInput("observation " + std::to_string(i + 1) +
-                                      ": " + data.x_name + " is not finite");
-      }
-      if (!std::isfinite(data.y[i]))
-        return Status::InvalidInput("observation " + std::to_string(i + 1) +
-                                    ": " + data.y_name + " is not finite");
-    }
-  }
-  if (!data.weights.empty()) {
-    if (data.weights.size() != static_cast<size_t>(n))
-      return Status::InvalidInput(
-          "fit data: " + std::to_string(data.weights.size()) + " weights for " +
-          std::to_string(n) + " observations");
-    for (int i = 0; i < n; ++i) {
-      if (!(data.weights[i] > 0.0) || !std::isfinite(data.weights[i]))
-        return Status::InvalidInput("observation " + std::to_string(i + 1) +
-                                    ": weight must be positive and finite");
-    }
-  }
-  for (const auto* b : {&options.lower_bounds, &options.upper_bounds}) {
-    if (!b->empty() && b->size() != static_cast<size_t>(p))
-      return Status::InvalidInput("fit options: bounds need " +
-                                  std::to_string(p) + " values, got " +
-                                  std::to_string(b->size()));
-  }
-  return Status::Ok();
-}
-
-// Step 2: the summary's description of the problem.
-FitSummary NewSummary(const Model& model,
-                      const std::vector<ParameterInfo>& info,
-                      const FitData& data,
-                      const FitOptions& options) {
-  FitSummary s;
-  s.model = model.Name();
-  s.formula = model.Formula();
-  s.x_name = data.x_name;
-  s.y_name = data.y_name;
-  for (const ParameterInfo& pi : info) {
-    s.parameter_names.push_back(pi.name);
-    s.parameter_units.push_back(pi.unit);
-  }
-  s.n = static_cast<int>(data.y.size());
-  s.num_parameters = static_cast<int>(info.size());
-  s.dof = s.n - s.num_parameters;
-  s.confidence_level = options.confidence_level;
-  s.loss = options.loss;
-  return s;
-}
-
 // The observations the solver sees: the data, or its repeated x collapsed
-// into weighted means (step 3), with sqrt of the weights.
+// into weighted means (step 1), with sqrt of the weights.
 struct WorkingData {
   const Model& model;
   const FitData& data;  // as given
@@ -596,14 +619,100 @@ struct WorkingData {
   }
 };
 
-// Step 3. Repeated x (ranks are small integers) collapse exactly into their
-// weighted means for plain least squares: sum w (y - f)^2 = sum_g W_g
-// (ybar_g - f(x_g))^2 + sum w (y - ybar_g)^2, so the solver sees a few
-// dozen points whatever n is. Not with a robust loss (it acts per point).
-void PrepareWorkingData(const FitOptions& options, WorkingData* w) {
-  w->use_collapsed = options.loss == LossType::kNone &&
-                     internal::CollapseRepeatedX(w->data, w->model.NumInputs(),
-                                                 &w->collapsed, &w->within_ss);
+// Step 1: the data and options can be fitted at all (counts, finite values,
+// positive weights, bound sizes). With plain least squares on one input the
+// same single pass over the data also collapses repeated x (step 3): sum w
+// (y - f)^2 = sum_g W_g (ybar_g - f(x_g))^2 + sum w (y - ybar_g)^2 exactly,
+// so the solver sees a few dozen points whatever n is. Not with a robust
+// loss (it acts per point).
+Status CheckFitInput(const Model& model,
+                     int p,
+                     const FitData& data,
+                     const FitOptions& options,
+                     WorkingData* w) {
+  std::string error;
+  if (!options.IsValid(&error))
+    return Status::InvalidInput("fit options: " + error);
+  const int d = model.NumInputs();
+  const int n = static_cast<int>(data.y.size());
+  if (data.x.size() != static_cast<size_t>(n) * d) {
+    return Status::InvalidInput("fit data: " + std::to_string(data.x.size()) +
+                                " x values for " + std::to_string(n) +
+                                " observations of " + std::to_string(d) +
+                                " inputs");
+  }
+  if (n < p + 1) {
+    return Status::InvalidInput(
+        "model '" + model.Name() + "' has " + std::to_string(p) +
+        " parameters and needs at least " + std::to_string(p + 1) +
+        " observations, got " + std::to_string(n));
+  }
+  // Ranks collapsed in one pass prove the values sound; otherwise one
+  // vectorized probe per column, and the row-by-row search only when
+  // something is wrong.
+  bool sound = false;
+  if (options.loss == LossType::kNone) {
+    w->use_collapsed =
+        CollapseRanks(data, d, &sound, &w->collapsed, &w->within_ss);
+  }
+  if (!sound && (!AllFinite(data.x.data(), data.x.size()) ||
+                 !AllFinite(data.y.data(), data.y.size()))) {
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < d; ++k) {
+        if (!std::isfinite(data.x[static_cast<size_t>(i) * d + k]))
+          return Status::InvalidInput("observation " + std::to_string(i + 1) +
+                                      ": " + data.x_name + " is not finite");
+      }
+      if (!std::isfinite(data.y[i]))
+        return Status::InvalidInput("observation " + std::to_string(i + 1) +
+                                    ": " + data.y_name + " is not finite");
+    }
+  }
+  if (!data.weights.empty()) {
+    if (data.weights.size() != static_cast<size_t>(n))
+      return Status::InvalidInput(
+          "fit data: " + std::to_string(data.weights.size()) + " weights for " +
+          std::to_string(n) + " observations");
+    for (int i = 0; i < n && !sound; ++i) {
+      if (!(data.weights[i] > 0.0) || !std::isfinite(data.weights[i]))
+        return Status::InvalidInput("observation " + std::to_string(i + 1) +
+                                    ": weight must be positive and finite");
+    }
+  }
+  for (const auto* b : {&options.lower_bounds, &options.upper_bounds}) {
+    if (!b->empty() && b->size() != static_cast<size_t>(p))
+      return Status::InvalidInput("fit options: bounds need " +
+                                  std::to_string(p) + " values, got " +
+                                  std::to_string(b->size()));
+  }
+  return Status::Ok();
+}
+
+// Step 2: the summary's description of the problem.
+FitSummary NewSummary(const Model& model,
+                      const std::vector<ParameterInfo>& info,
+                      const FitData& data,
+                      const FitOptions& options) {
+  FitSummary s;
+  s.model = model.Name();
+  s.formula = model.Formula();
+  s.x_name = data.x_name;
+  s.y_name = data.y_name;
+  for (const ParameterInfo& pi : info) {
+    s.parameter_names.push_back(pi.name);
+    s.parameter_units.push_back(pi.unit);
+  }
+  s.n = static_cast<int>(data.y.size());
+  s.num_parameters = static_cast<int>(info.size());
+  s.dof = s.n - s.num_parameters;
+  s.confidence_level = options.confidence_level;
+  s.loss = options.loss;
+  return s;
+}
+
+// Step 3: square roots of the working data's weights (the collapse of
+// repeated x happened in step 1).
+void PrepareWorkingData(WorkingData* w) {
   const FitData& wd = w->wd();
   if (!wd.weights.empty()) {
     w->sqrt_w.resize(wd.weights.size());
@@ -962,11 +1071,11 @@ Status FitCurve(const Model& model,
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<ParameterInfo> info = model.Parameters();
   const int p = static_cast<int>(info.size());
-  Status st = CheckFitInput(model, p, data, options);
+  WorkingData w(model, data, p);
+  Status st = CheckFitInput(model, p, data, options, &w);
   if (!st.ok()) return st;
   FitSummary s = NewSummary(model, info, data, options);
-  WorkingData w(model, data, p);
-  PrepareWorkingData(options, &w);
+  PrepareWorkingData(&w);
   std::vector<double> start;
   st = StartingValues(w, options, &start);
   if (!st.ok()) return st;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "plantkit/fitting/curve_fit.h"
@@ -13,7 +14,7 @@ namespace plantkit {
 namespace {
 
 // |a - b| <= 1e-10 max(|a|, |b|), or both NaN.
-double g_tolerance = 1e-10;
+constexpr double g_tolerance = 1e-10;
 
 void ExpectClose(double a, double b, const std::string& what) {
   if (std::isnan(a) && std::isnan(b)) return;
@@ -21,7 +22,41 @@ void ExpectClose(double a, double b, const std::string& what) {
       << what << ": " << a << " vs " << b;
 }
 
-void ExpectSameSummary(const FitSummary& direct, const FitSummary& ceres) {
+// Levenberg-Marquardt stops when a step no longer lowers the cost in double
+// precision. Started off the solution (a weighted fit starts from the
+// unweighted guess), that can leave the parameters up to ~sqrt(eps) off
+// along the flattest direction: 2.4e-9 relative at n = 12, and the same
+// with all three tolerances 0 (the last steps change the cost by exactly 0).
+// Such a difference must be invisible in the cost: its cost excess
+// 0.5 |sqrt(W) J (p_ceres - p_direct)|^2 is within a few ulps of the cost.
+void ExpectWithinCostResolution(const Model& m,
+                                const FitData& d,
+                                const FitSummary& direct,
+                                const FitSummary& ceres) {
+  const int p = m.NumParameters();
+  std::vector<double> delta(p), zero(p, 0.0), grad(p);
+  for (int k = 0; k < p; ++k)
+    delta[k] = ceres.parameters[k] - direct.parameters[k];
+  double excess = 0.0;
+  for (size_t i = 0; i < d.y.size(); ++i) {
+    m.Evaluate(&d.x[i], zero.data(), grad.data());  // the design row
+    double jd = 0.0;
+    for (int k = 0; k < p; ++k) jd += grad[k] * delta[k];
+    excess += 0.5 * (d.weights.empty() ? 1.0 : d.weights[i]) * jd * jd;
+  }
+  const double eps = std::numeric_limits<double>::epsilon();
+  EXPECT_LE(excess, 4.0 * eps * direct.final_cost)
+      << "the iterative path's parameters differ by more than the cost "
+         "resolves";
+}
+
+// Every summary number to 1e-10; with `exact_parameters` false the
+// parameters (and so the interval bounds) only to the cost's resolution,
+// checked by ExpectWithinCostResolution, and the intervals' half-widths to
+// 1e-10.
+void ExpectSameSummary(const FitSummary& direct,
+                       const FitSummary& ceres,
+                       bool exact_parameters = true) {
   ASSERT_TRUE(direct.converged) << direct.message;
   ASSERT_TRUE(ceres.converged) << ceres.message;
   EXPECT_EQ(direct.iterations, 0);
@@ -30,12 +65,15 @@ void ExpectSameSummary(const FitSummary& direct, const FitSummary& ceres) {
   const size_t p = direct.parameters.size();
   for (size_t k = 0; k < p; ++k) {
     const std::string name = direct.parameter_names[k];
-    ExpectClose(direct.parameters[k], ceres.parameters[k], name);
     ExpectClose(direct.std_errors[k], ceres.std_errors[k], "se " + name);
-    ExpectClose(direct.confidence_intervals[k].first,
-                ceres.confidence_intervals[k].first, "ci lo " + name);
-    ExpectClose(direct.confidence_intervals[k].second,
-                ceres.confidence_intervals[k].second, "ci hi " + name);
+    const auto& a = direct.confidence_intervals[k];
+    const auto& b = ceres.confidence_intervals[k];
+    ExpectClose(a.second - a.first, b.second - b.first, "ci width " + name);
+    if (exact_parameters) {
+      ExpectClose(direct.parameters[k], ceres.parameters[k], name);
+      ExpectClose(a.first, b.first, "ci lo " + name);
+      ExpectClose(a.second, b.second, "ci hi " + name);
+    }
     for (size_t j = 0; j < p; ++j) {
       ExpectClose(direct.covariance(k, j), ceres.covariance(k, j), "cov");
       ExpectClose(direct.correlation(k, j), ceres.correlation(k, j), "corr");
@@ -109,20 +147,17 @@ TEST(LinearFit, DirectPathEqualsCeresPath) {
           ASSERT_TRUE(FitCurve(*m, d, direct_options, &direct).ok());
           ASSERT_TRUE(FitCurve(*m, d, ceres_options, &ceres).ok());
           // Unweighted, the iterative path starts from the model's (unweighted)
-          // least-squares guess and both agree to 1e-10. Weighted, it starts
-          // off the solution and Ceres' relative-cost stop leaves up to ~2e-9
-          // (n = 12) against the long-double solution below, which the direct
-          // path meets to 1e-12: the direct path is the accurate one there.
-          g_tolerance = weighted ? 1e-8 : 1e-10;
-          ExpectSameSummary(direct, ceres);
+          // least-squares guess and both agree to 1e-10 in everything.
+          // Weighted, it starts off the solution and stops at the cost's
+          // resolution (see ExpectWithinCostResolution); the direct path
+          // meets the long-double solution below to 1e-12 in either case.
+          ExpectSameSummary(direct, ceres, !weighted);
+          if (weighted) ExpectWithinCostResolution(*m, d, direct, ceres);
           const std::vector<double> exact = ExactSolution(*m, d);
           for (size_t k = 0; k < exact.size(); ++k) {
             EXPECT_NEAR(direct.parameters[k], exact[k],
                         1e-12 * std::abs(exact[k]))
                 << "direct " << k;
-            EXPECT_NEAR(ceres.parameters[k], exact[k],
-                        (weighted ? 1e-8 : 1e-10) * std::abs(exact[k]))
-                << "ceres " << k;
           }
         }
       }
@@ -141,9 +176,8 @@ TEST(LinearFit, DirectPathFromAGivenStartAndWithoutCovarianceScaling) {
   FitSummary direct, ceres;
   ASSERT_TRUE(FitCurve(*m, d, a, &direct).ok());
   ASSERT_TRUE(FitCurve(*m, d, b, &ceres).ok());
-  g_tolerance = 1e-8;  // weighted: see DirectPathEqualsCeresPath
-  ExpectSameSummary(direct, ceres);
-  g_tolerance = 1e-10;
+  ExpectSameSummary(direct, ceres, false);  // weighted: see above
+  ExpectWithinCostResolution(*m, d, direct, ceres);
   ExpectClose(direct.initial_cost, ceres.initial_cost, "initial cost");
 }
 

@@ -53,7 +53,11 @@ struct FitOptions {
   /// directly, one Householder QR of the design matrix, instead of by
   /// Levenberg-Marquardt; the summary is the same (parameters, standard
   /// errors, intervals, AIC, ... agree with the iterative path to 1e-10),
-  /// with iterations = 0. false forces the iterative path.
+  /// with iterations = 0. Where the iterative path starts off the solution
+  /// (weighted data, guess from the unweighted fit) it stops once a step no
+  /// longer changes the cost in double precision, with parameters up to
+  /// ~sqrt(eps) off along the flattest direction; the direct path is then the
+  /// exact one. false forces the iterative path.
   bool direct_linear_solve = true;
   /// Coverage of the confidence intervals, in (0, 1).
   double confidence_level = 0.95;
