@@ -1,5 +1,6 @@
 #include "plantkit/data_formats/csv_table.h"
 
+#include <cstdint>
 #include <functional>
 #include <ostream>
 #include <string_view>
@@ -47,37 +48,80 @@ char DetectDelimiter(const std::string& text, size_t begin, size_t* cells) {
   return delimiter;
 }
 
-// Finds the first name that repeats an earlier one (0-based *first < *second).
-// An open-addressing table of indices, not a node-based map: one allocation,
-// so a header of 10^6 columns costs the same per column as one of 10^4.
+// Finds the first name that repeats an earlier one (0-based *first < *second,
+// *second the smallest such column, *first its name's first column); at
+// most kMaxColumns names. Open-addressing tables of hashes and columns, not
+// a node-based map. One table over 10^6 names would be probed at random, a
+// cache miss per name, so the time per name would grow with the header:
+// the (hash, column) pairs are first partitioned by the hash's top bits
+// into buckets of about 4096 names (a counting sort: sequential reads and
+// writes), and each bucket gets its own table, which stays in cache. Equal
+// names share a hash, so a repeat is found inside one bucket; the stable
+// partition keeps each bucket's columns in order, so its first repeat has
+// its smallest *second.
+constexpr size_t kMaxColumns = 0xffffffffu;
+
 bool FindRepeatedName(const std::vector<std::string>& names,
                       size_t* first,
                       size_t* second) {
-  // Each slot keeps the name's full hash beside its index, so a probe reads
-  // a name only when the hashes agree.
-  struct Slot {
-    size_t hash;
-    size_t index;
+  struct Entry {
+    uint32_t hash;  // 32 bits of the name's hash
+    uint32_t column;
   };
-  constexpr size_t kEmpty = static_cast<size_t>(-1);
-  size_t capacity = 16;
-  while (capacity < 2 * names.size()) capacity <<= 1;
-  std::vector<Slot> slots(capacity, Slot{0, kEmpty});
+  constexpr uint32_t kEmpty = 0xffffffffu;  // no column has this index
+  constexpr size_t kBucketNames = 4096;
+  const size_t n = names.size();
+  int bucket_bits = 0;  // the top bits of the hash; the slot uses the low
+  while ((size_t{1} << bucket_bits) * kBucketNames < n && bucket_bits < 16)
+    ++bucket_bits;
+  const size_t buckets = size_t{1} << bucket_bits;
+  auto bucket_of = [&](uint32_t hash) {
+    return bucket_bits == 0 ? size_t{0}
+                            : static_cast<size_t>(hash >> (32 - bucket_bits));
+  };
   const std::hash<std::string_view> hasher;
-  for (size_t c = 0; c < names.size(); ++c) {
+  std::vector<uint32_t> hashes(n);
+  std::vector<size_t> start(buckets + 1, 0);
+  for (size_t c = 0; c < n; ++c) {
     const size_t h = hasher(names[c]);
-    size_t i = h & (capacity - 1);
-    while (slots[i].index != kEmpty) {
-      if (slots[i].hash == h && names[slots[i].index] == names[c]) {
-        *first = slots[i].index;
-        *second = c;
-        return true;
-      }
-      i = (i + 1) & (capacity - 1);
-    }
-    slots[i] = Slot{h, c};
+    hashes[c] = static_cast<uint32_t>(h ^ (h >> 32));
+    ++start[bucket_of(hashes[c]) + 1];
   }
-  return false;
+  for (size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  std::vector<Entry> entries(n);
+  {
+    std::vector<size_t> next(start.begin(), start.end() - 1);
+    for (size_t c = 0; c < n; ++c) {
+      entries[next[bucket_of(hashes[c])]++] =
+          Entry{hashes[c], static_cast<uint32_t>(c)};
+    }
+  }
+  bool found = false;
+  std::vector<Entry> slots;
+  for (size_t b = 0; b < buckets; ++b) {
+    const size_t count = start[b + 1] - start[b];
+    size_t capacity = 16;
+    while (capacity < 2 * count) capacity <<= 1;
+    slots.assign(capacity, Entry{0, kEmpty});
+    for (size_t e = start[b]; e < start[b + 1]; ++e) {
+      const Entry entry = entries[e];
+      if (found && entry.column >= *second) break;  // not the first repeat
+      size_t i = entry.hash & (capacity - 1);
+      while (slots[i].column != kEmpty &&
+             !(slots[i].hash == entry.hash &&
+               names[slots[i].column] == names[entry.column])) {
+        i = (i + 1) & (capacity - 1);
+      }
+      if (slots[i].column != kEmpty) {
+        *first = slots[i].column;
+        *second = entry.column;
+        found = true;
+        break;
+      }
+      slots[i] = entry;
+    }
+  }
+  return found;
 }
 
 }  // namespace
@@ -122,6 +166,13 @@ Status ParseCsvTable(const std::string& text,
                                 "empty column name in header (column " +
                                     std::to_string(c + 1) + ")"));
           }
+        }
+        if (out.columns.size() > kMaxColumns) {
+          return Status::InvalidInput(
+              FileLineMessage(where, row_line,
+                              std::to_string(out.columns.size()) +
+                                  " columns in header (at most " +
+                                  std::to_string(kMaxColumns) + ")"));
         }
         size_t first = 0, second = 0;
         if (FindRepeatedName(out.columns, &first, &second)) {

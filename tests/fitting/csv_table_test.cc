@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <map>
+#include <random>
 
 #include "common/test_util.h"
 
@@ -72,6 +75,48 @@ TEST(CsvTableTest, DuplicateColumnNamedWithBothPositions) {
   for (int c = 0; c < 5000; ++c) header += (c ? "," : "") + std::to_string(c);
   ASSERT_TRUE(ParseCsvTable(header + "\n", "ok.csv", &t).ok());
   EXPECT_EQ(t.columns.size(), 5000u);
+}
+
+TEST(CsvTableTest, FirstDuplicateOfWideHeadersMatchesAPlainSearch) {
+  // Headers wide enough to be split into many hash buckets, with a few
+  // repeated names at random places: the message names the repetition with
+  // the smallest column and its name's first column, as a map would find.
+  for (int n : {40, 4000, 30000, 120000}) {
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      std::mt19937 rng(seed * 7919u + static_cast<unsigned>(n));
+      std::vector<std::string> names(n);
+      for (int c = 0; c < n; ++c) names[c] = "c" + std::to_string(c);
+      for (int k = 0; k < 3; ++k) {
+        const int a = static_cast<int>(rng() % n),
+                  b = static_cast<int>(rng() % n);
+        if (a != b) names[std::max(a, b)] = names[std::min(a, b)];
+      }
+      std::map<std::string, int> seen;
+      int first = -1, second = -1;
+      for (int c = 0; c < n && second < 0; ++c) {
+        const auto it = seen.emplace(names[c], c).first;
+        if (it->second != c) {
+          first = it->second;
+          second = c;
+        }
+      }
+      std::string header;
+      for (int c = 0; c < n; ++c) header += (c ? "," : "") + names[c];
+      MeasurementTable t;
+      const Status st = ParseCsvTable(header + "\n", "wide.csv", &t);
+      SCOPED_TRACE("n=" + std::to_string(n) + " seed " + std::to_string(seed));
+      if (second < 0) {
+        EXPECT_TRUE(st.ok()) << st.message();
+        continue;
+      }
+      ASSERT_FALSE(st.ok());
+      EXPECT_NE(st.message().find("'" + names[second] + "' (columns " +
+                                  std::to_string(first + 1) + " and " +
+                                  std::to_string(second + 1) + ")"),
+                std::string::npos)
+          << st.message();
+    }
+  }
 }
 
 TEST(CsvTableTest, WriteReadRoundTrip) {
