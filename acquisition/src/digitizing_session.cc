@@ -362,7 +362,9 @@ Status DigitizingSession::Resume(const JournalContents& contents) {
   for (size_t i = 0; i < contents.records.size(); ++i) {
     const JournalRecord& r = contents.records[i];
     std::string description;
-    const int number = static_cast<int>(i + 1);
+    // Replayed presses are numbered by their journal line, so that the
+    // sink's messages name the line the operator can look at.
+    const int number = r.line > 0 ? r.line : static_cast<int>(i + 1);
     Status s = r.role == PressRole::kNode
                    ? sink_->Accept(r.point_m, number, &description)
                    : sink_->AcceptLeaf(r.role, r.point_m,

@@ -186,13 +186,15 @@ int RunAcquire(int argc, char** argv) {
                                                 "': expected x,y,z"));
   }
   options.use_reference = reference;
+  if (!(click_ms >= 0 && click_ms <= 2000)) {
+    std::ostringstream v;
+    v << click_ms;
+    return Fail("acquire", Status::InvalidInput(
+                               "--click-ms " + v.str() +
+                               ": expected 0 (no stylus pattern) to 2000 ms"));
+  }
   // Reference marks are points only: no leaf mode, no switch pattern.
   options.switch_click_s = marks ? 0.0 : click_ms / 1000.0;
-  if (!options.IsValid(&error)) {
-    return Fail("acquire",
-                Status::InvalidInput("--click-ms " + std::to_string(click_ms) +
-                                     ": " + error));
-  }
   MeasurementRegulationOptions reg;
   reg.end_of_branch_tolerance = end_tol_mm / 1000.0;
   reg.insertion_tolerance = insertion_tol_mm / 1000.0;

@@ -444,5 +444,20 @@ TEST(AcquireLeavesTest, BadLeafRecordsNameTheLineExitTwoWriteNothing) {
   }
 }
 
+TEST(AcquireLeavesTest, BadClickWindowExitsTwoBeforeAnyFile) {
+  const std::string dir = testing::TempDir("acquire_leaves_click");
+  std::ofstream(dir + "/empty") << "";
+  const auto res = testing::RunCommand(
+      testing::PlantkitExecutable() + " acquire --device replay:" + dir +
+      "/empty -o " + dir + "/s.txt --click-ms 5000 </dev/null");
+  EXPECT_EQ(res.exit_code, 2) << res.output;
+  EXPECT_NE(res.output.find("--click-ms 5000: expected 0 (no stylus pattern) "
+                            "to 2000 ms"),
+            std::string::npos)
+      << res.output;
+  struct stat st;
+  EXPECT_NE(stat((dir + "/s.txt").c_str(), &st), 0);
+}
+
 }  // namespace
 }  // namespace plantkit

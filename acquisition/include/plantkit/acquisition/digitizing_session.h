@@ -33,7 +33,8 @@ class PressSink {
   virtual ~PressSink() = default;
   /// Ok: accepted, `*description` says what it was ("node 3 of axis 2,
   /// internode 4.1 cm"). InvalidInput: rejected, nothing changed, the message
-  /// says why. `press_number` is 1-based over accepted presses.
+  /// says why. `press_number` is 1-based over accepted presses (during
+  /// DigitizingSession::Resume, the journal line of the replayed record).
   virtual Status Accept(const Eigen::Vector3d& point_m,
                         int press_number,
                         std::string* description) = 0;
