@@ -1,9 +1,10 @@
 // Canopy placement cost against the number of leaves: organ templates,
 // placement by the rules (phyllotaxis, law sizes, inclination law on steep
 // axes) and the instanced scene, then the GLB write (each template stored
-// once). Issue target: 1e5 leaves placed and written as GLB in under 1 s
-// and under 30 MB on one core. Counters: leaves, GLB size [MB]. The second
-// argument writes EXT_mesh_gpu_instancing instead of one node per organ.
+// once) under one node per axis. Issue target: 1e5 leaves placed and
+// written as GLB in under 1 s and under 30 MB on one core. Counters: leaves,
+// GLB size [MB]. The second argument writes EXT_mesh_gpu_instancing instead of
+// one node per organ.
 //
 //   build/bench/canopy_placement_bench --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -11,6 +12,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <set>
 #include <string>
 
 #include "plantkit/data_formats/scene_io.h"
@@ -86,7 +88,18 @@ void BM_PlaceAndWriteGlb(benchmark::State& state) {
     canopy::BuildOrganTemplates(spec, "bench", &templates);
     std::vector<canopy::PlacedOrgan> organs;
     canopy::PlaceOrgans(plant, spec, templates, options, "bench", &organs);
+    // One node per axis, as the branch scene has them (meshes left out), so
+    // organs hang under their axis as in `plantkit canopy`.
     Scene scene;
+    std::set<int> axes;
+    for (const canopy::PlacedOrgan& o : organs) axes.insert(o.axis);
+    for (int a : axes) {
+      SceneNode axis;
+      axis.name = "axis_" + std::to_string(a);
+      axis.organ = OrganType::kBranch;
+      axis.number_metadata["axis_id"] = a;
+      scene.AddNode(std::move(axis));
+    }
     canopy::AddOrgansToScene(spec, templates, organs, &scene);
     SceneWriteOptions write;
     write.gpu_instancing = state.range(1) != 0;

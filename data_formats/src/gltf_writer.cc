@@ -2,10 +2,13 @@
 // conventions.
 #include <tiny_gltf.h>
 
+#include <charconv>
 #include <cstring>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 
 #include "plantkit/data_formats/atomic_file.h"
 #include "scene_io_internal.h"
@@ -27,43 +30,141 @@ std::vector<double> ToGltfTranslation(const Eigen::Vector3d& t) {
   return {t.x(), t.z(), -t.y()};
 }
 // The rotation conjugated by the frame change: its vector part maps like a
-// position.
+// position. A quaternion unit to 1e-6 (what WriteScene accepts, inside the
+// validator's tolerance) is kept as given, so rounded values stay short.
 std::vector<double> ToGltfRotation(const Eigen::Quaterniond& q) {
-  const Eigen::Quaterniond u = q.normalized();
+  const Eigen::Quaterniond u =
+      std::abs(q.norm() - 1.0) <= 1e-6 ? q : q.normalized();
   return {u.x(), u.z(), -u.y(), u.w()};
 }
 std::vector<double> ToGltfScale(const Eigen::Vector3d& s) {
   return {s.x(), s.z(), s.y()};
 }
 
-tinygltf::Value MetadataToExtras(const SceneNode& node) {
-  tinygltf::Value::Object object;
-  for (const auto& [key, value] : node.string_metadata) {
-    object[key] = tinygltf::Value(value);
+// The node array is written as JSON text here rather than through
+// tinygltf: its Value tree costs seconds and ~4 allocations per value for
+// 10^5 organs, all spent on the node array.
+void AppendJsonString(const std::string& text, std::string* out) {
+  out->push_back('"');
+  for (const char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out->push_back('\\');
+      out->push_back(c);
+    } else if (u < 0x20) {
+      static const char kHex[] = "0123456789abcdef";
+      out->append("\\u00");
+      out->push_back(kHex[u >> 4]);
+      out->push_back(kHex[u & 15]);
+    } else {
+      out->push_back(c);
+    }
   }
-  for (const auto& [key, value] : node.number_metadata) {
-    object[key] = tinygltf::Value(value);
-  }
-  // The typed tag wins over a stray string; a user-defined organ (kOther)
-  // keeps the name it has in string_metadata["organ"].
-  if (node.organ != OrganType::kNone &&
-      !(node.organ == OrganType::kOther &&
-        node.string_metadata.count("organ"))) {
-    object["organ"] = tinygltf::Value(std::string(ToString(node.organ)));
-  }
-  if (object.empty()) return tinygltf::Value();
-  return tinygltf::Value(std::move(object));
+  out->push_back('"');
 }
 
-void SetTransform(const Transform& t, tinygltf::Node* node) {
+// Shortest text that reads back to the same double; non-finite values never
+// reach here (CheckSceneForWriting and the metadata writers reject them).
+void AppendJsonNumber(double value, std::string* out) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out->append(buffer, result.ptr);
+}
+
+void AppendJsonInt(long value, std::string* out) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out->append(buffer, result.ptr);
+}
+
+void AppendKey(const char* key, bool* first, std::string* out) {
+  if (!*first) out->push_back(',');
+  *first = false;
+  out->push_back('"');
+  out->append(key);
+  out->append("\":");
+}
+
+void AppendNumberArray(const char* key,
+                       const std::vector<double>& values,
+                       bool* first,
+                       std::string* out) {
+  AppendKey(key, first, out);
+  out->push_back('[');
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (i) out->push_back(',');
+    AppendJsonNumber(values[i], out);
+  }
+  out->push_back(']');
+}
+
+// The node's metadata as a glTF extras object ("" when it has none). A
+// number wins over a string of the same key; the typed organ tag wins over
+// both, except that a user-defined organ (kOther) keeps the name it has in
+// string_metadata["organ"].
+void AppendExtras(const SceneNode& node, bool* first, std::string* out) {
+  const bool tag =
+      node.organ != OrganType::kNone &&
+      !(node.organ == OrganType::kOther && node.string_metadata.count("organ"));
+  if (!tag && node.string_metadata.empty() && node.number_metadata.empty())
+    return;
+  AppendKey("extras", first, out);
+  out->push_back('{');
+  bool first_key = true;
+  auto key = [&](const std::string& k) {
+    if (!first_key) out->push_back(',');
+    first_key = false;
+    AppendJsonString(k, out);
+    out->push_back(':');
+  };
+  if (tag) {
+    key("organ");
+    AppendJsonString(ToString(node.organ), out);
+  }
+  for (const auto& [k, value] : node.string_metadata) {
+    if ((tag && k == "organ") || node.number_metadata.count(k)) continue;
+    key(k);
+    AppendJsonString(value, out);
+  }
+  for (const auto& [k, value] : node.number_metadata) {
+    if (tag && k == "organ") continue;
+    key(k);
+    AppendJsonNumber(value, out);
+  }
+  out->push_back('}');
+}
+
+void AppendTransform(const Transform& t, bool* first, std::string* out) {
   if (!t.translation.isZero(0.0)) {
-    node->translation = ToGltfTranslation(t.translation);
+    AppendNumberArray("translation", ToGltfTranslation(t.translation), first,
+                      out);
   }
   if (!(t.rotation.w() == 1.0 && t.rotation.vec().isZero(0.0))) {
-    node->rotation = ToGltfRotation(t.rotation);
+    AppendNumberArray("rotation", ToGltfRotation(t.rotation), first, out);
   }
-  if (t.scale != Eigen::Vector3d::Ones()) node->scale = ToGltfScale(t.scale);
+  if (t.scale != Eigen::Vector3d::Ones()) {
+    AppendNumberArray("scale", ToGltfScale(t.scale), first, out);
+  }
 }
+
+void AppendChildren(const std::vector<int>& children,
+                    bool* first,
+                    std::string* out) {
+  if (children.empty()) return;
+  AppendKey("children", first, out);
+  out->push_back('[');
+  for (size_t i = 0; i < children.size(); ++i) {
+    if (i) out->push_back(',');
+    AppendJsonInt(children[i], out);
+  }
+  out->push_back(']');
+}
+
+// What the glTF "nodes" array and the scene's root list become.
+struct NodesJson {
+  std::string nodes = "[]";
+  std::string roots = "[]";
+};
 
 class GltfBuilder {
  public:
@@ -211,15 +312,15 @@ std::vector<int> InstanceGroups(const Scene& scene,
   return group_of;
 }
 
-// One node carrying every instance of a group (TRS relative to the parent).
-tinygltf::Node InstancingNode(const Scene& scene,
-                              const std::vector<int>& members,
-                              int mesh,
-                              GltfBuilder* builder) {
+// One node carrying every instance of a group (TRS relative to the parent),
+// appended to `out` as a JSON object.
+void AppendInstancingNode(const Scene& scene,
+                          const std::vector<int>& members,
+                          int mesh,
+                          const std::vector<int>& children,
+                          GltfBuilder* builder,
+                          std::string* out) {
   const SceneNode& first = scene.nodes[members.front()];
-  tinygltf::Node out;
-  out.name = scene.meshes[first.mesh].name + "_instances";
-  out.mesh = mesh;
   std::vector<float> translation, rotation, scale;
   translation.reserve(3 * members.size());
   rotation.reserve(4 * members.size());
@@ -231,33 +332,44 @@ tinygltf::Node InstancingNode(const Scene& scene,
     for (double v : ToGltfScale(t.scale)) scale.push_back(v);
   }
   const size_t count = members.size();
-  tinygltf::Value::Object attributes;
-  attributes["TRANSLATION"] = tinygltf::Value(builder->AddAccessor(
+  const int t_accessor = builder->AddAccessor(
       builder->AddView(translation.data(), translation.size() * 4, 0),
-      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC3));
-  attributes["ROTATION"] = tinygltf::Value(builder->AddAccessor(
+      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC3);
+  const int r_accessor = builder->AddAccessor(
       builder->AddView(rotation.data(), rotation.size() * 4, 0),
-      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC4));
-  attributes["SCALE"] = tinygltf::Value(builder->AddAccessor(
+      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC4);
+  const int s_accessor = builder->AddAccessor(
       builder->AddView(scale.data(), scale.size() * 4, 0),
-      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC3));
-  tinygltf::Value::Object extension;
-  extension["attributes"] = tinygltf::Value(std::move(attributes));
-  out.extensions["EXT_mesh_gpu_instancing"] =
-      tinygltf::Value(std::move(extension));
-  tinygltf::Value::Object extras;
-  extras["instances"] = tinygltf::Value(static_cast<int>(count));
+      TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC3);
+  out->push_back('{');
+  bool first_key = true;
+  AppendChildren(children, &first_key, out);
+  AppendKey("extensions", &first_key, out);
+  out->append("{\"EXT_mesh_gpu_instancing\":{\"attributes\":{\"ROTATION\":");
+  AppendJsonInt(r_accessor, out);
+  out->append(",\"SCALE\":");
+  AppendJsonInt(s_accessor, out);
+  out->append(",\"TRANSLATION\":");
+  AppendJsonInt(t_accessor, out);
+  out->append("}}}");
+  AppendKey("extras", &first_key, out);
+  out->append("{\"instances\":");
+  AppendJsonInt(static_cast<long>(count), out);
   if (first.organ != OrganType::kNone) {
-    extras["organ"] = tinygltf::Value(std::string(ToString(first.organ)));
+    out->append(",\"organ\":");
+    AppendJsonString(ToString(first.organ), out);
   }
-  out.extras = tinygltf::Value(std::move(extras));
-  return out;
+  out->push_back('}');
+  AppendKey("mesh", &first_key, out);
+  AppendJsonInt(mesh, out);
+  AppendKey("name", &first_key, out);
+  AppendJsonString(scene.meshes[first.mesh].name + "_instances", out);
+  out->push_back('}');
 }
 
-void AddHierarchy(const Scene& scene,
-                  const SceneWriteOptions& options,
-                  GltfBuilder* builder,
-                  tinygltf::Scene* gltf_scene) {
+NodesJson AddHierarchy(const Scene& scene,
+                       const SceneWriteOptions& options,
+                       GltfBuilder* builder) {
   tinygltf::Model& model = builder->model();
   // Each pool mesh with triangles becomes one glTF mesh, stored once.
   std::vector<int> gltf_mesh(scene.meshes.size(), -1);
@@ -275,39 +387,71 @@ void AddHierarchy(const Scene& scene,
   const std::vector<int> group_of =
       options.gpu_instancing ? InstanceGroups(scene, gltf_mesh, &groups)
                              : std::vector<int>(scene.nodes.size(), -1);
+
+  // glTF indices first (an instancing group is one node, where its first
+  // member is), so that a parent can list its children.
+  const size_t n = scene.nodes.size();
+  std::vector<int> gltf_node(n, -1);
+  std::vector<int> emitted;  // scene node written at each glTF index
+  emitted.reserve(n);
   std::vector<bool> group_written(groups.size(), false);
-  std::vector<int> gltf_node(scene.nodes.size(), -1);
-  model.nodes.reserve(scene.nodes.size());
-  for (size_t k = 0; k < scene.nodes.size(); ++k) {
-    const SceneNode& node = scene.nodes[k];
+  for (size_t k = 0; k < n; ++k) {
     const int group = group_of[k];
-    if (group >= 0 && group_written[group]) continue;
-    tinygltf::Node out;
     if (group >= 0) {
-      out = InstancingNode(scene, groups[group], gltf_mesh[node.mesh], builder);
+      if (group_written[group]) continue;
       group_written[group] = true;
-    } else {
-      out.name = node.name;
-      out.extras = MetadataToExtras(node);
-      SetTransform(node.transform, &out);
-      if (node.mesh >= 0) out.mesh = gltf_mesh[node.mesh];
     }
-    const int index = static_cast<int>(model.nodes.size());
-    model.nodes.push_back(std::move(out));
-    gltf_node[k] = index;
-    if (node.parent >= 0) {
-      model.nodes[gltf_node[node.parent]].children.push_back(index);
+    gltf_node[k] = static_cast<int>(emitted.size());
+    emitted.push_back(static_cast<int>(k));
+  }
+  std::vector<std::vector<int>> children(emitted.size());
+  NodesJson json;
+  json.roots = "[";
+  for (size_t i = 0; i < emitted.size(); ++i) {
+    const int parent = scene.nodes[emitted[i]].parent;
+    if (parent >= 0) {
+      children[gltf_node[parent]].push_back(static_cast<int>(i));
     } else {
-      gltf_scene->nodes.push_back(index);
+      if (json.roots.size() > 1) json.roots.push_back(',');
+      AppendJsonInt(static_cast<long>(i), &json.roots);
     }
   }
+  json.roots.push_back(']');
+
+  json.nodes = "[";
+  json.nodes.reserve(200 * emitted.size() + 2);
+  for (size_t i = 0; i < emitted.size(); ++i) {
+    if (i) json.nodes.push_back(',');
+    const SceneNode& node = scene.nodes[emitted[i]];
+    const int group = group_of[emitted[i]];
+    if (group >= 0) {
+      AppendInstancingNode(scene, groups[group], gltf_mesh[node.mesh],
+                           children[i], builder, &json.nodes);
+      continue;
+    }
+    // Keys in the order tinygltf writes them.
+    json.nodes.push_back('{');
+    bool first = true;
+    AppendChildren(children[i], &first, &json.nodes);
+    AppendExtras(node, &first, &json.nodes);
+    if (node.mesh >= 0 && gltf_mesh[node.mesh] >= 0) {
+      AppendKey("mesh", &first, &json.nodes);
+      AppendJsonInt(gltf_mesh[node.mesh], &json.nodes);
+    }
+    if (!node.name.empty()) {
+      AppendKey("name", &first, &json.nodes);
+      AppendJsonString(node.name, &json.nodes);
+    }
+    AppendTransform(node.transform, &first, &json.nodes);
+    json.nodes.push_back('}');
+  }
+  json.nodes.push_back(']');
   if (!groups.empty())
     model.extensionsUsed.push_back("EXT_mesh_gpu_instancing");
+  return json;
 }
 
-void AddMerged(const Scene& scene,
-               GltfBuilder* builder,
-               tinygltf::Scene* gltf_scene) {
+NodesJson AddMerged(const Scene& scene, GltfBuilder* builder) {
   tinygltf::Model& model = builder->model();
   const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
   tinygltf::Mesh mesh;
@@ -327,16 +471,18 @@ void AddMerged(const Scene& scene,
     mesh.primitives.push_back(builder->AddPrimitive(merged, material));
   }
   model.meshes.push_back(std::move(mesh));
-  tinygltf::Node gltf_node;
-  gltf_node.name = "plantkit_merged";
-  gltf_node.mesh = 0;
-  model.nodes.push_back(std::move(gltf_node));
-  gltf_scene->nodes.push_back(0);
+  NodesJson json;
+  json.nodes = "[{\"mesh\":0,\"name\":\"plantkit_merged\"}]";
+  json.roots = "[0]";
+  return json;
 }
 
+// Everything but the nodes in `model_out`; the node array and the scene's
+// root list as JSON text in `nodes`.
 Status BuildModel(const Scene& scene,
                   const SceneWriteOptions& options,
-                  tinygltf::Model* model_out) {
+                  tinygltf::Model* model_out,
+                  NodesJson* nodes) {
   GltfBuilder builder(options);
   tinygltf::Model& model = builder.model();
   model.asset.version = "2.0";
@@ -355,15 +501,94 @@ Status BuildModel(const Scene& scene,
     gltf_scene.extras = tinygltf::Value(std::move(extras));
   }
   if (options.gltf_layout == GltfNodeLayout::kNodePerSceneNode) {
-    AddHierarchy(scene, options, &builder, &gltf_scene);
+    *nodes = AddHierarchy(scene, options, &builder);
   } else {
-    AddMerged(scene, &builder, &gltf_scene);
+    *nodes = AddMerged(scene, &builder);
   }
   model.buffers[0].data.resize((model.buffers[0].data.size() + 3) & ~size_t(3),
                                0);
   model.scenes.push_back(std::move(gltf_scene));
   model.defaultScene = 0;
   *model_out = std::move(model);
+  return Status::Ok();
+}
+
+std::uint32_t ReadU32(const std::string& bytes, size_t at) {
+  std::uint32_t v;
+  std::memcpy(&v, bytes.data() + at, 4);  // GLB is little endian, as we are
+  return v;
+}
+void AppendU32(std::uint32_t v, std::string* out) {
+  out->append(reinterpret_cast<const char*>(&v), 4);
+}
+
+// The value of `key` replaced by `text` in the dumped JSON `json`. The
+// placeholder is a string no tinygltf output contains.
+bool Splice(const std::string& placeholder,
+            const std::string& text,
+            std::string* json) {
+  const size_t at = json->find(placeholder);
+  if (at == std::string::npos) return false;
+  json->replace(at, placeholder.size(), text);
+  return true;
+}
+
+// tinygltf's serialization of the node-less model with the streamed node
+// array put in: the JSON text (for .gltf) or a GLB with the same BIN chunk.
+Status AssembleDocument(const std::string& path,
+                        const std::string& tinygltf_output,
+                        const NodesJson& nodes,
+                        const SceneWriteOptions& options,
+                        bool binary,
+                        std::string* document) {
+  std::string json_text;
+  std::string bin_chunk;  // length, type and data of the BIN chunk
+  if (binary) {
+    if (tinygltf_output.size() < 20 ||
+        ReadU32(tinygltf_output, 12) + 20 > tinygltf_output.size()) {
+      return Status::IoError(path + ": tinygltf wrote a malformed GLB");
+    }
+    const std::uint32_t json_length = ReadU32(tinygltf_output, 12);
+    json_text = tinygltf_output.substr(20, json_length);
+    bin_chunk = tinygltf_output.substr(20 + json_length);
+  } else {
+    json_text = tinygltf_output;
+  }
+  nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("scenes") ||
+      j["scenes"].empty()) {
+    return Status::IoError(path + ": tinygltf wrote unreadable JSON");
+  }
+  static const std::string kNodes = "\x01plantkit nodes\x01";
+  static const std::string kRoots = "\x01plantkit roots\x01";
+  // glTF forbids empty arrays: a scene without nodes has neither key.
+  const bool has_nodes = nodes.nodes != "[]";
+  const bool has_roots = nodes.roots != "[]";
+  if (has_nodes) j["nodes"] = kNodes;
+  if (has_roots) j["scenes"][0]["nodes"] = kRoots;
+  std::string text = j.dump();
+  if ((has_nodes &&
+       !Splice(nlohmann::json(kNodes).dump(), nodes.nodes, &text)) ||
+      (has_roots &&
+       !Splice(nlohmann::json(kRoots).dump(), nodes.roots, &text))) {
+    return Status::IoError(path + ": could not place the glTF nodes");
+  }
+  if (!binary) {
+    *document = options.pretty_json ? nlohmann::json::parse(text).dump(2)
+                                    : std::move(text);
+    return Status::Ok();
+  }
+  while (text.size() % 4 != 0) text.push_back(' ');  // JSON chunk padding
+  document->clear();
+  document->reserve(20 + text.size() + bin_chunk.size());
+  document->append("glTF", 4);
+  AppendU32(2, document);
+  AppendU32(static_cast<std::uint32_t>(20 + text.size() + bin_chunk.size()),
+            document);
+  AppendU32(static_cast<std::uint32_t>(text.size()), document);
+  document->append("JSON", 4);
+  document->append(text);
+  document->append(bin_chunk);
   return Status::Ok();
 }
 
@@ -374,16 +599,24 @@ Status WriteGltf(const std::string& path,
                  const SceneWriteOptions& options,
                  bool binary) {
   tinygltf::Model model;
-  Status status = BuildModel(scene, options, &model);
+  NodesJson nodes;
+  Status status = BuildModel(scene, options, &model, &nodes);
+  if (!status.ok()) return status;
+  std::ostringstream serialized;
+  tinygltf::TinyGLTF gltf;
+  if (!gltf.WriteGltfSceneToStream(&model, serialized, /*prettyPrint=*/false,
+                                   binary)) {
+    return Status::IoError(path + ": tinygltf could not serialize");
+  }
+  std::string document;
+  status = AssembleDocument(path, serialized.str(), nodes, options, binary,
+                            &document);
   if (!status.ok()) return status;
   return WriteFileAtomically(
       path,
       [&](std::ostream& out) {
-        tinygltf::TinyGLTF gltf;
-        if (!gltf.WriteGltfSceneToStream(
-                &model, out, options.pretty_json && !binary, binary)) {
-          return Status::IoError(path + ": tinygltf could not serialize");
-        }
+        out.write(document.data(),
+                  static_cast<std::streamsize>(document.size()));
         return Status::Ok();
       },
       /*binary=*/true);

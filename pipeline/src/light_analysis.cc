@@ -1,6 +1,7 @@
 #include "plantkit/pipeline/light_analysis.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -13,6 +14,22 @@ int IntExtra(const SceneNode& node, const char* key) {
     return -1;
   }
   return static_cast<int>(std::lround(found->second));
+}
+
+// The inclination of the axis bearing leaf node `k` [deg]: the leaf's own
+// "branch_inclination_deg", else its axis node's "inclination_deg" (where
+// BuildCanopy stores it once per axis); NaN when neither says.
+double BearingAxisInclinationDeg(const Scene& scene, int k) {
+  const SceneNode& node = scene.nodes[k];
+  auto found = node.number_metadata.find("branch_inclination_deg");
+  if (found != node.number_metadata.end()) return found->second;
+  if (node.parent >= 0) {
+    const SceneNode& axis = scene.nodes[node.parent];
+    found = axis.number_metadata.find("inclination_deg");
+    if (axis.organ == OrganType::kBranch && found != axis.number_metadata.end())
+      return found->second;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 // Area-weighted centroid of the triangles (the first vertex when none has an
@@ -73,11 +90,10 @@ Status LeavesFromScene(const Scene& scene,
       world[k].computeRotationScaling(&rotation, &scaling);
       leaf.insertion = world[k].translation();
       leaf.orientation = Eigen::Quaterniond(rotation).normalized();
-      const auto inclination =
-          node.number_metadata.find("branch_inclination_deg");
-      if (inclination != node.number_metadata.end()) {
+      const double inclination = BearingAxisInclinationDeg(scene, k);
+      if (std::isfinite(inclination)) {
         any_inclination = true;
-        leaf.optimize = inclination->second <= 45.0;
+        leaf.optimize = inclination <= 45.0;
       }
       leaf_of_node[k] = static_cast<int>(found.size());
       Eigen::Affine3d frame = Eigen::Affine3d::Identity();

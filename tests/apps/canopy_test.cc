@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -85,7 +86,10 @@ TEST(CanopyCommand, FloweringTreeOpensWithOrgansCountedByInfo) {
   EXPECT_EQ(faces, info["triangles"].get<long>());
 }
 
-TEST(CanopyCommand, GpuInstancingIsValidAndSmaller) {
+// EXT_mesh_gpu_instancing collapses each axis' organs of one template into
+// one node; read back (expanded) it draws what the node-per-organ file draws.
+// (With few organs per axis it is not smaller: each group adds 3 accessors.)
+TEST(CanopyCommand, GpuInstancingIsValidWithFewerNodesAndSameDrawing) {
   const std::string dir = TempDir("canopy_cmd_instancing");
   for (const char* flag : {"", " --gpu-instancing"}) {
     const CommandResult r =
@@ -96,8 +100,19 @@ TEST(CanopyCommand, GpuInstancingIsValidAndSmaller) {
   EXPECT_EQ(testing::ValidateGltf(dir + "/ext.glb").exit_code, 0);
   EXPECT_NE(ReadText(dir + "/ext.glb").find("EXT_mesh_gpu_instancing"),
             std::string::npos);
-  EXPECT_LT(ReadText(dir + "/ext.glb").size(),
-            ReadText(dir + "/nodes.glb").size());
+  // glTF node counts from the GLB's JSON chunk (length at byte 12).
+  const auto gltf_nodes = [](const std::string& glb) {
+    std::uint32_t length = 0;
+    std::memcpy(&length, glb.data() + 12, 4);
+    return nlohmann::json::parse(glb.substr(20, length))["nodes"].size();
+  };
+  EXPECT_LT(gltf_nodes(ReadText(dir + "/ext.glb")),
+            gltf_nodes(ReadText(dir + "/nodes.glb")));
+  Scene ext, nodes;
+  ASSERT_TRUE(ReadScene(dir + "/ext.glb", &ext).ok());
+  ASSERT_TRUE(ReadScene(dir + "/nodes.glb", &nodes).ok());
+  EXPECT_EQ(ext.num_triangles(), nodes.num_triangles());
+  EXPECT_EQ(ext.num_stored_triangles(), nodes.num_stored_triangles());
 }
 
 // A law fitted by `plantkit fit` (FIT.json) inclines the leaves of steep
@@ -125,7 +140,12 @@ TEST(CanopyCommand, LeafInclinationFromAFitJson) {
   int steep = 0;
   for (const SceneNode& n : scene.nodes) {
     if (n.organ != OrganType::kLeaf) continue;
-    if (!(n.number_metadata.at("branch_inclination_deg") > 45.0)) continue;
+    // The bearing axis' inclination is stored once, on the axis node.
+    ASSERT_GE(n.parent, 0);
+    const SceneNode& axis = scene.nodes[n.parent];
+    ASSERT_EQ(axis.organ, OrganType::kBranch);
+    EXPECT_EQ(n.number_metadata.count("branch_inclination_deg"), 0u);
+    if (!(axis.number_metadata.at("inclination_deg") > 45.0)) continue;
     ++steep;
     const double rank = n.number_metadata.at("rank");
     EXPECT_NEAR(n.number_metadata.at("inclination_deg"),

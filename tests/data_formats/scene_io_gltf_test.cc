@@ -284,6 +284,88 @@ TEST(SceneIoGltf, GlbAndGltfRoundTrip) {
   }
 }
 
+// The node array is written as text by plantkit (not tinygltf): names and
+// metadata with JSON's special characters, colliding keys, a hierarchy and
+// transforms, read back by an independent JSON parser.
+TEST(SceneIoGltf, NodeJsonEscapesAndResolvesKeys) {
+  const std::string dir = TempDir("scene_io_gltf_node_json");
+  Scene scene;
+  const int mesh = scene.AddMesh(
+      GridMesh(1, 1, {0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}), -1, "quad");
+  SceneNode axis;
+  axis.name = "axis \"A\"\\1";
+  axis.organ = OrganType::kBranch;
+  axis.transform.translation = Eigen::Vector3d(1.0, 2.0, 3.0);
+  const int parent = scene.AddNode(axis);
+  SceneNode leaf;
+  leaf.name = std::string("feuille\t\xc3\xa9\x01");
+  leaf.parent = parent;
+  leaf.mesh = mesh;
+  leaf.organ = OrganType::kLeaf;
+  leaf.string_metadata["organ"] = "stray";  // the typed tag wins
+  leaf.string_metadata["rank"] = "three";   // the number wins
+  leaf.number_metadata["rank"] = 3;
+  leaf.string_metadata["note"] = "line\nbreak";
+  leaf.number_metadata["inclination_deg"] = -12.125;
+  leaf.transform.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+  leaf.transform.scale = Eigen::Vector3d(2.0, 3.0, 4.0);
+  scene.AddNode(leaf);
+  SceneNode custom;
+  custom.name = "tendril_0";
+  custom.parent = parent;
+  custom.mesh = mesh;
+  custom.organ = OrganType::kOther;
+  custom.string_metadata["organ"] = "tendril";  // a user organ keeps its name
+  scene.AddNode(custom);
+
+  for (const char* name : {"/n.glb", "/n.gltf"}) {
+    SCOPED_TRACE(name);
+    const std::string path = dir + name;
+    ASSERT_TRUE(WriteScene(path, scene).ok());
+    ExpectValid(path);
+    nlohmann::json json;
+    if (std::string(name) == "/n.glb") {
+      std::string bin;
+      SplitGlb(ReadBytes(path), &json, &bin);
+    } else {
+      json = nlohmann::json::parse(ReadBytes(path));
+    }
+    ASSERT_EQ(json["nodes"].size(), 3u);
+    EXPECT_EQ(json["scenes"][0]["nodes"], nlohmann::json::array({0}));
+    const auto& a = json["nodes"][0];
+    EXPECT_EQ(a["name"], "axis \"A\"\\1");
+    EXPECT_EQ(a["children"], nlohmann::json::array({1, 2}));
+    EXPECT_EQ(a["extras"]["organ"], "branch");
+    EXPECT_FALSE(a.contains("mesh"));
+    // plantkit (x, y, z) is glTF (x, z, -y).
+    EXPECT_EQ(a["translation"], nlohmann::json::array({1.0, 3.0, -2.0}));
+    EXPECT_FALSE(a.contains("rotation"));
+    const auto& l = json["nodes"][1];
+    EXPECT_EQ(l["name"], std::string("feuille\t\xc3\xa9\x01"));
+    EXPECT_EQ(l["mesh"], 0);
+    EXPECT_EQ(l["extras"]["organ"], "leaf");
+    EXPECT_EQ(l["extras"]["rank"], 3);
+    EXPECT_EQ(l["extras"]["note"], "line\nbreak");
+    EXPECT_EQ(l["extras"]["inclination_deg"], -12.125);
+    EXPECT_EQ(l["extras"].size(), 4u);
+    EXPECT_EQ(l["scale"], nlohmann::json::array({2.0, 4.0, 3.0}));
+    // A turn about plantkit +Z is a turn about glTF +Y.
+    ASSERT_EQ(l["rotation"].size(), 4u);
+    EXPECT_DOUBLE_EQ(l["rotation"][0].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(l["rotation"][1].get<double>(), std::sin(0.25));
+    EXPECT_DOUBLE_EQ(l["rotation"][3].get<double>(), std::cos(0.25));
+    EXPECT_FALSE(l.contains("translation"));
+    EXPECT_EQ(json["nodes"][2]["extras"]["organ"], "tendril");
+    Scene back;
+    ASSERT_TRUE(ReadScene(path, &back).ok());
+    ASSERT_EQ(back.nodes.size(), 3u);
+    EXPECT_EQ(back.nodes[1].name, leaf.name);
+    EXPECT_EQ(back.nodes[1].parent, 0);
+    EXPECT_EQ(back.nodes[2].parent, 0);
+  }
+}
+
 TEST(SceneIoGltf, MergedRoundTripGroupsByMaterial) {
   const std::string dir = TempDir("scene_io_gltf_merged_round_trip");
   const std::string path = dir + "/tree.glb";

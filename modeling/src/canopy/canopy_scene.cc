@@ -11,7 +11,13 @@ namespace plantkit {
 namespace canopy {
 namespace {
 
-double RoundTo(double v, double step) { return std::round(v / step) * step; }
+// Divided by the exact power of ten (not multiplied by its inexact inverse):
+// the result is the double nearest the decimal, so its shortest text is that
+// decimal ("0.0503583", not "0.050358299999999995").
+double RoundTo(double v, double step) {
+  const double per_unit = std::round(1.0 / step);
+  return std::round(v * per_unit) / per_unit;
+}
 
 template <typename Derived>
 Eigen::Matrix<double, Derived::RowsAtCompileTime, 1> Round(
@@ -100,12 +106,13 @@ Status AddOrgansToScene(const CanopySpec& canopy,
     n.name = o.organ + "_" + std::to_string(counters[o.organ]++);
     auto ax = axis_node.find(o.axis);
     n.parent = ax != axis_node.end() ? ax->second : group_node();
-    // Rounded below float32 resolution: the glTF JSON of 10^5 organs stays
-    // short (shortest decimal of each value) with no visible change.
-    n.transform.translation = Round(o.insertion - origin, 1e-7);
+    // Rounded to what a viewer keeps (float32: 6e-8 near 1) and far below
+    // what a digitizer measures (1 um, 1e-6 of the template size): the glTF
+    // JSON of 10^5 organs stays short with no visible change.
+    n.transform.translation = Round(o.insertion - origin, 1e-6);
     n.transform.rotation.coeffs() =
-        Round(o.orientation.normalized().coeffs(), 1e-9);
-    n.transform.scale = Round(o.scale, 1e-7);
+        Round(o.orientation.normalized().coeffs(), 1e-7);
+    n.transform.scale = Round(o.scale, 1e-6);
     n.mesh = found->second;
     OrganType type = OrganType::kOther;
     if (!FromString(o.organ, &type) || type == OrganType::kNone ||
@@ -115,12 +122,20 @@ Status AddOrgansToScene(const CanopySpec& canopy,
     n.organ = type;
     if (type == OrganType::kOther) n.string_metadata["organ"] = o.organ;
     n.string_metadata["template"] = t.name;
-    n.string_metadata["stage"] = t.stage;
+    if (!t.stage.empty()) n.string_metadata["stage"] = t.stage;
     n.number_metadata["rank"] = o.rank;
     n.number_metadata["axis"] = o.axis;
-    n.number_metadata["inclination_deg"] = RoundTo(o.inclination_deg, 1e-3);
-    n.number_metadata["branch_inclination_deg"] =
-        RoundTo(o.branch_inclination_deg, 1e-3);
+    n.number_metadata["inclination_deg"] = RoundTo(o.inclination_deg, 1e-2);
+    // The bearing axis' inclination is the axis node's, stored once there
+    // (28 bytes less per organ in the glTF); organs without an axis node
+    // carry it themselves.
+    const double axis_inclination = RoundTo(o.branch_inclination_deg, 1e-2);
+    if (ax != axis_node.end()) {
+      scene->nodes[ax->second].number_metadata["inclination_deg"] =
+          axis_inclination;
+    } else {
+      n.number_metadata["branch_inclination_deg"] = axis_inclination;
+    }
     sum.expanded_triangles += scene->meshes[n.mesh].geometry.num_triangles();
     scene->AddNode(std::move(n));
     ++sum.organ_nodes;

@@ -11,9 +11,10 @@
 /// untagged nodes below it (a glTF mesh with several primitives). Its world
 /// transform is split into insertion (translation), orientation (rotation)
 /// and the scale, which is baked into the leaf's shape. The leaf turns about
-/// its insertion. Which leaves the visibility pass turns: those whose node
-/// carries the number "branch_inclination_deg" <= 45 (what BuildCanopy
-/// writes); every leaf when no node carries it.
+/// its insertion. Which leaves the visibility pass turns: those on an axis
+/// inclined <= 45 deg, read from the leaf's "branch_inclination_deg" or its
+/// axis node's "inclination_deg" (what BuildCanopy writes); every leaf when
+/// no node says.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
