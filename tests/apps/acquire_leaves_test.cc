@@ -282,6 +282,70 @@ TEST(AcquireLeavesTest, MarkerModeWithReferenceSensorCompensatesLeaves) {
   ExpectSameLeavesAsScript(GraphOf(r.session), GraphOf(Script()), 0.008);
 }
 
+// The keys on a real terminal (stdin): `l` switches to leaf mode and back,
+// `u` undoes a mistaken blade tip; the stylus pattern is off (--click-ms 0),
+// so the simulator's presses of a plain point script become what the keys
+// say.
+TEST(AcquireLeavesTest, KeysOnTheTerminalSwitchModesAndUndo) {
+  const LeafRun r = MakeRun("keys");
+  // Presses: two nodes, a leaf base, a wrong tip, the tip, a node.
+  const std::string script = r.dir + "/script.txt";
+  std::ofstream(script) << "# units: m\n0 0 0\n0 0 0.1\n0.003 0 0.102\n"
+                           "0.2 0.1 0.3\n0.06 0.01 0.13\n0 0 0.2\n";
+  std::vector<std::string> sim_args =
+      SimArgs(r, {"--seed", "51", "--press-interval", "1.0"});
+  sim_args[2] = script;
+  Child sim(sim_args, r.dir + "/sim.log");
+  ASSERT_TRUE(WaitForFile(r.tty, 10.0));
+  Child acq(AcqArgs(r, {"--click-ms", "0"}), r.dir + "/acq.log",
+            /*stdin_terminal=*/true);
+  auto accepted = [&](int n) {
+    return acq.ReadUntil(
+        [&](const std::string& out) {
+          return CountLines(out, "accepted ") >= n;
+        },
+        20.0);
+  };
+  ASSERT_TRUE(accepted(2)) << acq.output();
+  ASSERT_TRUE(acq.Type("l\n"));
+  ASSERT_TRUE(acq.ReadUntil(
+      [](const std::string& out) {
+        return out.find("mode leaf mode (key l)") != std::string::npos;
+      },
+      5.0))
+      << acq.output();
+  ASSERT_TRUE(accepted(4)) << acq.output();
+  ASSERT_TRUE(acq.Type("u\n"));
+  ASSERT_TRUE(acq.ReadUntil(
+      [](const std::string& out) { return CountLines(out, "undone ") == 1; },
+      5.0))
+      << acq.output();
+  ASSERT_TRUE(accepted(5)) << acq.output();
+  ASSERT_TRUE(acq.Type("l\n"));
+  ASSERT_TRUE(acq.ReadUntil(
+      [](const std::string& out) {
+        return out.find("mode node mode (key l)") != std::string::npos;
+      },
+      5.0))
+      << acq.output();
+  ASSERT_TRUE(accepted(6)) << acq.output();
+  acq.Signal(SIGINT);
+  EXPECT_EQ(acq.Wait(10.0), 0);
+  sim.Wait(20.0);
+  DigitizerRecording rec;
+  ASSERT_TRUE(ReadDigitizerText(r.session, &rec).ok());
+  ASSERT_EQ(rec.points.size(), 3u);
+  ASSERT_EQ(rec.leaves.size(), 1u);
+  const DigitizerLeaf& leaf = rec.leaves[0];
+  EXPECT_EQ(leaf.after_points, 2);
+  EXPECT_LT((leaf.base - Eigen::Vector3d(0.003, 0, 0.102)).norm(), 0.007);
+  ASSERT_TRUE(leaf.has_tip);
+  EXPECT_LT((leaf.tip - Eigen::Vector3d(0.06, 0.01, 0.13)).norm(), 0.007);
+  EXPECT_FALSE(leaf.has_width_point);
+  EXPECT_LT((rec.points[2].position - Eigen::Vector3d(0, 0, 0.2)).norm(),
+            0.007);
+}
+
 // "accepted N at x y z m; ..." -> x y z as printed, in order.
 std::vector<std::string> Confirmed(const std::string& text) {
   std::vector<std::string> out;

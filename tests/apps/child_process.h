@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <stdlib.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -26,16 +27,27 @@ inline double Now() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-// A child process with stdin from /dev/null, stdout on a pipe, stderr to a
-// file. Killed (SIGKILL) on destruction if still running.
+// A child process with stdin from /dev/null (or, with stdin_terminal, from a
+// pseudo-terminal the test types into with Type), stdout on a pipe, stderr to
+// a file. Killed (SIGKILL) on destruction if still running.
 class Child {
  public:
-  Child(const std::vector<std::string>& args, const std::string& stderr_path) {
+  Child(const std::vector<std::string>& args,
+        const std::string& stderr_path,
+        bool stdin_terminal = false) {
     int fds[2];
     if (pipe(fds) != 0) return;
+    std::string terminal;
+    if (stdin_terminal) {
+      keys_ = posix_openpt(O_RDWR | O_NOCTTY);
+      if (keys_ < 0 || grantpt(keys_) != 0 || unlockpt(keys_) != 0) return;
+      terminal = ptsname(keys_);
+    }
     pid_ = fork();
     if (pid_ == 0) {
-      const int in = open("/dev/null", O_RDONLY);
+      const int in = terminal.empty()
+                         ? open("/dev/null", O_RDONLY)
+                         : open(terminal.c_str(), O_RDWR | O_NOCTTY);
       dup2(in, 0);
       dup2(fds[1], 1);
       const int err =
@@ -59,6 +71,12 @@ class Child {
       Wait(5.0);
     }
     if (out_ >= 0) close(out_);
+    if (keys_ >= 0) close(keys_);
+  }
+  // Types `text` on the child's terminal (stdin_terminal only).
+  bool Type(const std::string& text) {
+    return keys_ >= 0 && write(keys_, text.data(), text.size()) ==
+                             static_cast<ssize_t>(text.size());
   }
   // Reads stdout until `pred(stdout)` holds or the timeout passes.
   bool ReadUntil(const std::function<bool(const std::string&)>& pred,
@@ -110,6 +128,7 @@ class Child {
  private:
   pid_t pid_ = -1;
   int out_ = -1;
+  int keys_ = -1;  // master side of the stdin terminal
   bool exited_ = false;
   int exit_code_ = -1;
   std::string stdout_;
