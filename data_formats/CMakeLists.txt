@@ -1,3 +1,5 @@
+# stb (Debian's libstb-dev) reads PNG/JPEG and writes PNG textures, inside texture_image.cc only.
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)
 plantkit_add_library(NAME data_formats
   DEPS Eigen3::Eigen
-  PRIVATE_DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB)

@@ -21,7 +21,7 @@ endif()
 # module and what cmake/PlantkitLayers.cmake lets it use, so a test (or a module header) reaching
 # above its layer fails to compile. Test-only third-party libraries a module may use go in
 # PLANTKIT_TEST_EXTRA_<module>.
-set(PLANTKIT_TEST_EXTRA_data_formats nlohmann_json::nlohmann_json)
+set(PLANTKIT_TEST_EXTRA_data_formats nlohmann_json::nlohmann_json PkgConfig::STB)
 set(PLANTKIT_TEST_EXTRA_fitting Ceres::ceres nlohmann_json::nlohmann_json)
 foreach(_module ${PLANTKIT_MODULES})
   file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_module}/*_test.cc)

@@ -281,9 +281,59 @@ tinygltf::Material ToGltfMaterial(const Material& m) {
                                               m.base_color[2], m.base_color[3]};
   out.pbrMetallicRoughness.roughnessFactor = m.roughness;
   out.pbrMetallicRoughness.metallicFactor = m.metallic;
-  out.doubleSided = false;
+  out.doubleSided = m.double_sided;
   out.alphaMode = m.base_color[3] < 1.0f ? "BLEND" : "OPAQUE";
+  if (m.alpha_mask) {
+    out.alphaMode = "MASK";
+    out.alphaCutoff = m.alpha_cutoff;
+  }
   return out;
+}
+
+// Images (embedded in the buffer), one sampler per wrap mode used, one
+// texture per image; materials get their baseColorTexture. Nothing is added
+// for a scene without textures, so untextured files stay as they were.
+void AddTextures(const Scene& scene,
+                 const SceneWriteOptions& options,
+                 GltfBuilder* builder) {
+  tinygltf::Model& model = builder->model();
+  if (scene.textures.empty() || !options.write_uvs) return;
+  std::vector<bool> used(scene.textures.size(), false);
+  for (const Material& m : scene.materials)
+    if (m.base_color_texture >= 0) used[m.base_color_texture] = true;
+  std::vector<int> gltf_texture(scene.textures.size(), -1);
+  int sampler_of[2] = {-1, -1};  // clamp, repeat
+  for (size_t k = 0; k < scene.textures.size(); ++k) {
+    if (!used[k]) continue;
+    const SceneTexture& t = scene.textures[k];
+    tinygltf::Image image;
+    image.name = t.name;
+    image.mimeType = t.mime_type;
+    image.bufferView = builder->AddView(t.data.data(), t.data.size(), 0);
+    model.images.push_back(std::move(image));
+    int& sampler = sampler_of[t.repeat ? 1 : 0];
+    if (sampler < 0) {
+      tinygltf::Sampler s;
+      s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+      s.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+      s.wrapS = s.wrapT = t.repeat ? TINYGLTF_TEXTURE_WRAP_REPEAT
+                                   : TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+      model.samplers.push_back(s);
+      sampler = static_cast<int>(model.samplers.size()) - 1;
+    }
+    tinygltf::Texture texture;
+    texture.name = t.name;
+    texture.source = static_cast<int>(model.images.size()) - 1;
+    texture.sampler = sampler;
+    model.textures.push_back(std::move(texture));
+    gltf_texture[k] = static_cast<int>(model.textures.size()) - 1;
+  }
+  for (size_t k = 0; k < scene.materials.size(); ++k) {
+    const int t = scene.materials[k].base_color_texture;
+    if (t >= 0)
+      model.materials[k].pbrMetallicRoughness.baseColorTexture.index =
+          gltf_texture[t];
+  }
 }
 
 // Childless nodes drawing one glTF mesh under one parent, two or more of
@@ -490,6 +540,7 @@ Status BuildModel(const Scene& scene,
   for (const Material& m : scene.materials) {
     model.materials.push_back(ToGltfMaterial(m));
   }
+  AddTextures(scene, options, &builder);
 
   tinygltf::Scene gltf_scene;
   gltf_scene.name = "plantkit";

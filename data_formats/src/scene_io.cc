@@ -166,6 +166,22 @@ Status CheckSceneForWriting(const std::string& path, const Scene& scene) {
           "': base_color, roughness and metallic must be in [0, 1]");
     }
   }
+  for (int k = 0; k < num_materials; ++k) {
+    const Material& m = scene.materials[k];
+    const int t = m.base_color_texture;
+    if (t < -1 || t >= static_cast<int>(scene.textures.size()) ||
+        !(m.alpha_cutoff >= 0.0f && m.alpha_cutoff <= 1.0f))
+      return Status::InvalidInput(
+          path + ": material " + std::to_string(k) + " '" + m.name +
+          "': base_color_texture out of range or alpha_cutoff not in [0, 1]");
+  }
+  for (size_t k = 0; k < scene.textures.size(); ++k) {
+    const SceneTexture& t = scene.textures[k];
+    if (t.data.empty() ||
+        (t.mime_type != "image/png" && t.mime_type != "image/jpeg"))
+      return Status::InvalidInput(path + ": texture " + std::to_string(k) +
+                                  " '" + t.name + "': no PNG or JPEG data");
+  }
   const int num_meshes = static_cast<int>(scene.meshes.size());
   for (int k = 0; k < num_meshes; ++k) {
     const SceneMesh& mesh = scene.meshes[k];

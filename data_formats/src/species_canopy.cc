@@ -116,6 +116,7 @@ Status ParseTemplate(const json& v,
     return r.Bad("file", "given with shape \"" + t->shape +
                              "\" (set \"shape\": \"file\")");
   PK_RETURN_IF_ERROR(Positive(&r, "file_scale", 1e6, "", &t->file_scale));
+  PK_RETURN_IF_ERROR(r.String("texture", &t->texture));
   PK_RETURN_IF_ERROR(Color(&r, "color", &t->color));
   PK_RETURN_IF_ERROR(Positive(&r, "length", 100.0, "m", &t->length));
   PK_RETURN_IF_ERROR(
@@ -362,6 +363,7 @@ void CanopyToJson(const CanopySpec& c, json* doc) {
       j["file"] = t.file;
       j["file_scale"] = t.file_scale;
     }
+    if (!t.texture.empty()) j["texture"] = t.texture;
     j["color"] = {t.color[0], t.color[1], t.color[2], t.color[3]};
     j["length"] = t.length;
     if (t.shape == "leaf") {

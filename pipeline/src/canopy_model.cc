@@ -276,6 +276,12 @@ Status BuildCanopy(const PlantGraph& plant,
   s = canopy::AddOrgansToScene(species.canopy, r.templates, r.organs,
                                &r.model.scene, &r.scene);
   if (!s.ok()) return s;
+  if (options.plant.textures) {
+    s = texture::AddSceneTextures(species, r.templates, source,
+                                  options.plant.texture, &r.model.scene,
+                                  &r.textures);
+    if (!s.ok()) return s;
+  }
   if (!r.season.empty()) r.model.scene.metadata["season"] = r.season;
   *result = std::move(r);
   return Status::Ok();

@@ -47,6 +47,10 @@ bool PlantModelOptions::IsValid(std::string* error) const {
     if (error) *error = "mesh." + why;
     return false;
   }
+  if (textures && !texture.IsValid(&why)) {
+    if (error) *error = "texture." + why;
+    return false;
+  }
   return true;
 }
 
@@ -114,6 +118,7 @@ Status PlantModelOptionsFromSpecies(const Species& species,
                                     const std::string& source,
                                     PlantModelOptions* options) {
   PlantModelOptions out = *options;
+  out.species_source = source;
   out.pipe = PipeModelOptions::FromSpecies(species);
   out.pipe.taper = options->pipe.taper;
   MeshingFromSpecies(species, &out);
@@ -130,6 +135,7 @@ std::string PlantModelSummary::BriefReport() const {
   if (segmented) o << segmentation.BriefReport() << "; ";
   o << radii.num_assigned << " radii from the pipe model; "
     << mesh.BriefReport();
+  if (textures.materials > 0) o << "; " << textures.BriefReport();
   return o.str();
 }
 
@@ -230,6 +236,11 @@ Status BuildPlantModel(const PlantGraph& input,
   RadiiStage(options, species.name, &out.plant, &sum);
   s = MeshStage(out.plant, species, options, progress, &out.scene, &sum);
   if (!s.ok()) return s;
+  if (options.textures) {
+    s = texture::AddSceneTextures(species, {}, options.species_source,
+                                  options.texture, &out.scene, &sum.textures);
+    if (!s.ok()) return s;
+  }
   *model = std::move(out);
   return Status::Ok();
 }

@@ -29,6 +29,27 @@ struct Material {
                              1.0f};  ///< linear RGBA in [0, 1]
   float roughness = 0.9f;            ///< [0, 1]
   float metallic = 0.0f;             ///< [0, 1]
+  /// Index into Scene::textures of the base-colour image (multiplied by
+  /// base_color, as in glTF), -1 for none. Needs UVs on the meshes.
+  int base_color_texture = -1;
+  /// Cut-out transparency: fragments whose alpha is below alpha_cutoff are
+  /// discarded (glTF alphaMode MASK), for leaf blades drawn by their image's
+  /// alpha.
+  bool alpha_mask = false;
+  float alpha_cutoff = 0.5f;  ///< [0, 1]
+  bool double_sided = false;  ///< both faces drawn (leaves, petals)
+};
+
+/// An encoded image a material samples (glTF image + texture + sampler, an
+/// OBJ's map_Kd file). Kept encoded so writers embed the bytes as they are.
+struct SceneTexture {
+  std::string name;                     ///< one token, e.g. "bark_trunk"
+  std::string mime_type = "image/png";  ///< "image/png" or "image/jpeg"
+  std::string data;                     ///< the encoded file bytes
+  int width = 0, height = 0;            ///< [pixels]
+  /// Wrap mode of both coordinates: repeat (tiling bark: v runs over many
+  /// copies) or clamp to the edge (one copy, e.g. a leaf blade).
+  bool repeat = true;
 };
 
 /// Translation, rotation, scale (applied in the order scale, rotate,
@@ -67,6 +88,7 @@ struct SceneNode {
 /// What the modelling pipeline produces and every mesh writer consumes.
 struct Scene {
   std::vector<Material> materials;
+  std::vector<SceneTexture> textures;  ///< what materials' textures index
   std::vector<SceneMesh> meshes;
   std::vector<SceneNode> nodes;
   std::map<std::string, std::string>

@@ -43,6 +43,10 @@ struct OrganTemplateSpec {
   /// For "file": scale from the file's units to metres (0.01 for cm).
   double file_scale = 1.0;
   Eigen::Vector4f color{0.25f, 0.5f, 0.15f, 1.0f};  ///< linear RGBA
+  /// Image drawn on the organ (PNG or JPEG, relative to the species file),
+  /// empty for the built-in procedural texture of its organ type
+  /// (modeling/texture/scene_textures.h).
+  std::string texture;
 
   // "leaf": a blade from its length, length/width ratio, outline, midrib.
   double length = 0.06;             ///< [m] blade length (leaf, bud, fruit)

@@ -68,6 +68,9 @@ struct CanopyResult {
   std::vector<CanopyLeafRecord> leaves;
   canopy::PlacementSummary placement;
   canopy::CanopySceneSummary scene;
+  /// Organ images added (options.plant.textures); the bark's are in
+  /// plant.textures.
+  texture::SceneTextureSummary textures;
   /// Visibility pass: whether it ran, and the totals over the leaves.
   bool visibility_run = false;
   std::string visibility_note;  ///< why it did not run, when it did not

@@ -23,6 +23,7 @@
 #include "plantkit/modeling/internode_segmentation.h"
 #include "plantkit/modeling/pipe_model_radii.h"
 #include "plantkit/modeling/plant_radii.h"
+#include "plantkit/modeling/texture/scene_textures.h"
 
 namespace plantkit {
 
@@ -50,6 +51,13 @@ struct PlantModelOptions {
   PipeModelOptions pipe;
   /// Its progress member is ignored: use `progress` below.
   BranchMeshOptions mesh;
+  /// Bark images (and, in BuildCanopy, organ images) from the species' files
+  /// or procedural (modeling/texture/scene_textures.h). Off: the scene has no
+  /// texture and writes the same bytes as before textures existed.
+  bool textures = false;
+  texture::SceneTextureOptions texture;
+  /// Names the species in messages (PlantModelOptionsFromSpecies sets it).
+  std::string species_source = "species";
   /// Called with the stage and the overall fraction done in [0, 1]; returning
   /// false cancels (Status kUnavailable "cancelled", no output). May be empty.
   std::function<bool(PlantModelStage stage, double fraction)> progress;
@@ -89,6 +97,7 @@ struct PlantModelSummary {
   /// their bearer, species-default warnings (modeling/plant_radii.h).
   PlantRadiiSummary plant_radii;
   BranchMeshSummary mesh;
+  texture::SceneTextureSummary textures;  ///< when options.textures
   /// "young_apple: 21 -> 164 nodes (allometric), 19 radii from the pipe
   /// model, 13 axes, 12,345 triangles".
   std::string BriefReport() const;
