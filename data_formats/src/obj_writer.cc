@@ -31,9 +31,20 @@ std::string OneLineName(const std::string& name, const std::string& fallback) {
   return out;
 }
 
+// Image file of texture `t` beside the OBJ: "<stem>_<texture name>.png".
+std::string TextureFileName(const std::string& obj_path,
+                            const Scene& scene,
+                            int t) {
+  const SceneTexture& texture = scene.textures[t];
+  return StemOf(obj_path) + "_" +
+         Token(texture.name, "texture_" + std::to_string(t)) +
+         (texture.mime_type == "image/jpeg" ? ".jpg" : ".png");
+}
+
 void AppendMaterial(const std::string& name,
                     const Material& m,
-                    std::string* out) {
+                    std::string* out,
+                    const std::string& texture_file = "") {
   *out += "newmtl " + name + "\n";
   const auto line = [out](const char* key, std::initializer_list<float> v) {
     *out += key;
@@ -53,6 +64,11 @@ void AppendMaterial(const std::string& name,
   // PBR extension (Blender, tinyobjloader): exact roughness and metallic.
   line("Pr", {m.roughness});
   line("Pm", {m.metallic});
+  // The image's alpha cuts the blade out (map_d reads the same file's alpha).
+  if (!texture_file.empty()) {
+    *out += "map_Kd " + texture_file + "\n";
+    if (m.alpha_mask) *out += "map_d " + texture_file + "\n";
+  }
   *out += '\n';
 }
 
@@ -76,18 +92,52 @@ Status WriteObj(const std::string& path,
   }
   const std::string mtl_path = WithoutExtension(path) + ".mtl";
   const std::string mtl_file = StemOf(path) + ".mtl";
+  // Textures go beside the MTL as image files, each written once.
+  std::vector<std::string> texture_files(scene.materials.size());
+  std::vector<std::string> written_images;
+  const auto remove_images = [&]() {
+    for (const std::string& f : written_images) std::remove(f.c_str());
+  };
+  const std::string directory = DirectoryOf(path);
+  if (options.write_uvs) {
+    std::vector<bool> done(scene.textures.size(), false);
+    for (size_t k = 0; k < scene.materials.size(); ++k) {
+      const int t = scene.materials[k].base_color_texture;
+      if (t < 0) continue;
+      texture_files[k] = TextureFileName(path, scene, t);
+      if (done[t]) continue;
+      done[t] = true;
+      const std::string image_path = directory + texture_files[k];
+      Status status = WriteFileAtomically(
+          image_path,
+          [&](std::ostream& out) {
+            out << scene.textures[t].data;
+            return Status::Ok();
+          },
+          /*binary=*/true);
+      if (!status.ok()) {
+        remove_images();
+        return status;
+      }
+      written_images.push_back(image_path);
+    }
+  }
   if (has_mtl) {
     Status status = WriteFileAtomically(mtl_path, [&](std::ostream& out) {
       std::string text = "# " + options.generator + "\n\n";
       for (size_t k = 0; k < scene.materials.size(); ++k) {
-        AppendMaterial(material_names[k], scene.materials[k], &text);
+        AppendMaterial(material_names[k], scene.materials[k], &text,
+                       texture_files[k]);
       }
       // Nodes without a material must not inherit the previous `usemtl`.
       if (uses_default) AppendMaterial("default", Material(), &text);
       out << text;
       return Status::Ok();
     });
-    if (!status.ok()) return status;
+    if (!status.ok()) {
+      remove_images();
+      return status;
+    }
   }
 
   Status status = WriteFileAtomically(
@@ -198,6 +248,7 @@ Status WriteObj(const std::string& path,
       },
       /*binary=*/true);
   if (!status.ok() && has_mtl) std::remove(mtl_path.c_str());
+  if (!status.ok()) remove_images();
   return status;
 }
 

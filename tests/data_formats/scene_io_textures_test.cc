@@ -1,5 +1,5 @@
-// Textured scenes through the glTF writer: images embedded, samplers, alpha
-// mask, double-sided materials.
+// Textured scenes through the glTF and OBJ writers: images embedded or
+// written beside the MTL, samplers, alpha mask, double-sided materials.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -157,12 +157,33 @@ TEST(SceneIoTextures, MergedLayoutKeepsTextures) {
   EXPECT_EQ(v.output.find("IMAGE_"), std::string::npos) << v.output;
 }
 
+TEST(SceneIoTextures, ObjWritesImagesBesideTheMtlWithMapKdAndMapD) {
+  const std::string dir = TempDir("scene_io_textures_obj");
+  std::string bark_png, leaf_png;
+  ASSERT_TRUE(
+      WriteScene(dir + "/tree.obj", TexturedScene(&bark_png, &leaf_png)).ok());
+  EXPECT_EQ(ReadBytes(dir + "/tree_bark_trunk.png"), bark_png);
+  EXPECT_EQ(ReadBytes(dir + "/tree_leaf.png"), leaf_png);
+  const std::string mtl = ReadBytes(dir + "/tree.mtl");
+  EXPECT_NE(mtl.find("newmtl bark\n"), std::string::npos);
+  EXPECT_NE(mtl.find("map_Kd tree_bark_trunk.png\n"), std::string::npos);
+  EXPECT_EQ(mtl.find("map_d tree_bark_trunk.png"), std::string::npos);
+  EXPECT_NE(mtl.find("map_Kd tree_leaf.png\nmap_d tree_leaf.png\n"),
+            std::string::npos);
+  // The OBJ keeps its texture coordinates and still reads back.
+  const std::string obj = ReadBytes(dir + "/tree.obj");
+  EXPECT_NE(obj.find("\nvt "), std::string::npos);
+  Scene back;
+  ASSERT_TRUE(ReadScene(dir + "/tree.obj", &back).ok());
+  EXPECT_EQ(back.num_triangles(), ThreeNodeScene().num_triangles());
+}
+
 TEST(SceneIoTextures, BadTextureIndexIsRefusedWithoutOutput) {
   const std::string dir = TempDir("scene_io_textures_bad");
   std::string a, b;
   Scene scene = TexturedScene(&a, &b);
   scene.materials[0].base_color_texture = 5;
-  for (const char* ext : {"glb"}) {
+  for (const char* ext : {"glb", "obj"}) {
     const std::string path = dir + "/bad." + ext;
     const Status s = WriteScene(path, scene);
     EXPECT_FALSE(s.ok());
