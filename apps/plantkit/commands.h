@@ -21,6 +21,7 @@ int RunMeasure(int argc, char** argv);
 int RunMesh(int argc, char** argv);
 int RunReconstruct(int argc, char** argv);
 int RunSimulatePolhemus(int argc, char** argv);
+int RunTextures(int argc, char** argv);
 int RunValidate(int argc, char** argv);
 
 }  // namespace cli

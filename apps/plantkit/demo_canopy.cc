@@ -47,7 +47,10 @@ Status DemoCanopyStep(
     if (!(s = WriteScene(staged(kDemoCanopyOutputs[k]), result.model.scene))
              .ok())
       return s;
-    log << "  canopy " << result.BriefReport() << "\n";
+    log << "  canopy " << result.BriefReport();
+    if (result.textures.materials > 0)
+      log << "; organ " << result.textures.BriefReport();
+    log << "\n";
 #if PLANTKIT_DEMO_LIGHT
     {
       // STAR of the dressed tree as written (its leaves already oriented).

@@ -48,6 +48,8 @@ const Command kCommands[] = {
      "build a skeleton from a digitizer export, an MTG file or a point cloud"},
     {"simulate-polhemus", plantkit::cli::RunSimulatePolhemus,
      "simulate a Polhemus PATRIOT on a pseudo-terminal (tests, training)"},
+    {"textures", plantkit::cli::RunTextures,
+     "write a species' bark, leaf, petal and fruit images as PNG files"},
     {"validate", plantkit::cli::RunValidate,
      "compare a fitted law with measurements (Bias, MSD, RMSD, EF, CV)"},
 };

@@ -16,6 +16,7 @@
 #include "plantkit/fitting/plant_law_fit.h"
 #include "plantkit/pipeline/canopy_model.h"
 #include "plantkit/reconstruct/read_plant.h"
+#include "texture_flags.h"
 
 namespace plantkit {
 namespace cli {
@@ -43,6 +44,9 @@ nlohmann::json Summary(const std::string& input,
   long total = 0;
   for (const auto& [k, v] : r.counts) total += v;
   j["organs_total"] = total;
+  j["textures"] = r.plant.textures.procedural + r.plant.textures.from_files +
+                  r.textures.procedural + r.textures.from_files;
+  j["texture_bytes"] = r.plant.textures.bytes + r.textures.bytes;
   j["leaves_by_law"] = r.placement.leaves_by_law;
   j["leaves_on_flat_axes"] = r.placement.leaves_to_optimize;
   j["axes"] = r.plant.mesh.num_axes;
@@ -134,6 +138,8 @@ int RunCanopy(int argc, char** argv) {
                "glTF/GLB: EXT_mesh_gpu_instancing for organs sharing a "
                "template (per-organ extras are then not kept)");
   app.add_flag("--json", json_output, "print a JSON summary to stdout");
+  TextureFlags texture_flags;
+  AddTextureFlags(app, &texture_flags);
   ReadPlantOptions read_options;
   SketchFlags sketch_flags;
   AddSketchOptions(app, &read_options, &sketch_flags);
@@ -165,6 +171,7 @@ int RunCanopy(int argc, char** argv) {
   status =
       PlantModelOptionsFromSpecies(species, species_source, &options.plant);
   if (!status.ok()) return Fail(kCommand, status);
+  ApplyTextureFlags(texture_flags, output, &options.plant);
   options.season = season;
   options.seed = seed;
   options.optimize = !no_optimize;

@@ -77,6 +77,7 @@ Status MakeDirectories(const std::string& dir) {
 // it ends up (for the list of outputs).
 Status SegmentYoungApple(
     const std::string& species_path,
+    bool textures,
     const std::function<std::string(const std::string&)>& path,
     const std::function<std::string(const std::string&)>& out,
     std::vector<std::pair<std::string, std::string>>* written) {
@@ -91,6 +92,7 @@ Status SegmentYoungApple(
   PlantModelOptions options;
   if (!(s = PlantModelOptionsFromSpecies(species, species_path, &options)).ok())
     return s;
+  options.textures = textures;
   options.segment = true;
   options.segmentation.mode = SegmentationMode::kAllometric;
   if (!(s = SetInternodeLawFromSpecies(species, species_path, &options)).ok())
@@ -134,7 +136,11 @@ int RunDemo(int argc, char** argv) {
       "demo"};
   std::string out_dir = "plantkit_demo";
   std::string input;
+  bool no_textures = false;
   app.add_option("-o,--output", out_dir, "output directory (created)");
+  app.add_flag("--no-textures", no_textures,
+               "plain coloured materials instead of bark, leaf, petal and "
+               "fruit images");
   app.add_option("--input", input,
                  "plant file to use instead of the bundled apple tree");
   int code = 0;
@@ -236,6 +242,7 @@ int RunDemo(int argc, char** argv) {
                                          &model_options))
            .ok())
     return Fail("demo", s);
+  model_options.textures = !no_textures;
   PlantModel model;
   PlantModelSummary model_summary;
   if (!(s = BuildPlantModel(plant, species, model_options, &model,
@@ -257,7 +264,10 @@ int RunDemo(int argc, char** argv) {
   written.push_back({out("branches.mtl"), "materials of the OBJ"});
   std::cout << "  branch mesh: " << mesh_summary.num_meshed_axes << " axes, "
             << scene.num_vertices() << " vertices, " << scene.num_triangles()
-            << " triangles\n";
+            << " triangles";
+  if (model_summary.textures.materials > 0)
+    std::cout << ", " << model_summary.textures.BriefReport();
+  std::cout << "\n";
 
   // 3b. The canopy: the same tree with the bundled apple's organs, in flower
   // and in summer.
@@ -268,7 +278,8 @@ int RunDemo(int argc, char** argv) {
 
   // 4. The fitted law drives another plant: the young apple's coarse axes
   // are segmented into internodes by the law read back from species.json.
-  if (!(s = SegmentYoungApple(staged("species.json"), staged, out, &written))
+  if (!(s = SegmentYoungApple(staged("species.json"), !no_textures, staged, out,
+                              &written))
            .ok())
     return Fail("demo", s);
 

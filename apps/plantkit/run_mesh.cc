@@ -20,6 +20,7 @@
 #include "plantkit/data_formats/species.h"
 #include "plantkit/pipeline/plant_model.h"
 #include "plantkit/reconstruct/read_plant.h"
+#include "texture_flags.h"
 
 namespace plantkit {
 namespace cli {
@@ -223,6 +224,8 @@ void Report(const MeshFlags& f,
   j["radii"] = ToString(o.radii);
   j["taper"] = o.pipe.taper;
   j["mesh_seconds"] = mesh.seconds;
+  j["textures"] = sum.textures.procedural + sum.textures.from_files;
+  j["texture_bytes"] = sum.textures.bytes;
   std::cout << j.dump() << "\n";
 }
 
@@ -241,6 +244,8 @@ int RunMesh(int argc, char** argv) {
       kCommand);
   MeshFlags f;
   AddFlags(app, &f);
+  TextureFlags texture_flags;
+  AddTextureFlags(app, &texture_flags);
   int exit_code = kExitOk;
   ReadPlantOptions read_options;
   SketchFlags sketch_flags;
@@ -267,6 +272,7 @@ int RunMesh(int argc, char** argv) {
   PlantModelOptions options;
   Status status =
       PlantModelOptionsFromSpecies(species, species_source, &options);
+  ApplyTextureFlags(texture_flags, f.output, &options);
   if (status.ok()) status = ApplyFlags(f, species, species_source, &options);
   if (!status.ok()) return Fail(kCommand, status);
 
