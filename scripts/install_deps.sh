@@ -9,6 +9,10 @@ PACKAGES=(
   libeigen3-dev libceres-dev libpcl-dev libflann-dev liblz4-dev libcgal-dev libembree-dev libtinygltf-dev
   libusb-1.0-0-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtinyxml2-dev clang-14 libclang-rt-14-dev python3 python3-numpy python3-scipy
+  libstb-dev
+  # Client checks of textured models (tests/apps/textured_clients_test.cc): Blender 3.4 imports the
+  # GLB/OBJ, headless Chromium renders the GLB with three.js.
+  blender chromium
 )
 # Node.js may come from outside Debian (with its own npm); only ask Debian for it when absent.
 command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
@@ -27,8 +31,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# glTF validator for the GLB checks in the tests (npm test tooling, kept in tools/node_modules).
-if [ ! -x tools/node_modules/.bin/gltf_validator ] && [ ! -f tools/node_modules/gltf-validator/package.json ]; then
-  echo "install_deps: installing npm gltf-validator"
+# glTF validator for the GLB checks in the tests (npm test tooling, kept in tools/node_modules);
+# three.js and playwright-core drive the headless-Chromium renders (tools/render_gltf.js).
+if [ ! -f tools/node_modules/gltf-validator/package.json ] || [ ! -f tools/node_modules/three/package.json ] ||
+   [ ! -f tools/node_modules/playwright-core/package.json ]; then
+  echo "install_deps: installing npm gltf-validator, three, playwright-core"
   (cd tools && npm install --no-audit --no-fund --silent >/dev/null)
 fi
