@@ -180,6 +180,14 @@ TEST(CanopyCommand, BadSpeciesNamesTheFieldAndWritesNothing) {
   apple.replace(apple.find(blossom), blossom.size(),
                 "\"" PLANTKIT_SOURCE_DIR
                 "/examples/data/flowers/apple_blossom.json\"");
+  // ... and its texture images too (relative to the species file).
+  const std::string textures = "\"apple_textures/";
+  for (size_t at = apple.find(textures); at != std::string::npos;
+       at = apple.find(textures, at + 1)) {
+    apple.replace(at, textures.size(),
+                  "\"" PLANTKIT_SOURCE_DIR
+                  "/examples/data/species/apple_textures/");
+  }
   struct Case {
     std::string from, to, field;
   };
