@@ -177,5 +177,17 @@ void ReportUnits(const ReadPlantSummary& summary) {
   }
 }
 
+void AddObjUpOption(CLI::App& app, SceneWriteOptions* options) {
+  app.add_option_function<std::string>(
+         "--up",
+         [options](const std::string& axis) {
+           FromString(axis, &options->obj_up);
+         },
+         "up axis of an .obj output: y (file x, y, z = plantkit x, z, -y; "
+         "what Blender and three.js import upright) or z (plantkit's frame) "
+         "[default: y]")
+      ->check(CLI::IsMember({"y", "z"}));
+}
+
 }  // namespace cli
 }  // namespace plantkit

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "plantkit/data_formats/scene_io.h"
 #include "plantkit/data_formats/species.h"
 #include "plantkit/data_formats/status.h"
 #include "plantkit/reconstruct/read_plant.h"
@@ -65,6 +66,10 @@ void AddUnitOptions(CLI::App& app, ReadPlantOptions* options);
 /// file declared none, and the line saying a --units option was overridden
 /// by the file's own declaration (stderr).
 void ReportUnits(const ReadPlantSummary& summary);
+
+/// --up y|z: the up axis of an OBJ output (Y by default, as Blender and
+/// three.js import it; z keeps plantkit's frame).
+void AddObjUpOption(CLI::App& app, SceneWriteOptions* options);
 
 }  // namespace cli
 }  // namespace plantkit

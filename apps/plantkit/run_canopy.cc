@@ -144,6 +144,8 @@ int RunCanopy(int argc, char** argv) {
   SketchFlags sketch_flags;
   AddSketchOptions(app, &read_options, &sketch_flags);
   int exit_code = kExitOk;
+  SceneWriteOptions write_options;
+  AddObjUpOption(app, &write_options);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
 
   const std::string ext = FileExtension(output);
@@ -197,7 +199,6 @@ int RunCanopy(int argc, char** argv) {
   scene.metadata["generator"] = "plantkit canopy";
   scene.metadata["source"] = std::filesystem::path(input).filename().string();
   scene.metadata["species"] = species.name;
-  SceneWriteOptions write_options;
   write_options.generator = "plantkit canopy";
   write_options.gpu_instancing = gpu_instancing;
   status = WriteScene(output, scene, write_options);

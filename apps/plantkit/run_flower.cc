@@ -62,6 +62,8 @@ int RunFlower(int argc, char** argv) {
                "petals and sepals without a back side");
   app.add_flag("--json", json_output, "print a JSON summary to stdout");
   int exit_code = kExitOk;
+  SceneWriteOptions write;
+  AddObjUpOption(app, &write);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
   if (input.empty() == formula.empty()) {
     return Fail(kCommand,
@@ -101,7 +103,6 @@ int RunFlower(int argc, char** argv) {
     return Fail(kCommand, Status(s.code(), (input.empty() ? "formula" : input) +
                                                ": " + s.message()));
   scene.metadata["generator"] = "plantkit flower";
-  SceneWriteOptions write;
   write.generator = "plantkit flower";
   s = WriteScene(output, scene, write);
   if (!s.ok()) return Fail(kCommand, s);

@@ -54,6 +54,8 @@ int RunInflorescence(int argc, char** argv) {
                "kept)");
   app.add_flag("--json", json_output, "print a JSON summary to stdout");
   int exit_code = kExitOk;
+  SceneWriteOptions write;
+  AddObjUpOption(app, &write);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
   if (list) {
     for (const std::string& name : inflorescence::InflorescencePresetNames()) {
@@ -112,7 +114,6 @@ int RunInflorescence(int argc, char** argv) {
                 Status(s.code(), (preset.empty() ? spec_path : preset) + ": " +
                                      s.message()));
   scene.metadata["generator"] = "plantkit inflorescence";
-  SceneWriteOptions write;
   write.generator = "plantkit inflorescence";
   write.gpu_instancing = gpu_instancing;
   s = WriteScene(output, scene, write);

@@ -251,6 +251,8 @@ int RunMesh(int argc, char** argv) {
   SketchFlags sketch_flags;
   AddSketchOptions(app, &read_options, &sketch_flags);
   AddUnitOptions(app, &read_options);
+  SceneWriteOptions write_options;
+  AddObjUpOption(app, &write_options);
   if (!ParseArgs(app, argc, argv, &exit_code)) return exit_code;
 
   const std::string ext = FileExtension(f.output);
@@ -311,7 +313,6 @@ int RunMesh(int argc, char** argv) {
       std::filesystem::path(f.input).filename().string();
   model.scene.metadata["species"] = species.name;
   model.scene.metadata["source_units"] = read_summary.units;
-  SceneWriteOptions write_options;
   // OBJ and PLY keep no scene metadata: the generator line records the units.
   write_options.generator = "plantkit mesh; input " + read_summary.units;
   status = WriteScene(f.output, model.scene, write_options);

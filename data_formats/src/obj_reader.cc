@@ -411,11 +411,38 @@ class ObjParser {
 
 }  // namespace
 
+namespace {
+
+// True when the comment block that opens `text` has plantkit's Y-up frame
+// line (what the OBJ writer writes by default).
+bool DeclaresPlantkitYUp(const std::string& text) {
+  static const string_view kLine = "# plantkit frame: metres, Y up";
+  size_t start = 0;
+  while (start < text.size() && text[start] == '#') {
+    if (string_view(text).substr(start, kLine.size()) == kLine) return true;
+    const size_t end = text.find('\n', start);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return false;
+}
+
+}  // namespace
+
 Status ParseObj(const std::string& text,
                 const std::string& source,
                 Scene* scene,
                 std::vector<std::string>* mtllibs) {
-  return ObjParser(source, scene).Parse(text, mtllibs);
+  Status status = ObjParser(source, scene).Parse(text, mtllibs);
+  if (!status.ok() || !DeclaresPlantkitYUp(text)) return status;
+  // File (x, y, z) with Y up is plantkit (x, -z, y).
+  for (SceneMesh& mesh : scene->meshes) {
+    for (Eigen::Vector3f& p : mesh.geometry.positions)
+      p = Eigen::Vector3f(p.x(), -p.z(), p.y());
+    for (Eigen::Vector3f& n : mesh.geometry.normals)
+      n = Eigen::Vector3f(n.x(), -n.z(), n.y());
+  }
+  return status;
 }
 
 Status ParseMtl(const std::string& text,

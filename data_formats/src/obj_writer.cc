@@ -1,4 +1,5 @@
-// Wavefront OBJ + MTL writer, plantkit frame (metres, Z up).
+// Wavefront OBJ + MTL writer: metres, Y up by default (plantkit x, z, -y) as
+// Blender and three.js import it, or plantkit's Z up (ObjUpAxis).
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -146,7 +147,14 @@ Status WriteObj(const std::string& path,
         std::string text;
         text.reserve(kFlushBytes + 4096);
         text += "# " + options.generator + "\n";
-        text += "# plantkit frame: metres, Z up\n";
+        // ReadScene recognizes this line and undoes the frame change.
+        const bool y_up = options.obj_up == ObjUpAxis::kY;
+        text += y_up ? "# plantkit frame: metres, Y up (x, z, -y)\n"
+                     : "# plantkit frame: metres, Z up\n";
+        // plantkit Z up -> Y up: (x, y, z) -> (x, z, -y).
+        const auto to_file = [y_up](const Eigen::Vector3f& p) {
+          return y_up ? Eigen::Vector3f(p.x(), p.z(), -p.y()) : p;
+        };
         // Georeferenced meshes: vertices are relative to this origin.
         const auto origin = scene.metadata.find("local_origin_m");
         if (origin != scene.metadata.end() &&
@@ -172,7 +180,8 @@ Status WriteObj(const std::string& path,
           const bool uvs = options.write_uvs && !mesh.uvs.empty();
           text +=
               "o " + OneLineName(node.name, "node_" + std::to_string(k)) + "\n";
-          for (const Eigen::Vector3f& p : mesh.positions) {
+          for (const Eigen::Vector3f& position : mesh.positions) {
+            const Eigen::Vector3f p = to_file(position);
             text += "v ";
             AppendFloat(p.x(), &text);
             text += ' ';
@@ -200,7 +209,7 @@ Status WriteObj(const std::string& path,
           }
           if (normals) {
             for (const Eigen::Vector3f& n : mesh.normals) {
-              const Eigen::Vector3f u = UnitNormal(n);
+              const Eigen::Vector3f u = to_file(UnitNormal(n));
               text += "vn ";
               AppendFloat(u.x(), &text);
               text += ' ';

@@ -1,6 +1,10 @@
 // PLY mesh writer: the scene merged into one mesh, plantkit frame (metres, Z
-// up). Vertex x y z [nx ny nz] [texture_u texture_v] as MeshLab (vcglib) and
-// VTK name them; face `list uchar uint vertex_indices`.
+// up). Vertex x y z [nx ny nz] [texture_u texture_v] [red green blue] as
+// MeshLab (vcglib), CloudCompare and VTK name them; face `list uchar uint
+// vertex_indices`.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
 #include <ostream>
 
@@ -33,7 +37,28 @@ void AppendLeFloat(float value, std::string* out) {
 Status WritePly(const std::string& path,
                 const Scene& scene,
                 const SceneWriteOptions& options) {
-  const TriangleMesh mesh = scene.Merged();
+  // Scene::Merged's order, with each vertex's material colour beside it.
+  TriangleMesh mesh;
+  std::vector<std::array<unsigned char, 3>> colors;
+  {
+    const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
+    for (size_t k = 0; k < scene.nodes.size(); ++k) {
+      if (scene.nodes[k].mesh < 0) continue;
+      mesh.Append(scene.WorldMesh(static_cast<int>(k), world));
+      if (!options.ply_vertex_colors) continue;
+      const int material = scene.MaterialOf(static_cast<int>(k));
+      const Eigen::Vector4f c = material >= 0
+                                    ? scene.materials[material].base_color
+                                    : Material().base_color;
+      std::array<unsigned char, 3> rgb;
+      for (int i = 0; i < 3; ++i) {
+        rgb[i] = static_cast<unsigned char>(
+            std::lround(255.0f * std::min(1.0f, std::max(0.0f, c[i]))));
+      }
+      colors.resize(mesh.positions.size(), rgb);
+    }
+  }
+  const bool rgb = options.ply_vertex_colors;
   const bool normals = options.write_normals && !mesh.normals.empty();
   const bool uvs = options.write_uvs && !mesh.uvs.empty();
   const bool binary = options.ply_encoding == PlyEncoding::kBinaryLittleEndian;
@@ -56,6 +81,11 @@ Status WritePly(const std::string& path,
           text += "property float nx\nproperty float ny\nproperty float nz\n";
         }
         if (uvs) text += "property float texture_u\nproperty float texture_v\n";
+        if (rgb) {
+          text +=
+              "property uchar red\nproperty uchar green\nproperty uchar "
+              "blue\n";
+        }
         text += "element face " + std::to_string(mesh.num_triangles()) + "\n";
         text += "property list uchar uint vertex_indices\nend_header\n";
         text.reserve(kFlushBytes + 256);
@@ -71,16 +101,26 @@ Status WritePly(const std::string& path,
           const Eigen::Vector3f& p = mesh.positions[i];
           value(p.x(), false);
           value(p.y(), false);
-          value(p.z(), !normals && !uvs);
+          value(p.z(), !normals && !uvs && !rgb);
           if (normals) {
             const Eigen::Vector3f n = UnitNormal(mesh.normals[i]);
             value(n.x(), false);
             value(n.y(), false);
-            value(n.z(), !uvs);
+            value(n.z(), !uvs && !rgb);
           }
           if (uvs) {
             value(mesh.uvs[i].x(), false);
-            value(mesh.uvs[i].y(), true);
+            value(mesh.uvs[i].y(), !rgb);
+          }
+          if (rgb) {
+            for (int c = 0; c < 3; ++c) {
+              if (binary) {
+                text += static_cast<char>(colors[i][c]);
+              } else {
+                AppendUint(colors[i][c], &text);
+                text += c == 2 ? '\n' : ' ';
+              }
+            }
           }
           if (text.size() > kFlushBytes) {
             out << text;

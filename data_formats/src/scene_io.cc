@@ -31,6 +31,18 @@ bool FromString(const std::string& text, GltfNodeLayout* layout) {
   return false;
 }
 
+const char* ToString(ObjUpAxis up) { return up == ObjUpAxis::kZ ? "z" : "y"; }
+
+bool FromString(const std::string& text, ObjUpAxis* up) {
+  for (ObjUpAxis u : {ObjUpAxis::kY, ObjUpAxis::kZ}) {
+    if (text == ToString(u)) {
+      *up = u;
+      return true;
+    }
+  }
+  return false;
+}
+
 const char* ToString(PlyEncoding encoding) {
   switch (encoding) {
     case PlyEncoding::kBinaryLittleEndian:

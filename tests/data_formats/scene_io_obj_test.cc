@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -29,6 +32,49 @@ int CountLines(const std::string& text, const std::string& prefix) {
     if (line.rfind(prefix, 0) == 0) ++n;
   }
   return n;
+}
+
+// Y up by default, as Blender's and three.js's OBJ import expect: plantkit
+// (x, y, z) is written (x, z, -y); ReadScene undoes it from the header line.
+// --up z (ObjUpAxis::kZ) keeps plantkit's frame.
+TEST(SceneIoObj, YUpByDefaultAndReadBackInPlantkitFrame) {
+  const std::string dir = TempDir("scene_io_obj_up");
+  const Scene scene = ThreeNodeScene();
+  ASSERT_TRUE(WriteScene(dir + "/y.obj", scene).ok());
+  const std::string y = ReadText(dir + "/y.obj");
+  EXPECT_NE(y.find("# plantkit frame: metres, Y up (x, z, -y)\n"),
+            std::string::npos);
+  // The trunk sheet is 2 m tall along plantkit +Z: file y up to 2, z = 0;
+  // its normal -Y becomes +Z.
+  float max_y = -1, max_abs_z = 0;
+  std::istringstream in(y);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("o ", 0) == 0 && line != "o axis_0") break;
+    float a, b, c;
+    if (std::sscanf(line.c_str(), "v %f %f %f", &a, &b, &c) == 3) {
+      max_y = std::max(max_y, b);
+      max_abs_z = std::max(max_abs_z, std::fabs(c));
+    }
+    if (line.rfind("vn ", 0) == 0) EXPECT_EQ(line, "vn 0 0 1");
+  }
+  EXPECT_FLOAT_EQ(max_y, 2.0f);
+  EXPECT_EQ(max_abs_z, 0.0f);
+  Scene back;
+  ASSERT_TRUE(ReadScene(dir + "/y.obj", &back).ok());
+  ExpectSameMesh(scene.Merged(), back.Merged(), 1e-6f);
+
+  SceneWriteOptions z_up;
+  z_up.obj_up = ObjUpAxis::kZ;
+  ASSERT_TRUE(WriteScene(dir + "/z.obj", scene, z_up).ok());
+  const std::string z = ReadText(dir + "/z.obj");
+  EXPECT_NE(z.find("# plantkit frame: metres, Z up\n"), std::string::npos);
+  EXPECT_NE(z.find("\nvn 0 -1 0\n"), std::string::npos);
+  ASSERT_TRUE(ReadScene(dir + "/z.obj", &back).ok());
+  ExpectSameMesh(scene.Merged(), back.Merged(), 1e-6f);
+  ObjUpAxis up;
+  EXPECT_TRUE(FromString("z", &up));
+  EXPECT_EQ(up, ObjUpAxis::kZ);
+  EXPECT_FALSE(FromString("x", &up));
 }
 
 TEST(SceneIoObj, WritesObjAndMtlWithIndependentCounts) {

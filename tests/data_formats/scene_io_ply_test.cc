@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <map>
 #include <fstream>
 #include <sstream>
 
@@ -37,13 +39,53 @@ TEST(SceneIoPly, BinaryLayoutIsWhatTheHeaderSays) {
   EXPECT_NE(header.find("property float texture_u\n"), std::string::npos);
   EXPECT_NE(header.find("property list uchar uint vertex_indices\n"),
             std::string::npos);
-  // 50 vertices of 8 floats, 60 faces of 1 + 3 * 4 bytes.
-  EXPECT_EQ(bytes.size() - (end + 11), 50u * 32 + 60u * 13);
-  // First vertex: the trunk origin (0, 0, 0), normal -Y.
+  EXPECT_NE(header.find("property uchar red\nproperty uchar green\n"
+                        "property uchar blue\n"),
+            std::string::npos);
+  // 50 vertices of 8 floats and 3 colour bytes, 60 faces of 1 + 3 * 4 bytes.
+  EXPECT_EQ(bytes.size() - (end + 11), 50u * 35 + 60u * 13);
+  // First vertex: the trunk origin (0, 0, 0), normal -Y, bark colour
+  // (0.4, 0.25, 0.1) * 255 rounded.
   float v[8];
   std::memcpy(v, bytes.data() + end + 11, sizeof(v));
   EXPECT_EQ(v[0], 0.0f);
   EXPECT_EQ(v[4], -1.0f);
+  const unsigned char* rgb =
+      reinterpret_cast<const unsigned char*>(bytes.data() + end + 11 + 32);
+  EXPECT_EQ(rgb[0], 102);
+  EXPECT_EQ(rgb[1], 64);
+  EXPECT_EQ(rgb[2], 26);
+}
+
+// Each vertex carries its node's material colour: the trunk's 35 vertices
+// bark, the leaf's 9 leaf green, the flower's 6 (no material) the default.
+TEST(SceneIoPly, VertexColoursFollowTheMaterials) {
+  const std::string dir = TempDir("scene_io_ply_colours");
+  const std::string path = dir + "/tree.ply";
+  SceneWriteOptions options;
+  options.ply_encoding = PlyEncoding::kAscii;
+  ASSERT_TRUE(WriteScene(path, ThreeNodeScene(), options).ok());
+  std::istringstream in(ReadBytes(path));
+  std::string line;
+  while (std::getline(in, line) && line != "end_header") {
+  }
+  std::map<std::string, int> count;
+  for (int i = 0; i < 50 && std::getline(in, line); ++i) {
+    std::istringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string t; fields >> t;) f.push_back(t);
+    ASSERT_EQ(f.size(), 11u) << line;  // x y z nx ny nz u v r g b
+    ++count[f[8] + " " + f[9] + " " + f[10]];
+  }
+  const Eigen::Vector4f d = Material().base_color;
+  const auto byte = [](float c) { return std::to_string(std::lround(255 * c)); };
+  EXPECT_EQ(count["102 64 26"], 35);
+  EXPECT_EQ(count["26 153 26"], 9);
+  EXPECT_EQ(count[byte(d[0]) + " " + byte(d[1]) + " " + byte(d[2])], 6);
+  // Off: today's layout without colour.
+  options.ply_vertex_colors = false;
+  ASSERT_TRUE(WriteScene(path, ThreeNodeScene(), options).ok());
+  EXPECT_EQ(ReadBytes(path).find("property uchar red"), std::string::npos);
 }
 
 TEST(SceneIoPly, BinaryAndAsciiRoundTrip) {

@@ -5,9 +5,11 @@
 //
 // Frames. plantkit is Z up, metres. glTF is Y up, metres: the glTF writer maps
 // a position or normal (x, y, z) to (x, z, -y) and the reader maps it back, so
-// a tree stands upright in three.js, Blender and the Khronos viewer. OBJ and
-// PLY have no declared up axis; they are written in the plantkit frame (Z up),
-// which is what CloudCompare and MeshLab users of plant scans expect.
+// a tree stands upright in three.js, Blender and the Khronos viewer. OBJ has
+// no declared up axis and its importers (Blender, three.js) read it Y up, so
+// it is written Y up the same way by default (SceneWriteOptions::obj_up) and
+// its header comment names the frame for ReadScene. PLY stays in the plantkit
+// frame (Z up), which CloudCompare and MeshLab users of plant scans expect.
 //
 // Texture coordinates. plantkit UVs have their origin at the bottom left of
 // the image (OpenGL, OBJ, PLY). glTF puts it at the top left, so the glTF
@@ -82,6 +84,17 @@ const char* ToString(PlyEncoding encoding);
 /// "binary_little_endian" or "ascii"; false on anything else.
 bool FromString(const std::string& text, PlyEncoding* encoding);
 
+/// The up axis of a written OBJ. OBJ has no frame of its own; Blender's and
+/// three.js's default OBJ import take +Y as up, so plantkit's +Z is written
+/// as +Y by default: file (x, y, z) = plantkit (x, z, -y), as in glTF.
+enum class ObjUpAxis {
+  kY,  ///< Y up (default; what Blender and three.js expect)
+  kZ,  ///< plantkit's own frame, Z up (CloudCompare, GIS tools)
+};
+const char* ToString(ObjUpAxis up);  ///< "y" or "z"
+/// "y" or "z"; false on anything else.
+bool FromString(const std::string& text, ObjUpAxis* up);
+
 struct SceneWriteOptions {
   /// glTF/GLB only.
   GltfNodeLayout gltf_layout = GltfNodeLayout::kNodePerSceneNode;
@@ -92,6 +105,13 @@ struct SceneWriteOptions {
   bool pretty_json = false;
   /// .ply only. Binary is what MeshLab and CloudCompare load fastest.
   PlyEncoding ply_encoding = PlyEncoding::kBinaryLittleEndian;
+  /// .ply only: per-vertex red green blue (uchar) from each node's material
+  /// (bark colour of its branch type, organ colours), which MeshLab and
+  /// CloudCompare show.
+  bool ply_vertex_colors = true;
+  /// .obj only; the file's header comment names the frame, which ReadScene
+  /// undoes.
+  ObjUpAxis obj_up = ObjUpAxis::kY;
   /// Write vertex normals / UVs when the meshes have them.
   bool write_normals = true;
   bool write_uvs = true;
