@@ -6,6 +6,7 @@
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/scene_io.h"
 #include "plantkit/data_formats/species.h"
+#include "plantkit/pipeline/canopy_model.h"
 #include "plantkit/pipeline/plant_model.h"
 #include "plantkit/reconstruct/read_plant.h"
 
@@ -13,6 +14,7 @@ namespace plantkit {
 namespace cli {
 
 Status DemoSketchStep(
+    bool textures,
     const std::function<std::string(const std::string&)>& staged,
     const std::function<std::string(const std::string&)>& out,
     std::ostream& log,
@@ -53,6 +55,37 @@ Status DemoSketchStep(
     return s;
   written->push_back(
       {out("sketch_tree.glb"), "branch mesh of the sketched tree"});
+
+  // The sketched skeleton dressed as a measured one is: the bundled apple's
+  // summer leaves and fruits, its axes segmented into internodes by the
+  // species' law so the leaves have nodes to grow on.
+  const std::string species_path = FindBundledData("species/apple.json");
+  if (species_path.empty()) {
+    log << "  sketch canopy: species/apple.json not found, skipped\n";
+    return Status::Ok();
+  }
+  Species apple;
+  if (!(s = ReadSpecies(species_path, &apple)).ok()) return s;
+  CanopyOptions canopy;
+  if (!(s = PlantModelOptionsFromSpecies(apple, "species/apple.json",
+                                         &canopy.plant))
+           .ok())
+    return s;
+  canopy.plant.textures = textures;
+  canopy.plant.progress = nullptr;
+  canopy.season = "summer";
+  canopy.species_source = "species/apple.json";
+  CanopyResult result;
+  if (!(s = BuildCanopy(tree, apple, canopy, &result)).ok()) return s;
+  result.model.scene.metadata["source"] = "young_apple_sketch.svg";
+  result.model.scene.metadata["species"] = apple.name;
+  if (!(s = WriteScene(staged(kDemoSketchCanopyOutput), result.model.scene))
+           .ok())
+    return s;
+  log << "  sketch canopy " << result.BriefReport() << "\n";
+  written->push_back({out(kDemoSketchCanopyOutput),
+                      "sketched tree with the apple's summer leaves and "
+                      "fruits"});
   return Status::Ok();
 }
 

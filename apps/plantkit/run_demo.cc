@@ -176,7 +176,8 @@ int RunDemo(int argc, char** argv) {
         "branches.glb", "branches.obj", "young_apple_internodes.json",
         "young_apple.glb", "cloud_skeleton.json", "cloud_cylinders.txt",
         "cloud_branches.glb", "sketch_tree.json", "sketch_tree.glb",
-        kDemoCanopyOutputs[0], kDemoCanopyOutputs[1]}) {
+        kDemoSketchCanopyOutput, kDemoCanopyOutputs[0],
+        kDemoCanopyOutputs[1]}) {
     std::string staged_path;
     s = staging.Stage(out(name), &staged_path, {{}, {input}});
     if (!s.ok()) return Fail("demo", s);
@@ -287,7 +288,8 @@ int RunDemo(int argc, char** argv) {
   if (!(s = DemoCloudStep(staged, out, std::cout, &written)).ok())
     return Fail("demo", s);
   // 6. The sketch path: strokes drawn in Inkscape to the same skeleton type.
-  if (!(s = DemoSketchStep(staged, out, std::cout, &written)).ok())
+  if (!(s = DemoSketchStep(!no_textures, staged, out, std::cout, &written))
+           .ok())
     return Fail("demo", s);
   if (!(s = staging.Commit()).ok()) return Fail("demo", s);
   std::cout << "\nWrote:\n";

@@ -48,6 +48,28 @@ TEST(Demo, WritesValidOutputsForTheBundledAppleTree) {
   ASSERT_TRUE(
       ReadPlant(dir + "/sketch_tree.json", ReadPlantOptions(), &sketched).ok());
   EXPECT_EQ(sketched.Axes().size(), 25u);
+  // ... and dressed by the canopy: leaves and fruits on it, every one within
+  // reach of the sketched skeleton (a petiole plus a blade from a node).
+  ASSERT_TRUE(std::filesystem::exists(dir + "/sketch_apple_summer.glb"));
+  EXPECT_EQ(ValidateGltf(dir + "/sketch_apple_summer.glb").exit_code, 0);
+  Scene dressed;
+  ASSERT_TRUE(ReadScene(dir + "/sketch_apple_summer.glb", &dressed).ok());
+  const std::vector<Eigen::Affine3d> world = dressed.WorldTransforms();
+  int leaves = 0, fruits = 0;
+  for (size_t k = 0; k < dressed.nodes.size(); ++k) {
+    const OrganType organ = dressed.nodes[k].organ;
+    if (organ != OrganType::kLeaf && organ != OrganType::kFruit) continue;
+    (organ == OrganType::kLeaf ? leaves : fruits) += 1;
+    // ReadScene gives plantkit's Z-up frame, the skeleton's.
+    const Eigen::Vector3d p = world[k].translation();
+    double nearest = 1e9;
+    for (int i = 0; i < static_cast<int>(sketched.size()); ++i)
+      nearest = std::min(nearest, (sketched.node(i).position - p).norm());
+    EXPECT_LT(nearest, 0.5) << dressed.nodes[k].name;
+  }
+  EXPECT_GT(leaves, 50) << run.output;
+  EXPECT_GT(fruits, 0) << run.output;
+  EXPECT_NE(run.output.find("sketch canopy "), std::string::npos);
 
   // The canopy step: the digitized tree in flower and in summer, organs
   // counted in the output, every GLB valid.
