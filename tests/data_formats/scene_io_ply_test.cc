@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <map>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "common/test_util.h"
@@ -78,7 +78,9 @@ TEST(SceneIoPly, VertexColoursFollowTheMaterials) {
     ++count[f[8] + " " + f[9] + " " + f[10]];
   }
   const Eigen::Vector4f d = Material().base_color;
-  const auto byte = [](float c) { return std::to_string(std::lround(255 * c)); };
+  const auto byte = [](float c) {
+    return std::to_string(std::lround(255 * c));
+  };
   EXPECT_EQ(count["102 64 26"], 35);
   EXPECT_EQ(count["26 153 26"], 9);
   EXPECT_EQ(count[byte(d[0]) + " " + byte(d[1]) + " " + byte(d[2])], 6);
