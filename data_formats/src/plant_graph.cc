@@ -38,7 +38,8 @@ bool FromString(const std::string& name, ValueSource* source) {
 namespace {
 constexpr PositionSource kPositionSources[] = {
     PositionSource::kMeasured, PositionSource::kInterpolated,
-    PositionSource::kExtrapolated, PositionSource::kDerived};
+    PositionSource::kExtrapolated, PositionSource::kDerived,
+    PositionSource::kUnplaced};
 }  // namespace
 
 const char* ToString(PositionSource source) {
@@ -51,6 +52,8 @@ const char* ToString(PositionSource source) {
       return "extrapolated";
     case PositionSource::kDerived:
       return "derived";
+    case PositionSource::kUnplaced:
+      return "unplaced";
   }
   return "measured";
 }
@@ -1067,7 +1070,8 @@ bool SameOrgan(const Organ& a, const Organ& b) {
 
 bool SameComplex(const PlantComplex& a, const PlantComplex& b) {
   return a.scale == b.scale && a.label == b.label && a.complex == b.complex &&
-         a.edge == b.edge && a.parent == b.parent && a.features == b.features;
+         a.edge == b.edge && a.parent == b.parent && a.position == b.position &&
+         a.radius == b.radius && a.features == b.features;
 }
 
 }  // namespace

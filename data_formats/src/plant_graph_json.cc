@@ -163,6 +163,8 @@ Status PlantGraphToJson(const PlantGraph& graph,
       j["complex"] = c.complex;
       j["edge"] = c.edge == EdgeType::kSuccessor ? "successor" : "branch";
       j["parent"] = c.parent;
+      if (c.position) j["position"] = Vec3(*c.position);
+      if (c.radius > 0.0) j["radius"] = c.radius;
       j["features"] = FeaturesJson(c.features);
       complexes.push_back(std::move(j));
     }
@@ -296,6 +298,19 @@ Status ParseComplexes(const json& doc, const Bad& bad, PlantGraph* out) {
     }
     if (c.contains("edge") && !GetEdge(c["edge"], &complex.edge))
       return bad(where + ".edge", "must be \"successor\" or \"branch\"");
+    if (c.contains("position")) {
+      Eigen::Vector3d p;
+      if (!GetVec3(c, "position", &p))
+        return bad(where + ".position", "must be an array of 3 finite numbers");
+      complex.position = p;
+    }
+    if (c.contains("radius")) {
+      const json& r = c["radius"];
+      if (!r.is_number() || !std::isfinite(r.get<double>()) ||
+          r.get<double>() < 0.0)
+        return bad(where + ".radius", "must be a finite number >= 0");
+      complex.radius = r.get<double>();
+    }
     std::string key;
     if (!GetFeatures(c, &complex.features, &key, &why))
       return bad(where + ".features" + key, why);

@@ -193,8 +193,9 @@ std::string PlantFromMtgSummary::BriefReport() const {
       << with_coordinates << " measured, " << interpolated << " interpolated, "
       << extrapolated << " extrapolated";
   if (from_branch_base > 0) out << ", " << from_branch_base << " branch_base";
-  if (collapsed > 0) out << ", " << collapsed << " collapsed";
-  out << "), " << axes << " axes, " << unplaced << " vertices left out";
+  if (collapsed > 0) out << ", " << collapsed << " unplaced kept";
+  out << "), " << axes << " axes, " << complexes << " complexes, " << unplaced
+      << " vertices left out";
   for (const auto& kv : unplaced_reasons) {
     out << " [" << kv.first << ": " << kv.second << "]";
   }
@@ -862,6 +863,41 @@ Status Builder::Build(PlantGraph* graph) {
   }
   summary_->placement.assign(1, MtgPlacement::kRoot);
   summary_->vertex_of_node.assign(1, -1);
+  // The coarser scales: every vertex of the plant above the node scale
+  // becomes a PlantComplex, so a writer can give the decomposition back.
+  // File order puts a vertex's complex and parent before it.
+  std::vector<int> complex_of(n, -1);
+  for (int v = 0; v < n; ++v) {
+    const MtgVertex& vertex = doc_.vertices[v];
+    if (!in_plant[v] || vertex.scale >= scale_) continue;
+    PlantComplex c;
+    c.scale = vertex.scale;
+    c.label = vertex.label;
+    c.complex = vertex.complex >= 0 ? complex_of[vertex.complex] : -1;
+    c.parent = vertex.parent >= 0 ? complex_of[vertex.parent] : -1;
+    c.edge = vertex.edge == MtgEdge::kBranch ? EdgeType::kBranch
+                                             : EdgeType::kSuccessor;
+    bool known_p = false, known_r = false;
+    Eigen::Vector3d p;
+    status = ReadPoint(v, &known_p, &p);
+    if (!status.ok()) return status;
+    if (known_p) c.position = p;
+    double r = 0.0;
+    status = ReadDiameter(v, &known_r, &r);
+    if (!status.ok()) return status;
+    if (known_r) c.radius = r;
+    for (const auto& kv : vertex.features) {
+      const bool is_point =
+          kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ";
+      // As for nodes, the diameter is `radius` (0 or less: not measured).
+      if ((is_point && known_p) || kv.first == summary_->diameter_feature) {
+        continue;
+      }
+      c.features[kv.first] = kv.second;
+    }
+    complex_of[v] = g.AddComplex(c);
+  }
+  summary_->complexes = static_cast<int>(g.complexes().size());
   std::vector<int> node_of(n, -1);
   std::vector<int> order_of(n, 0);
   std::vector<BranchType> type_of(n, BranchType::kTrunk);
@@ -919,12 +955,14 @@ Status Builder::Build(PlantGraph* graph) {
     type_of[v] = type;
     PlantNode& node = g.mutable_node(id);
     node.label = vertex.label;
+    if (vertex.complex >= 0) node.complex = complex_of[vertex.complex];
     switch (how_[v]) {
       case MtgPlacement::kInterpolated:
         node.position_source = PositionSource::kInterpolated;
         break;
       case MtgPlacement::kExtrapolated:
-        node.position_source = PositionSource::kExtrapolated;
+        node.position_source = collapsed_[v] ? PositionSource::kUnplaced
+                                             : PositionSource::kExtrapolated;
         break;
       default:
         node.position_source = PositionSource::kMeasured;

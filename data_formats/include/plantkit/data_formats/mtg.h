@@ -151,7 +151,18 @@ struct MtgWriteOptions {
 /// the graph (the base of the first internode) is the plant's XX YY ZZ and
 /// BottomDiameter, which PlantFrame uses as the origin of a component without a
 /// father. Branches borne by the root are further components of the plant
-/// without a father. Characters that cannot be written (TAB, CR, LF, '#') in
+/// without a father.
+///
+/// With complexes (PlantGraph::complexes(), e.g. read from a multiscale MTG)
+/// the plant is the scale-1 complex and its label, each complex class keeps
+/// its scale and the nodes are one scale below the finest complexes; a
+/// node's line is preceded by the lines of the complexes it starts ("+D94"
+/// then "^/E1", as OpenAlea reads "E35+D94/E1"), each with its XX YY ZZ,
+/// Diameter and features, and a complex without nodes is written after its
+/// parent or into its complex. When the complexes cannot be written (a node
+/// without one, two plants, a complex entered twice, labels that are not a
+/// class and an index) only the plant and its nodes are. Characters that
+/// cannot be written (TAB, CR, LF, '#') in
 /// feature names or values are replaced by '_' here; WriteMtg rejects them
 /// instead.
 std::string MtgToString(const PlantGraph& graph,

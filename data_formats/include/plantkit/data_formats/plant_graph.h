@@ -91,9 +91,12 @@ enum class PositionSource : unsigned char {
   kInterpolated,
   kExtrapolated,  ///< after the last measured point of its axis
   kDerived,       ///< made by an algorithm (segmentation, sketch, cloud)
+  /// No point on its whole axis (MTG: agraf's flowers): put at the axis base
+  /// only so the vertex and its topology are kept; not a position.
+  kUnplaced,
 };
 
-/// "measured", "interpolated", "extrapolated", "derived".
+/// "measured", "interpolated", "extrapolated", "derived", "unplaced".
 const char* ToString(PositionSource source);
 /// Inverse of ToString; false for an unknown name.
 bool FromString(const std::string& name, PositionSource* source);
@@ -142,7 +145,14 @@ struct PlantComplex {
   int complex = -1;   ///< index of its complex one scale up, -1 for none
   EdgeType edge = EdgeType::kSuccessor;  ///< edge to the previous entity
   int parent = -1;  ///< index of the entity it follows or is borne by
-  std::map<std::string, std::string> features;  ///< uninterpreted features
+  /// [m] Z up: the entity's own XX YY ZZ (the top of its last component, as
+  /// PlantFrame reads it), when the file gives them.
+  std::optional<Eigen::Vector3d> position;
+  /// [m] half the entity's own diameter feature; 0 when it has none.
+  double radius = 0.0;
+  /// Uninterpreted features (text as written; coordinates and the diameter
+  /// are in `position` and `radius`).
+  std::map<std::string, std::string> features;
 };
 
 // OrganType (the kinds of organ a node may bear): organ_type.h.

@@ -16,6 +16,13 @@
 // graph.Axes().size() (every '+' axis and the trunk, trunk order 0), as the
 // CLI's `info` counts them.
 //
+// The coarser scales: every vertex of the plant above the node scale (the
+// plant, axes, growth units ...) becomes a PlantComplex with its label, scale,
+// complex, parent and edge as the document has them, its XX YY ZZ and
+// diameter (converted like the nodes') and its other features as written;
+// each node names the complex its vertex is a component of. WriteMtg writes
+// them back, so `reconstruct X.mtg -o Y.mtg` keeps the decomposition.
+//
 // The root: the trunk's first component has no father, so, as PlantFrame
 // does, the root takes the XX YY ZZ of the nearest complex that has them
 // (agraf: U94 at 0,0,0); without one it is the origin (0,0,0) and the summary
@@ -107,7 +114,9 @@ struct PlantFromMtgOptions {
   /// Axes without any XX YY ZZ (agraf's flowers F, some short shoots) cannot
   /// be placed. false (default): they are left out, with what they bear, and
   /// counted in the summary; true: their nodes are put at their base point
-  /// (zero-length internodes) so the topology is kept.
+  /// (zero-length internodes), flagged PositionSource::kUnplaced, so the
+  /// vertices and their topology are kept (and a writer writes them back
+  /// without XX YY ZZ).
   bool keep_unplaced_axes = false;
   /// MTG classes whose entities are organs, not internodes (e.g. {"F",
   /// kFlower} for agraf's flowers, {"L", kLeaf}): such an entity becomes an
@@ -136,11 +145,16 @@ struct PlantFromMtgSummary {
   int from_branch_base = 0;   ///< placed at a borne unit's point (kBranchBase)
   int interpolated = 0;       ///< nodes placed by interpolation
   int extrapolated = 0;       ///< nodes placed by extrapolation
-  int collapsed = 0;          ///< nodes put at their base (keep_unplaced)
-  int parents_inferred = 0;   ///< vertices whose father came from a complex
-  int unplaced = 0;           ///< vertices at the scale left out
-  int organs = 0;             ///< entities of organ classes made organs
-  int unplaced_organs = 0;    ///< organ entities whose bearer was left out
+  /// Nodes of axes without any point kept at their base (keep_unplaced_axes),
+  /// flagged PositionSource::kUnplaced.
+  int collapsed = 0;
+  /// Vertices of the coarser scales kept as PlantComplex (agraf: P1 and 484
+  /// growth units U B W D).
+  int complexes = 0;
+  int parents_inferred = 0;  ///< vertices whose father came from a complex
+  int unplaced = 0;          ///< vertices at the scale left out
+  int organs = 0;            ///< entities of organ classes made organs
+  int unplaced_organs = 0;   ///< organ entities whose bearer was left out
   /// Why vertices were left out: reason -> count, e.g. "axis without
   /// coordinates" -> 23.
   std::map<std::string, int> unplaced_reasons;
