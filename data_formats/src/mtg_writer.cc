@@ -1,11 +1,15 @@
 // MTG FORM-A writer for a PlantGraph, laid out as OpenAlea's write_mtg does:
 // one entity per line, an axis in one column with '^<' continuations, its
-// branches one column to the right. Unlike write_mtg, the columns do not grow
-// with the branch order: of the children of a node, the one whose subtree
-// needs the most columns is written last, in the node's own column ('^<' or
-// '^+'), the others one column to the right. So a plant needs at most
-// log2(tips) + 1 topology columns and the file stays linear in the plant
-// (a branch order of 1000 used to pad every line with 1000 TABs).
+// branches one column to the right; an axis tip's biggest branch takes the
+// tip's column ('^+'). OpenAlea's reader needs that: it returns to a node
+// only after a '+' or '/' line one column right, never after a '<' one.
+// Where that would need more than kMaxOpenAleaColumns columns (deep orders of
+// axes going on after their branches), the columns do not grow with the
+// branch order: of the children of a node, the one whose subtree needs the
+// most columns is written last, in the node's own column ('^<' or '^+'), the
+// others one column to the right, so at most log2(tips) + 1 columns and the
+// file stays linear in the plant (a branch order of 1000 used to pad every
+// line with 1000 TABs); plantkit reads that layout, OpenAlea does not.
 //
 // Coarser scales (PlantGraph::complexes(): axes, growth units ...) are
 // written as OpenAlea reads them: a node that enters complexes is preceded
@@ -257,6 +261,9 @@ struct MultiscaleLayout {
   std::vector<int> entered_by;
   // Complexes no node enters, written after a node's line / a complex's.
   std::map<int, std::vector<int>> after_node, after_complex;
+  // An empty complex following the unit of an axis tip ("E2<U3", nothing
+  // after): written as that node's last line ('^<U3' in its column).
+  std::map<int, int> tail;
   std::vector<std::pair<std::string, int>> classes;  // symbol, scale
 };
 
@@ -345,7 +352,25 @@ MultiscaleLayout PlanMultiscale(const PlantGraph& graph,
     // from the line of the node entering it (that complex's first
     // component is written by then, so no cross-scale edge is pending on
     // it), or from its own line when nothing enters it or it is the plant.
-    if (x.parent >= 0) {
+    if (x.parent >= 0 && x.edge == EdgeType::kSuccessor &&
+        L.entered_by[x.parent] >= 0) {
+      // OpenAlea's reader never returns after a '<' line, so "<U3" goes
+      // where nothing follows: after the tip of its parent's nodes.
+      int t = L.entered_by[x.parent];
+      auto in_parent = [&](int k) {
+        int a = graph.node(k).complex;
+        while (a >= 0 && cx[a].scale > x.scale) a = cx[a].complex;
+        return a == x.parent;
+      };
+      while (graph.Successor(t) >= 0 && in_parent(graph.Successor(t))) {
+        t = graph.Successor(t);
+      }
+      if (graph.Successor(t) < 0 && !L.tail.count(t)) {
+        L.tail[t] = c;
+      } else {
+        L.after_complex[x.parent].push_back(c);
+      }
+    } else if (x.parent >= 0) {
       L.after_complex[x.parent].push_back(c);
     } else if (x.complex != L.plant && L.entered_by[x.complex] >= 0) {
       L.after_node[L.entered_by[x.complex]].push_back(c);
@@ -524,28 +549,54 @@ std::string MtgToString(const PlantGraph& graph,
   out << "\nFEATURES:\nNAME\tTYPE\n";
   for (const auto& f : features) out << f.first << "\t" << f.second << "\n";
 
-  // Topology columns each subtree needs (see the file comment), bottom-up:
-  // PlantGraph order has parents before children.
-  std::vector<int> need(n, 1);
-  std::vector<int> last_child(n, -1);  // the child written in the same column
+  // Topology columns each subtree needs, bottom-up (PlantGraph order has
+  // parents before children), in two layouts. OpenAlea's reader returns to
+  // a node only after a '+' or '/' line one column right (it brackets
+  // those, never a '<' line), so its layout writes a successor last in the
+  // node's column and the branches one column right; only a node without
+  // successor puts its biggest branch in its column ('^+'). That needs as
+  // many columns as the orders of axes that go on after a branch; past
+  // kMaxOpenAleaColumns the compact layout (the child needing the most
+  // columns takes the node's column, see the file comment) keeps the file
+  // linear. plantkit reads both.
+  constexpr int kMaxOpenAleaColumns = 48;
+  std::vector<int> need_oa(n, 1), need_compact(n, 1);
+  std::vector<int> in_column_oa(n, -1), in_column_compact(n, -1);
   for (int k = n - 1; k >= 0; --k) {
     const int successor = graph.Successor(k);
-    int best = -1;
-    for (int c : graph.Children(k)) {
-      // Ties go to the successor: the usual layout (axis in one column).
-      if (best < 0 || need[c] > need[best] ||
-          (need[c] == need[best] && c == successor)) {
-        best = c;
+    const bool has_tail = multiscale && ms.tail.count(k) > 0;
+    const std::vector<int> children = graph.Children(k);
+    auto layout = [&](const std::vector<int>& need, bool successor_last,
+                      int* in_column) {
+      int best = -1;
+      if (!has_tail) {
+        if (successor_last && successor >= 0) {
+          best = successor;
+        } else {
+          for (int c : children) {
+            // Ties go to the successor: the axis in one column.
+            if (best < 0 || need[c] > need[best] ||
+                (need[c] == need[best] && c == successor)) {
+              best = c;
+            }
+          }
+        }
       }
-    }
-    if (best < 0) continue;
-    last_child[k] = best;
-    int d = need[best];
-    for (int c : graph.Children(k)) {
-      if (c != best) d = std::max(d, need[c] + 1);
-    }
-    need[k] = std::max(1, d);
+      *in_column = best;
+      int d = best >= 0 ? need[best] : 1;
+      for (int c : children) {
+        if (c != best) d = std::max(d, need[c] + 1);
+      }
+      return d;
+    };
+    need_oa[k] = layout(need_oa, true, &in_column_oa[k]);
+    need_compact[k] = layout(need_compact, false, &in_column_compact[k]);
   }
+  const std::vector<int> root_children = graph.Children(0);
+  int columns_oa = 1;
+  for (int c : root_children) columns_oa = std::max(columns_oa, need_oa[c]);
+  const std::vector<int>& last_child =
+      columns_oa <= kMaxOpenAleaColumns ? in_column_oa : in_column_compact;
 
   // The rows, depth first: a node's line (after the complexes it enters),
   // its organs and the empty complexes anchored on it, then the whole of
@@ -556,7 +607,9 @@ std::string MtgToString(const PlantGraph& graph,
   std::map<OrganType, int> organ_count;
   // Empty complexes: a successor in its parent's column ('^<', written
   // last), the others one column right.
-  auto add_empty_complexes = [&](int column, const std::vector<int>& first) {
+  // `prefix` (if not empty) replaces the relation of the first ones.
+  auto add_empty_complexes = [&](int column, const std::vector<int>& first,
+                                 const std::string& prefix = std::string()) {
     struct E {
       int complex;
       int column;
@@ -570,7 +623,8 @@ std::string MtgToString(const PlantGraph& graph,
       return caret ? "^" + r : r;
     };
     for (auto it = first.rbegin(); it != first.rend(); ++it) {
-      stack.push_back({*it, column + 1, relation(*it, false)});
+      stack.push_back(
+          {*it, column + 1, prefix.empty() ? relation(*it, false) : prefix});
     }
     while (!stack.empty()) {
       const E e = stack.back();
@@ -634,19 +688,24 @@ std::string MtgToString(const PlantGraph& graph,
     std::string prefix;
   };
   std::vector<Item> stack;
-  const std::vector<int> root_children = graph.Children(0);
   for (auto it = root_children.rbegin(); it != root_children.rend(); ++it) {
     stack.push_back({*it, 0, "^/"});
   }
   while (!stack.empty()) {
     const Item item = stack.back();
     stack.pop_back();
+    if (item.node < 0) {  // a tail complex (see MultiscaleLayout::tail)
+      add_empty_complexes(item.column - 1, {-1 - item.node}, item.prefix);
+      continue;
+    }
     const int k = item.node;
     add_node_rows(item.column, item.prefix, k);
     const int successor = graph.Successor(k);
     auto relation = [&](int child) { return child == successor ? "<" : "+"; };
     // Popped last: the same column, continuing k with '^'.
-    if (last_child[k] >= 0) {
+    if (multiscale && ms.tail.count(k)) {
+      stack.push_back({-1 - ms.tail.at(k), item.column, "^<"});
+    } else if (last_child[k] >= 0) {
       stack.push_back({last_child[k], item.column,
                        std::string("^") + relation(last_child[k])});
     }

@@ -204,6 +204,10 @@ TEST(MtgMultiscaleTest, AgrafKeepsEveryVertexOfEveryScaleAndEveryFeature) {
   EXPECT_EQ(without_point_on_axis, 57);
   EXPECT_EQ(graph.size(), 1 + counts.at("E") + counts.at("F"));
 
+  // Kept in the build tree for a check with other readers (OpenAlea).
+  const std::string path =
+      testing::TempDir("mtg_multiscale_agraf") + "/agraf_rewritten.mtg";
+  ASSERT_TRUE(WriteMtg(path, graph).ok());
   const std::string text = MtgToString(graph);
   MtgDocument back;
   status = ParseMtg(text, "agraf_written.mtg", &back);
@@ -223,16 +227,27 @@ TEST(MtgMultiscaleTest, AgrafKeepsEveryVertexOfEveryScaleAndEveryFeature) {
   EXPECT_EQ(diff.position_source_counts["unplaced"], 57);
   EXPECT_EQ(diff.position_source_counts["interpolated"], summary.interpolated);
   EXPECT_EQ(diff.position_source_counts["extrapolated"], summary.extrapolated);
+  // OpenAlea's reader brackets only '+' and '/' lines opened one column
+  // right and never returns after a '<' one: every '<' continues its column
+  // ('^<').
+  int bare_successor_lines = 0;
+  for (size_t at = text.find("\nMTG:\n"); at != std::string::npos;
+       at = text.find('\n', at + 1)) {
+    size_t c = at + 1;
+    while (c < text.size() && text[c] == '\t') ++c;
+    bare_successor_lines += c < text.size() && text[c] == '<';
+  }
+  EXPECT_EQ(bare_successor_lines, 0);
   // Linear: one line per vertex, and few topology columns.
   const size_t lines = std::count(text.begin(), text.end(), '\n');
   EXPECT_LT(lines, doc.vertices.size() + 200);
   const MtgFeature* xx = back.FindFeature("XX");
   ASSERT_NE(xx, nullptr);
   EXPECT_LE(xx->column, 16);
-  std::cout << "[ INFO     ] agraf rewritten: " << back.vertices.size()
-            << " vertices, " << lines << " lines, " << xx->column
-            << " topology columns, " << text.size() << " bytes, "
-            << diff.compared << " feature values compared; "
+  std::cout << "[ INFO     ] agraf rewritten (" << path
+            << "): " << back.vertices.size() << " vertices, " << lines
+            << " lines, " << xx->column << " topology columns, " << text.size()
+            << " bytes, " << diff.compared << " feature values compared; "
             << summary.from_branch_base << " branch-base points, "
             << summary.interpolated << " interpolated, " << summary.extrapolated
             << " extrapolated, " << summary.collapsed << " unplaced\n";

@@ -86,6 +86,28 @@ TEST(MtgWriterLayoutTest, DeepBranchOrderDoesNotPadEveryLine) {
   EXPECT_NEAR(back.TotalLength(), g.TotalLength(), 1e-6 * g.TotalLength());
 }
 
+TEST(MtgWriterLayoutTest, DeepOrderOfAxesGoingOnAfterBranchesStaysLinear) {
+  // Each axis bears the next one and goes on after it: OpenAlea's layout
+  // (successor last in the column) would need one column per order, so the
+  // writer takes the compact one.
+  const int n = 3000;
+  PlantGraph g;
+  int last = g.AddRoot({0, 0, 0}, 0.01);
+  last = g.AddNode(last, EdgeType::kSuccessor, {0, 0, 0.01}, 0.0);
+  for (int i = 2; i < n; i += 2) {
+    g.AddNode(last, EdgeType::kSuccessor, {0.001 * i, 0.0, 0.002 * i}, 0.0);
+    last =
+        g.AddNode(last, EdgeType::kBranch, {0.001 * i, 0.001, 0.002 * i}, 0.0);
+  }
+  ASSERT_GT(g.MaxBranchOrder(), 1000);
+  const std::string text = MtgToString(g);
+  EXPECT_LT(text.size(), 120u * n) << text.size();
+  const PlantGraph back = ReadBack(text);
+  ASSERT_EQ(back.size(), g.size());
+  EXPECT_EQ(back.MaxBranchOrder(), g.MaxBranchOrder());
+  EXPECT_EQ(SortedPositions(back), SortedPositions(g));
+}
+
 TEST(MtgWriterLayoutTest, RandomPlantsReadBackWithTheSameTopology) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const PlantGraph g = RandomPlant(2000, seed);
