@@ -308,7 +308,7 @@ Status ParseComplexes(const json& doc, const Bad& bad, PlantGraph* out) {
       const json& r = c["radius"];
       if (!r.is_number() || !std::isfinite(r.get<double>()) ||
           r.get<double>() < 0.0)
-        return bad(where + ".radius", "must be a finite number >= 0");
+        return bad(where + ".radius", "must be a finite number >= 0 (m)");
       complex.radius = r.get<double>();
     }
     std::string key;

@@ -33,6 +33,8 @@ PlantGraph EditedPlant() {
   unit.label = "U1";
   unit.complex = p;
   unit.features["year"] = "1994";
+  unit.position = Eigen::Vector3d(0.01, -0.02, 0.3);  // its own XX YY ZZ
+  unit.radius = 0.0125;
   const int u = g.AddComplex(unit);
   for (int i = 0; i < g.size(); ++i) g.mutable_node(i).complex = u;
   Organ leaf;
@@ -146,6 +148,14 @@ TEST(PlantGraphJsonV2, BadVersion2FieldsNameTheField) {
       {R"({"format": "plantkit.plant_graph", "version": 2, "nodes": [
         {"id": 0, "position": [0,0,0], "parent": -1, "complex": 0}]})",
        "p.json: nodes[0].complex: 0 out of range (0 complexes)"},
+      {R"({"format": "plantkit.plant_graph", "version": 2, "nodes": [
+        {"id": 0, "position": [0,0,0], "parent": -1}],
+        "complexes": [{"scale": 1, "label": "P1", "radius": -2}]})",
+       "p.json: complexes[0].radius: must be a finite number >= 0 (m)"},
+      {R"({"format": "plantkit.plant_graph", "version": 2, "nodes": [
+        {"id": 0, "position": [0,0,0], "parent": -1}],
+        "complexes": [{"scale": 1, "label": "P1", "position": [0, 1]}]})",
+       "p.json: complexes[0].position: must be an array of 3 finite numbers"},
   };
   for (const Case& c : cases) {
     PlantGraph g;
