@@ -47,6 +47,7 @@ int RunReconstruct(int argc, char** argv) {
   SketchFlags sketch_flags;
   std::string radii;
   std::string species_path;
+  std::string unplaced;
   app.add_option("INPUT", input, "plant file: " + ReadPlantExtensions())
       ->required();
   app.add_option("-o,--output", output, "output file: .json, .mtg or .ply")
@@ -90,6 +91,13 @@ int RunReconstruct(int argc, char** argv) {
   app.add_flag("--no-keep-branch-nodes", no_keep_branch_nodes,
                "allometric: re-attach branches to the nearest new node "
                "instead of keeping their original insertion nodes");
+  app.add_option("--unplaced", unplaced,
+                 "MTG vertices on axes without any XX YY ZZ (agraf: 23 "
+                 "flowers, 34 internodes): keep (at their axis base, flagged "
+                 "unplaced; an .mtg output writes them without coordinates) "
+                 "or drop (left out and counted in one line) [default: keep "
+                 "for an .mtg output, drop otherwise]")
+      ->check(CLI::IsMember({"keep", "drop"}));
   app.add_flag("--ply-binary", ply_binary,
                "write PLY as binary_little_endian (default ascii)");
   app.add_flag("--json", json_output, "print a JSON summary to stdout");
@@ -126,6 +134,10 @@ int RunReconstruct(int argc, char** argv) {
                               output + ": unknown output extension (expected "
                                        ".json, .mtg or .ply)"));
   }
+  // An MTG output keeps every vertex (those without a place get no XX YY
+  // ZZ); a mesh-bound output would get zero-length axes, so drops them.
+  read_options.mtg.keep_unplaced_axes =
+      unplaced.empty() ? out_ext == "mtg" : unplaced == "keep";
   Status organ_status =
       ParseOrganClasses(organ_class_specs, &read_options.mtg.organ_classes);
   if (!organ_status.ok()) return Fail(kCommand, organ_status);
@@ -142,6 +154,7 @@ int RunReconstruct(int argc, char** argv) {
   if (!status.ok()) return Fail(kCommand, status);
   ReportUnits(read_summary);
   const int read_nodes = graph.size();
+  const size_t complexes_read = graph.complexes().size();
 
   InternodeSegmentationSummary seg_summary;
   const bool segmented = segment != "none";
@@ -183,6 +196,25 @@ int RunReconstruct(int argc, char** argv) {
   if (!status.ok()) return Fail(kCommand, status);
 
   // After the output: a failure above stays one line.
+  if (out_ext == "mtg" && complexes_read > 0) {
+    // Coarser MTG scales that cannot be written are said, not lost quietly.
+    const std::string why = graph.complexes().empty()
+                                ? "--segment builds new nodes without them"
+                                : MtgComplexesNotWritten(graph);
+    if (!why.empty()) {
+      std::cerr << "plantkit reconstruct: " << output << ": the "
+                << complexes_read
+                << " MTG complexes (coarser scales) are not written: " << why
+                << "; only the plant and its nodes are\n";
+    }
+  }
+  if (read_summary.mtg.collapsed > 0) {
+    std::cerr << "plantkit reconstruct: " << input << ": "
+              << read_summary.mtg.collapsed
+              << " MTG vertices on axes without XX YY ZZ kept unplaced (at "
+                 "their axis base, PositionSource unplaced; --unplaced drop "
+                 "leaves them out)\n";
+  }
   if (read_summary.mtg.unplaced > 0) {
     std::cerr << "plantkit reconstruct: " << input << ": "
               << read_summary.mtg.unplaced << " MTG vertices without a place "
@@ -241,6 +273,8 @@ int RunReconstruct(int argc, char** argv) {
     }
     if (read_summary.format == "mtg") {
       j["mtg_unplaced"] = read_summary.mtg.unplaced;
+      j["mtg_unplaced_kept"] = read_summary.mtg.collapsed;
+      j["mtg_complexes"] = read_summary.mtg.complexes;
       j["mtg_unplaced_reasons"] = read_summary.mtg.unplaced_reasons;
     }
     if (segmented) {

@@ -837,6 +837,29 @@ std::string MtgToString(const PlantGraph& graph,
   return out.str();
 }
 
+std::string MtgComplexesNotWritten(const PlantGraph& graph,
+                                   const MtgWriteOptions& options) {
+  if (graph.complexes().empty() || graph.empty()) return "";
+  // The node classes as MtgToString names them.
+  std::vector<std::string> classes;
+  std::string plant_symbol = options.plant_symbol;
+  for (const PlantComplex& c : graph.complexes()) {
+    if (c.scale == 1) plant_symbol = LabelSymbol(c.label);
+  }
+  for (int k = 1; k < graph.size(); ++k) {
+    std::string s;
+    int idx = 0;
+    if (!SplitLabel(graph.node(k).label, &s, &idx) || s == plant_symbol) {
+      s = options.node_symbol;
+    }
+    if (std::find(classes.begin(), classes.end(), s) == classes.end()) {
+      classes.push_back(s);
+    }
+  }
+  const MultiscaleLayout layout = PlanMultiscale(graph, classes);
+  return layout.ok ? "" : layout.why;
+}
+
 Status WriteMtg(const std::string& path,
                 const PlantGraph& graph,
                 const MtgWriteOptions& options) {

@@ -3,11 +3,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "common/test_util.h"
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/mtg.h"
 #include "plantkit/data_formats/plant_graph_json.h"
 #include "plantkit/data_formats/ply_skeleton.h"
 
@@ -94,6 +96,70 @@ TEST(ReconstructCommand, DigitizerToMtgAndBack) {
   ASSERT_TRUE(ReadPlantGraphJson(dir + "/direct.json", &direct).ok());
   // mm with 4 decimals in the MTG: well under a micrometre per internode.
   EXPECT_NEAR(g.TotalLength(), direct.TotalLength(), 1e-5);
+}
+
+std::map<std::string, int> CountBySymbol(const MtgDocument& doc) {
+  std::map<std::string, int> counts;
+  for (const MtgVertex& v : doc.vertices) ++counts[v.symbol];
+  return counts;
+}
+
+TEST(ReconstructCommand, MtgToMtgKeepsEveryScaleAndSaysWhatItKept) {
+  // agraf -> MTG -> agraf again: the class counts of every scale, counted
+  // in the original by the reader, survive both rewrites.
+  const std::string dir = testing::TempDir("reconstruct_mtg_scales");
+  const std::string agraf = testing::DataPath("mtg/agraf.mtg");
+  MtgDocument original;
+  ASSERT_TRUE(ReadMtg(agraf, &original).ok());
+  const std::map<std::string, int> counts = CountBySymbol(original);
+  EXPECT_EQ(counts.at("U") + counts.at("B") + counts.at("W") + counts.at("D"),
+            484);
+  CommandResult r = RunCommand(Plantkit() + " reconstruct '" + agraf + "' -o " +
+                               dir + "/a.mtg --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("57 MTG vertices on axes without XX YY ZZ kept "
+                          "unplaced"),
+            std::string::npos)
+      << r.output;
+  MtgDocument once;
+  ASSERT_TRUE(ReadMtg(dir + "/a.mtg", &once).ok());
+  EXPECT_EQ(CountBySymbol(once), counts);
+  r = RunCommand(Plantkit() + " reconstruct " + dir + "/a.mtg -o " + dir +
+                 "/b.mtg");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  MtgDocument twice;
+  ASSERT_TRUE(ReadMtg(dir + "/b.mtg", &twice).ok());
+  EXPECT_EQ(CountBySymbol(twice), counts);
+  // The second rewrite is the first one again.
+  EXPECT_EQ(Slurp(dir + "/b.mtg"), Slurp(dir + "/a.mtg"));
+
+  // To a mesh-bound output they are left out, counted in one line.
+  r = RunCommand(Plantkit() + " reconstruct '" + agraf + "' -o " + dir +
+                 "/a.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("57 MTG vertices without a place left out"),
+            std::string::npos)
+      << r.output;
+  r = RunCommand(Plantkit() + " reconstruct '" + agraf + "' -o " + dir +
+                 "/c.mtg --unplaced drop");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  MtgDocument dropped;
+  ASSERT_TRUE(ReadMtg(dir + "/c.mtg", &dropped).ok());
+  std::map<std::string, int> less = CountBySymbol(dropped);
+  EXPECT_EQ(less["F"], 0);
+  EXPECT_EQ(less["E"], counts.at("E") - 34);
+  EXPECT_EQ(less["U"], counts.at("U"));  // the complexes stay
+  // A segmentation makes new nodes without complexes: said in one line.
+  r = RunCommand(Plantkit() + " reconstruct '" + agraf + "' -o " + dir +
+                 "/s.mtg --segment equal --internode-length 0.05");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("the 485 MTG complexes (coarser scales) are not "
+                          "written: --segment builds new nodes without them"),
+            std::string::npos)
+      << r.output;
+  r = RunCommand(Plantkit() + " reconstruct '" + agraf + "' -o " + dir +
+                 "/d.mtg --unplaced maybe");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
 TEST(ReconstructCommand, BadLineExitsTwoWithOneLineAndNoOutput) {

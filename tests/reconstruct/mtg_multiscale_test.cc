@@ -431,8 +431,10 @@ TEST(MtgMultiscaleTest, ComplexesThatCannotBeWrittenFallBackToOneScale) {
   ASSERT_TRUE(ParseMtg(text, "f.mtg", &back).ok()) << text;
   EXPECT_EQ(back.vertices.size(), 3u);
   EXPECT_EQ(back.FindClass("U"), nullptr);
+  EXPECT_EQ(MtgComplexesNotWritten(g), "node 2 has no complex of scale 2");
   // With every node in the unit it is written.
   g.mutable_node(2).complex = g.mutable_node(a).complex;
+  EXPECT_EQ(MtgComplexesNotWritten(g), "");
   ASSERT_TRUE(ParseMtg(MtgToString(g), "f.mtg", &back).ok());
   ASSERT_EQ(back.vertices.size(), 4u);
   EXPECT_EQ(back.vertices[1].label, "U1");

@@ -168,6 +168,12 @@ struct MtgWriteOptions {
 std::string MtgToString(const PlantGraph& graph,
                         const MtgWriteOptions& options = MtgWriteOptions());
 
+/// Why MtgToString leaves the graph's complexes out (e.g. "node 12 has no
+/// complex of scale 2"); empty when they are written or there are none.
+std::string MtgComplexesNotWritten(
+    const PlantGraph& graph,
+    const MtgWriteOptions& options = MtgWriteOptions());
+
 /// Writes MtgToString(graph, options) to `path` all or nothing
 /// (WriteFileAtomically). InvalidInput for bad options, an empty graph, an
 /// invalid graph, or feature names/values that cannot be written.
