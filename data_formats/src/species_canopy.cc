@@ -107,7 +107,8 @@ Status ParseTemplate(const json& v,
   PK_RETURN_IF_ERROR(
       Choice(&r, "stage", {"tender", "mature", "old"}, &t->stage));
   PK_RETURN_IF_ERROR(Choice(
-      &r, "shape", {"file", "leaf", "bud", "fruit", "flower"}, &t->shape));
+      &r, "shape", {"file", "leaf", "bud", "fruit", "flower", "inflorescence"},
+      &t->shape));
   PK_RETURN_IF_ERROR(r.String("file", &t->file));
   if (t->shape == "file" && t->file.empty())
     return r.Bad("file",
@@ -117,6 +118,14 @@ Status ParseTemplate(const json& v,
                              "\" (set \"shape\": \"file\")");
   PK_RETURN_IF_ERROR(Positive(&r, "file_scale", 1e6, "", &t->file_scale));
   PK_RETURN_IF_ERROR(r.String("texture", &t->texture));
+  PK_RETURN_IF_ERROR(r.String("inflorescence", &t->inflorescence));
+  if (t->shape == "inflorescence" && t->inflorescence.empty())
+    return r.Bad("inflorescence",
+                 "missing (shape \"inflorescence\" needs a spec JSON or a "
+                 "preset name)");
+  if (t->shape != "inflorescence" && !t->inflorescence.empty())
+    return r.Bad("inflorescence", "given with shape \"" + t->shape +
+                                      "\" (set \"shape\": \"inflorescence\")");
   PK_RETURN_IF_ERROR(Color(&r, "color", &t->color));
   PK_RETURN_IF_ERROR(Positive(&r, "length", 100.0, "m", &t->length));
   PK_RETURN_IF_ERROR(
@@ -364,6 +373,7 @@ void CanopyToJson(const CanopySpec& c, json* doc) {
       j["file_scale"] = t.file_scale;
     }
     if (!t.texture.empty()) j["texture"] = t.texture;
+    if (t.shape == "inflorescence") j["inflorescence"] = t.inflorescence;
     j["color"] = {t.color[0], t.color[1], t.color[2], t.color[3]};
     j["length"] = t.length;
     if (t.shape == "leaf") {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -118,7 +119,15 @@ TEST(CanopyModel, OneMeshPerTemplateValidGlbAndExpandedObj) {
   for (const auto& [k, v] : r.counts) organs += v;
   EXPECT_EQ(organ_nodes, organs);
   for (const auto& [t, m] : meshes_of_template) EXPECT_EQ(m.size(), 1u) << t;
-  EXPECT_EQ(r.scene.pool_meshes, static_cast<int>(meshes_of_template.size()));
+  // One pool mesh per template used, or per part of a multi-part one (the
+  // flower cluster: one per material).
+  int pool = 0;
+  for (const auto& [name, m] : meshes_of_template) {
+    for (const canopy::OrganTemplate& t : r.templates)
+      if (t.name == name) pool += std::max<int>(1, t.parts.size());
+  }
+  EXPECT_EQ(r.scene.pool_meshes, pool);
+  EXPECT_GT(pool, static_cast<int>(meshes_of_template.size()));
 
   const std::string dir = testing::TempDir("canopy_model_glb");
   const std::string glb = dir + "/flowering.glb";

@@ -43,6 +43,37 @@ TriangleMesh TemplateWithPetiole(const OrganTemplate& templ,
   return out;
 }
 
+std::vector<OrganPart> TemplatePartsWithPetiole(const OrganTemplate& templ,
+                                                double length_ratio,
+                                                double radius_ratio) {
+  std::vector<OrganPart> parts = templ.parts;
+  if (parts.empty()) {
+    OrganPart whole;
+    whole.name = templ.name;
+    whole.mesh = TemplateWithPetiole(templ, length_ratio, radius_ratio);
+    whole.color = templ.color;
+    parts.push_back(std::move(whole));
+    return parts;
+  }
+  if (!(length_ratio > 0)) return parts;
+  const double lp = templ.length / length_ratio;
+  const double width = templ.width > 0 ? templ.width : templ.length;
+  // The petiole (a flower's pedicel) is green like the receptacle or the
+  // stems when the template has one.
+  Eigen::Vector4f color = templ.color;
+  for (const OrganPart& part : parts)
+    if (part.name == "receptacle" || part.name == "stem") color = part.color;
+  for (OrganPart& part : parts)
+    for (Eigen::Vector3f& p : part.mesh.positions)
+      p.x() += static_cast<float>(lp);
+  OrganPart petiole;
+  petiole.name = "petiole";
+  petiole.mesh = PetioleMesh(lp, 0.5 * width / radius_ratio);
+  petiole.color = color;
+  parts.push_back(std::move(petiole));
+  return parts;
+}
+
 Status AddOrgansToScene(const CanopySpec& canopy,
                         const std::vector<OrganTemplate>& templates,
                         const std::vector<PlacedOrgan>& organs,
@@ -74,8 +105,13 @@ Status AddOrgansToScene(const CanopySpec& canopy,
     }
     return group;
   };
-  // One pool mesh per (template, petiole length ratio, radius ratio).
-  std::map<std::tuple<int, double, double>, int> pool;
+  // Pool meshes per (template, petiole length ratio, radius ratio): one, or
+  // one per part of a multi-part template.
+  struct Pooled {
+    std::vector<int> meshes;
+    std::vector<std::string> parts;  // part names, "" for a single mesh
+  };
+  std::map<std::tuple<int, double, double>, Pooled> pool;
   std::map<std::string, int> counters;
   for (const PlacedOrgan& o : organs) {
     if (o.templ < 0 || o.templ >= static_cast<int>(templates.size()) ||
@@ -89,18 +125,34 @@ Status AddOrgansToScene(const CanopySpec& canopy,
                                      rule.petiole_radius_ratio);
     auto found = pool.find(key);
     if (found == pool.end()) {
-      const int material = scene->FindOrAddMaterial("organ_" + t.name, t.color);
       std::string name = t.name;
       int variants = 0;
       for (const auto& [k, v] : pool) variants += std::get<0>(k) == o.templ;
       if (variants > 0) name += "_" + std::to_string(variants);
-      const int mesh =
-          scene->AddMesh(TemplateWithPetiole(t, rule.petiole_length_ratio,
-                                             rule.petiole_radius_ratio),
-                         material, name);
-      found = pool.emplace(key, mesh).first;
-      ++sum.pool_meshes;
-      sum.stored_triangles += scene->meshes[mesh].geometry.num_triangles();
+      Pooled entry;
+      if (t.parts.empty()) {
+        const int material =
+            scene->FindOrAddMaterial("organ_" + t.name, t.color);
+        entry.parts.push_back("");
+        entry.meshes.push_back(
+            scene->AddMesh(TemplateWithPetiole(t, rule.petiole_length_ratio,
+                                               rule.petiole_radius_ratio),
+                           material, name));
+      } else {
+        for (OrganPart& part : TemplatePartsWithPetiole(
+                 t, rule.petiole_length_ratio, rule.petiole_radius_ratio)) {
+          const int material = scene->FindOrAddMaterial(
+              "organ_" + t.name + "/" + part.name, part.color);
+          entry.meshes.push_back(scene->AddMesh(std::move(part.mesh), material,
+                                                name + "/" + part.name));
+          entry.parts.push_back(part.name);
+        }
+      }
+      for (int mesh : entry.meshes) {
+        ++sum.pool_meshes;
+        sum.stored_triangles += scene->meshes[mesh].geometry.num_triangles();
+      }
+      found = pool.emplace(key, std::move(entry)).first;
     }
     SceneNode n;
     n.name = o.organ + "_" + std::to_string(counters[o.organ]++);
@@ -113,7 +165,8 @@ Status AddOrgansToScene(const CanopySpec& canopy,
     n.transform.rotation.coeffs() =
         Round(o.orientation.normalized().coeffs(), 1e-7);
     n.transform.scale = Round(o.scale, 1e-6);
-    n.mesh = found->second;
+    const std::vector<int>& meshes = found->second.meshes;
+    n.mesh = meshes[0];
     OrganType type = OrganType::kOther;
     if (!FromString(o.organ, &type) || type == OrganType::kNone ||
         type == OrganType::kBranch) {
@@ -123,6 +176,7 @@ Status AddOrgansToScene(const CanopySpec& canopy,
     if (type == OrganType::kOther) n.string_metadata["organ"] = o.organ;
     n.string_metadata["template"] = t.name;
     if (!t.stage.empty()) n.string_metadata["stage"] = t.stage;
+    if (t.flowers > 0) n.number_metadata["flowers"] = t.flowers;
     n.number_metadata["rank"] = o.rank;
     n.number_metadata["axis"] = o.axis;
     n.number_metadata["inclination_deg"] = RoundTo(o.inclination_deg, 1e-2);
@@ -136,8 +190,19 @@ Status AddOrgansToScene(const CanopySpec& canopy,
     } else {
       n.number_metadata["branch_inclination_deg"] = axis_inclination;
     }
-    sum.expanded_triangles += scene->meshes[n.mesh].geometry.num_triangles();
-    scene->AddNode(std::move(n));
+    const std::string node_name = n.name;
+    const int organ_node = scene->AddNode(std::move(n));
+    // Further parts: children drawn in the organ's frame, untagged so an
+    // organ counts once (one short node per part, no transform).
+    for (size_t k = 1; k < meshes.size(); ++k) {
+      SceneNode part;
+      part.name = node_name + "/" + found->second.parts[k];
+      part.parent = organ_node;
+      part.mesh = meshes[k];
+      scene->AddNode(std::move(part));
+    }
+    for (int mesh : meshes)
+      sum.expanded_triangles += scene->meshes[mesh].geometry.num_triangles();
     ++sum.organ_nodes;
   }
   if (summary) *summary = sum;

@@ -2,11 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <stdexcept>
 
 #include "plantkit/data_formats/scene.h"
 #include "plantkit/data_formats/scene_io.h"
 #include "plantkit/modeling/flower/flower_description.h"
 #include "plantkit/modeling/flower/flower_model.h"
+#include "plantkit/modeling/inflorescence/inflorescence_model.h"
+#include "plantkit/modeling/inflorescence/inflorescence_pattern.h"
+#include "plantkit/modeling/inflorescence/inflorescence_spec.h"
 
 namespace plantkit {
 namespace canopy {
@@ -63,49 +68,191 @@ Status Bad(const std::string& source,
                               std::to_string(index) + "/" + key + ": " + what);
 }
 
-// A file template as one mesh in the organ frame.
+// Applies the linear map `r` to positions and normals (a rotation: normals
+// turn with the positions).
+void Rotate(const Eigen::Matrix3f& r, TriangleMesh* m) {
+  for (Eigen::Vector3f& p : m->positions) p = r * p;
+  for (Eigen::Vector3f& n : m->normals) n = r * n;
+}
+
+// The modellers build flowers and inflorescences facing +Z; the organ frame
+// faces +X: (x, y, z) -> (z, y, -x), a quarter turn about +Y.
+const Eigen::Matrix3f& ZToX() {
+  static const Eigen::Matrix3f r = [] {
+    Eigen::Matrix3f m;
+    m << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+    return m;
+  }();
+  return r;
+}
+
+// Moves positions by `offset` (organ frame) in the whole mesh and each part.
+void Shift(const Eigen::Vector3f& offset, OrganTemplate* t) {
+  for (Eigen::Vector3f& p : t->mesh.positions) p += offset;
+  for (OrganPart& part : t->parts)
+    for (Eigen::Vector3f& p : part.mesh.positions) p += offset;
+}
+
+void RotateAll(const Eigen::Matrix3f& r, OrganTemplate* t) {
+  Rotate(r, &t->mesh);
+  for (OrganPart& part : t->parts) Rotate(r, &part.mesh);
+}
+
+// A modeller's scene as the template's whole mesh and parts (parts only
+// when there are two materials or more: one material is one mesh).
+void TakeScene(const Scene& scene, OrganTemplate* t) {
+  t->mesh = scene.Merged();
+  t->parts = PartsOfScene(scene);
+  if (t->parts.size() < 2) t->parts.clear();
+}
+
+// A file template in the organ frame.
 Status LoadFileTemplate(const OrganTemplateSpec& spec,
                         const std::string& path,
                         const std::string& source,
                         size_t index,
-                        TriangleMesh* mesh) {
+                        OrganTemplate* t) {
   const bool is_json =
       path.size() > 5 && (path.rfind(".json") == path.size() - 5);
   if (is_json) {
-    // A flower description: the flower modeller builds it facing +Z; the
-    // organ frame faces +X, so turn Z onto X (x, y, z) -> (z, y, -x).
+    // A flower description, each organ kind keeping its colour.
     flower::FlowerDescription description;
     Status s = flower::ReadFlowerDescription(path, &description);
     if (!s.ok())
       return Bad(source, index, "file", "'" + spec.file + "': " + s.message());
-    s = flower::BuildFlowerMesh(description, flower::FlowerOptions(), mesh);
+    Scene scene;
+    s = flower::BuildFlower(description, flower::FlowerOptions(), &scene);
     if (!s.ok())
       return Bad(source, index, "file", "'" + spec.file + "': " + s.message());
+    TakeScene(scene, t);
     // The receptacle's pedicel end hangs below the flower's origin: it is
     // the insertion, so it goes to x = 0.
     float base = 0.0f;
-    for (const Eigen::Vector3f& p : mesh->positions)
+    for (const Eigen::Vector3f& p : t->mesh.positions)
       base = std::min(base, p.z());
-    for (Eigen::Vector3f& p : mesh->positions)
-      p = {p.z() - base, p.y(), -p.x()};
-    for (Eigen::Vector3f& n : mesh->normals) n = {n.z(), n.y(), -n.x()};
+    RotateAll(ZToX(), t);
+    Shift(Eigen::Vector3f(-base, 0, 0), t);
   } else {
     Scene scene;
     const Status s = ReadScene(path, &scene);
     if (!s.ok())
       return Bad(source, index, "file",
                  "cannot read '" + spec.file + "': " + s.message());
-    *mesh = scene.Merged();
+    t->mesh = scene.Merged();
   }
-  if (mesh->empty())
+  if (t->mesh.empty())
     return Bad(source, index, "file", "'" + spec.file + "' has no triangle");
-  if (spec.file_scale != 1.0)
-    for (Eigen::Vector3f& p : mesh->positions)
-      p *= static_cast<float>(spec.file_scale);
+  if (spec.file_scale != 1.0) {
+    const float k = static_cast<float>(spec.file_scale);
+    for (Eigen::Vector3f& p : t->mesh.positions) p *= k;
+    for (OrganPart& part : t->parts)
+      for (Eigen::Vector3f& p : part.mesh.positions) p *= k;
+  }
+  return Status::Ok();
+}
+
+// An inflorescence (spec JSON or preset) in the organ frame: its main axis,
+// base to tip, turned onto +X with the base at the origin.
+Status LoadInflorescenceTemplate(const OrganTemplateSpec& spec,
+                                 const std::string& base_directory,
+                                 const std::string& source,
+                                 size_t index,
+                                 OrganTemplate* t) {
+  const std::string& name = spec.inflorescence;
+  const bool is_json =
+      name.size() > 5 && (name.rfind(".json") == name.size() - 5);
+  inflorescence::InflorescenceSpec infl;
+  std::vector<inflorescence::FlowerModel> models;
+  if (is_json) {
+    const std::string path = name[0] == '/' || base_directory.empty()
+                                 ? name
+                                 : base_directory + "/" + name;
+    Status s = inflorescence::ReadInflorescenceSpec(path, &infl);
+    if (s.ok()) s = inflorescence::LoadFlowerModels(infl.flowers, &models);
+    if (!s.ok())
+      return Bad(source, index, "inflorescence",
+                 "'" + name + "': " + s.message());
+  } else {
+    if (!inflorescence::InflorescencePreset(name, &infl.pattern))
+      return Bad(source, index, "inflorescence",
+                 "unknown preset '" + name +
+                     "' (a spec file ends in .json; presets: plantkit "
+                     "inflorescence --list-presets)");
+    models = inflorescence::DefaultFlowerModels();
+  }
+  Scene scene;
+  inflorescence::InflorescenceSummary summary;
+  const Status s = inflorescence::BuildInflorescence(
+      infl.pattern, models, inflorescence::InflorescenceOptions(), &scene,
+      &summary);
+  if (!s.ok())
+    return Bad(source, index, "inflorescence",
+               "'" + name + "': " + s.message());
+  // The main axis is the layout's first piece (monopodial axis or first
+  // cyme unit), from the origin.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  inflorescence::InflorescenceLayout layout;
+  try {
+    layout = inflorescence::LayoutInflorescence(
+        infl.pattern, static_cast<int>(models.size()));
+  } catch (const std::invalid_argument& e) {
+    return Bad(source, index, "inflorescence", "'" + name + "': " + e.what());
+  }
+  if (!layout.axes.empty() && layout.axes[0].points.size() > 1) {
+    const Eigen::Vector3d d =
+        layout.axes[0].points.back() - layout.axes[0].points.front();
+    if (d.norm() > 1e-12) axis = d.normalized();
+  }
+  TakeScene(scene, t);
+  t->flowers = summary.flowers;
+  const Eigen::Matrix3d turn =
+      ZToX().cast<double>() *
+      Eigen::Quaterniond::FromTwoVectors(axis, Eigen::Vector3d::UnitZ())
+          .toRotationMatrix();
+  RotateAll(turn.cast<float>(), t);
+  for (const inflorescence::FlowerPlacement& f : layout.flowers)
+    t->flower_bases.push_back(turn * f.position);
   return Status::Ok();
 }
 
 }  // namespace
+
+std::vector<OrganPart> PartsOfScene(const Scene& scene) {
+  const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
+  std::map<int, size_t> by_material;
+  std::vector<int> material_of;
+  std::vector<OrganPart> parts;
+  for (size_t k = 0; k < scene.nodes.size(); ++k) {
+    if (scene.nodes[k].mesh < 0) continue;
+    const int material = scene.MaterialOf(static_cast<int>(k));
+    auto it = by_material.find(material);
+    if (it == by_material.end()) {
+      it = by_material.emplace(material, parts.size()).first;
+      parts.emplace_back();
+      material_of.push_back(material);
+      if (material >= 0)
+        parts.back().color = scene.materials[material].base_color;
+    }
+    parts[it->second].mesh.Append(scene.WorldMesh(static_cast<int>(k), world));
+  }
+  // Names: the organ word of the material ("Malus blossom/petal" -> petal),
+  // with its first segment when two materials end alike ("bud/.../petal").
+  auto segment = [&](int material, bool last) -> std::string {
+    if (material < 0) return "part";
+    const std::string& n = scene.materials[material].name;
+    const size_t cut = last ? n.find_last_of('/') : n.find('/');
+    if (cut == std::string::npos) return n;
+    return last ? n.substr(cut + 1) : n.substr(0, cut);
+  };
+  std::map<std::string, int> uses;
+  for (int m : material_of) ++uses[segment(m, true)];
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string last = segment(material_of[i], true);
+    parts[i].name =
+        uses[last] > 1 ? segment(material_of[i], false) + "/" + last : last;
+  }
+  return parts;
+}
 
 bool OutlineWidth(const std::string& outline, double s, double* width) {
   double a = 0.5, b = 0.5;
@@ -347,12 +494,16 @@ Status BuildOrganTemplates(const CanopySpec& canopy,
                               spec.segments);
     } else if (spec.shape == "flower") {
       t.mesh = PlaceholderFlowerMesh(spec.radius, spec.petals, spec.segments);
+    } else if (spec.shape == "inflorescence") {
+      const Status s =
+          LoadInflorescenceTemplate(spec, canopy.base_directory, source, i, &t);
+      if (!s.ok()) return s;
     } else {
       const std::string path = spec.file.empty() || spec.file[0] == '/' ||
                                        canopy.base_directory.empty()
                                    ? spec.file
                                    : canopy.base_directory + "/" + spec.file;
-      const Status s = LoadFileTemplate(spec, path, source, i, &t.mesh);
+      const Status s = LoadFileTemplate(spec, path, source, i, &t);
       if (!s.ok()) return s;
     }
     Eigen::Vector3f lo, hi;
@@ -362,7 +513,10 @@ Status BuildOrganTemplates(const CanopySpec& canopy,
     t.length = spec.shape == "leaf" ? spec.length : hi.x();
     t.width = hi.y() - lo.y();
     if (!(t.length > 0) || t.mesh.empty())
-      return Bad(source, i, spec.shape == "file" ? "file" : "shape",
+      return Bad(source, i,
+                 spec.shape == "file"            ? "file"
+                 : spec.shape == "inflorescence" ? "inflorescence"
+                                                 : "shape",
                  "template '" + spec.name +
                      "' has no extent along +X (the organ axis)");
     out.push_back(std::move(t));

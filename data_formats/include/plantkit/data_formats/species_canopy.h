@@ -35,13 +35,18 @@ struct OrganTemplateSpec {
   std::string position = "any";
   std::string stage = "mature";  ///< "tender", "mature" or "old"
   /// Geometry source: "file" (OBJ/PLY/glTF/GLB mesh, or a flower
-  /// description JSON built by the flower modeller), or a built-in
-  /// parametric shape "leaf", "bud", "fruit", "flower".
+  /// description JSON built by the flower modeller), "inflorescence" (many
+  /// flowers on their axes, built by the inflorescence modeller), or a
+  /// built-in parametric shape "leaf", "bud", "fruit", "flower".
   std::string shape = "leaf";
   /// For "file": path as written, relative to the species file.
   std::string file;
   /// For "file": scale from the file's units to metres (0.01 for cm).
   double file_scale = 1.0;
+  /// For "inflorescence": an inflorescence spec JSON (path ending in .json,
+  /// relative to the species file) or a bundled preset name ("corymb",
+  /// "cymose-umbel", ...; `plantkit inflorescence --list-presets`).
+  std::string inflorescence;
   Eigen::Vector4f color{0.25f, 0.5f, 0.15f, 1.0f};  ///< linear RGBA
   /// Image drawn on the organ (PNG or JPEG, relative to the species file),
   /// empty for the built-in procedural texture of its organ type

@@ -11,7 +11,11 @@
 /// extras): "template", "stage" (strings) and "rank", "axis",
 /// "inclination_deg", "branch_inclination_deg" (of the bearing axis, 0.001
 /// deg) (numbers); a user-defined
-/// organ keeps its name under "organ".
+/// organ keeps its name under "organ". A multi-part template is one pool
+/// mesh and one material ("organ_<template>/<part>") per part: the organ
+/// node draws the first part, and each further part is an untagged child
+/// node ("<organ node>/<part>") in the organ's frame. An inflorescence's
+/// organ node also holds "flowers" (its flower count).
 
 #include <cstdint>
 #include <vector>
@@ -37,6 +41,12 @@ struct CanopySceneSummary {
 TriangleMesh TemplateWithPetiole(const OrganTemplate& templ,
                                  double length_ratio,
                                  double radius_ratio);
+
+/// The parts of `templ` with the same petiole as TemplateWithPetiole, as its
+/// own last part "petiole" (a single-mesh template: one part, that mesh).
+std::vector<OrganPart> TemplatePartsWithPetiole(const OrganTemplate& templ,
+                                                double length_ratio,
+                                                double radius_ratio);
 
 /// Appends the organs to `scene` (its branch nodes and metadata kept; a
 /// "local_origin_m" of a georeferenced branch mesh is honoured). Organ
