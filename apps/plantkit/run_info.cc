@@ -158,8 +158,13 @@ int InfoMesh(const std::string& path, bool json) {
   const std::string format = FileExtension(path);
   // Organ nodes by type (drawn ones: an instancing group counts per instance).
   std::map<std::string, int> organs;
+  // A canopy organ that is an inflorescence holds its flower count.
+  long inflorescence_flowers = 0;
   for (const SceneNode& node : scene.nodes) {
     if (node.organ == OrganType::kNone) continue;
+    const auto flowers = node.number_metadata.find("flowers");
+    if (flowers != node.number_metadata.end())
+      inflorescence_flowers += static_cast<long>(flowers->second);
     const auto user = node.string_metadata.find("organ");
     ++organs[node.organ == OrganType::kOther &&
                      user != node.string_metadata.end()
@@ -185,6 +190,8 @@ int InfoMesh(const std::string& path, bool json) {
     out["meshes"] = scene.meshes.size();
     out["scene_nodes"] = scene.nodes.size();
     out["organs"] = organs;
+    if (inflorescence_flowers > 0)
+      out["inflorescence_flowers"] = inflorescence_flowers;
     out["materials"] = scene.materials.size();
     out["bounds_min_m"] = {lo.x(), lo.y(), lo.z()};
     out["bounds_max_m"] = {hi.x(), hi.y(), hi.z()};
@@ -202,7 +209,14 @@ int InfoMesh(const std::string& path, bool json) {
          {"instanced_triangles", std::to_string(scene.num_stored_triangles())},
          {"meshes", std::to_string(scene.meshes.size())},
          {"scene_nodes", std::to_string(scene.nodes.size())},
-         {"organs", organ_text.empty() ? "none" : organ_text},
+         {"organs",
+          organ_text.empty()
+              ? "none"
+              : organ_text +
+                    (inflorescence_flowers > 0
+                         ? " (" + std::to_string(inflorescence_flowers) +
+                               " flowers in inflorescences)"
+                         : "")},
          {"materials", std::to_string(scene.materials.size())},
          {"bounds_min_m", xyz(lo)},
          {"bounds_max_m", xyz(hi)}});

@@ -70,6 +70,9 @@ TEST(CanopyCommand, FloweringTreeOpensWithOrgansCountedByInfo) {
   const nlohmann::json info = LastJson(r.output);
   EXPECT_EQ(info["organs"]["leaf"], summary["organs"]["leaf"]);
   EXPECT_EQ(info["organs"]["flower"], summary["organs"]["flower"]);
+  // Each flower organ of the apple is a cluster of 5 blossoms.
+  EXPECT_EQ(info["inflorescence_flowers"].get<int>(),
+            5 * summary["organs"]["flower"].get<int>());
   EXPECT_EQ(info["triangles"], summary["triangles"]);
   EXPECT_EQ(info["instanced_triangles"], summary["instanced_triangles"]);
   EXPECT_LT(info["instanced_triangles"].get<long>(),
@@ -84,6 +87,14 @@ TEST(CanopyCommand, FloweringTreeOpensWithOrgansCountedByInfo) {
   for (std::string line; std::getline(in, line);)
     faces += line.rfind("f ", 0) == 0;
   EXPECT_EQ(faces, info["triangles"].get<long>());
+  // The flower clusters' parts as children of their organ nodes stay valid
+  // when the leaves are collapsed into EXT_mesh_gpu_instancing.
+  const std::string ext = dir + "/flowering_ext.glb";
+  r = Plantkit("canopy '" + kTree +
+               "' --species apple --season flowering --gpu-instancing -o '" +
+               ext + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(testing::ValidateGltf(ext).exit_code, 0);
 }
 
 // EXT_mesh_gpu_instancing collapses each axis' organs of one template into
@@ -174,12 +185,13 @@ TEST(CanopyCommand, SameSeedSameBytes) {
 // nothing written (and an existing file left as it was).
 TEST(CanopyCommand, BadSpeciesNamesTheFieldAndWritesNothing) {
   const std::string dir = TempDir("canopy_cmd_bad");
-  // The copy lives elsewhere: its blossom file by absolute path.
+  // The copy lives elsewhere: its flower cluster spec by absolute path.
   std::string apple = ReadText(kApple);
-  const std::string blossom = "\"../flowers/apple_blossom.json\"";
-  apple.replace(apple.find(blossom), blossom.size(),
+  const std::string cluster = "\"../inflorescences/apple_cluster.json\"";
+  ASSERT_NE(apple.find(cluster), std::string::npos);
+  apple.replace(apple.find(cluster), cluster.size(),
                 "\"" PLANTKIT_SOURCE_DIR
-                "/examples/data/flowers/apple_blossom.json\"");
+                "/examples/data/inflorescences/apple_cluster.json\"");
   // ... and its texture images too (relative to the species file).
   const std::string textures = "\"apple_textures/";
   for (size_t at = apple.find(textures); at != std::string::npos;
@@ -194,11 +206,16 @@ TEST(CanopyCommand, BadSpeciesNamesTheFieldAndWritesNothing) {
   const Case cases[] = {
       {R"("length": 0.065, "radius": 0.036)",
        R"("length": -0.065, "radius": 0.036)", "/organs/templates/"},
-      {"\"file\": \"" PLANTKIT_SOURCE_DIR
-       "/examples/data/flowers/apple_blossom.json\"",
-       R"("file": "no_such_flower.glb")", "/organs/templates/11/file"},
-      {R"("nodes": "top", "per_node": 5)",
-       R"("nodes": "range", "ranks": [400, 500], "per_node": 5)",
+      {"\"inflorescence\": \"" PLANTKIT_SOURCE_DIR
+       "/examples/data/inflorescences/apple_cluster.json\"",
+       R"("inflorescence": "no_such_cluster.json")",
+       "/organs/templates/11/inflorescence: 'no_such_cluster.json'"},
+      {"\"inflorescence\": \"" PLANTKIT_SOURCE_DIR
+       "/examples/data/inflorescences/apple_cluster.json\"",
+       R"("inflorescence": "umbrella")",
+       "/organs/templates/11/inflorescence: unknown preset 'umbrella'"},
+      {R"("nodes": "top", "per_node": 1)",
+       R"("nodes": "range", "ranks": [400, 500], "per_node": 1)",
        "/organs/rules/1/ranks"},
       {R"("size_law": "leaf_length")", R"("size_law": "leaf_size")",
        "/organs/rules/0/size_law"},

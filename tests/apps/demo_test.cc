@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "common/test_util.h"
@@ -76,6 +77,29 @@ TEST(Demo, WritesValidOutputsForTheBundledAppleTree) {
   for (const char* name : {"apple_flowering.glb", "apple_summer.glb"}) {
     ASSERT_TRUE(std::filesystem::exists(dir + "/" + name)) << run.output;
     EXPECT_EQ(ValidateGltf(dir + "/" + name).exit_code, 0) << name;
+  }
+  // In flower: clusters of 5 blossoms, each organ node drawing its first
+  // part and its further parts as children, every part its own material.
+  {
+    Scene flowering;
+    ASSERT_TRUE(ReadScene(dir + "/apple_flowering.glb", &flowering).ok());
+    int clusters = 0, parts = 0;
+    std::set<std::string> materials;
+    for (const SceneNode& n : flowering.nodes) {
+      if (n.organ == OrganType::kFlower) {
+        ++clusters;
+        EXPECT_EQ(n.number_metadata.at("flowers"), 5);
+      }
+      if (n.parent >= 0 &&
+          flowering.nodes[n.parent].organ == OrganType::kFlower)
+        ++parts;
+    }
+    for (const Material& m : flowering.materials) materials.insert(m.name);
+    EXPECT_GT(clusters, 0);
+    EXPECT_EQ(parts % clusters, 0);
+    EXPECT_GE(parts / clusters, 4);  // petal, sepal, stamen, pistil, stem
+    EXPECT_TRUE(materials.count("organ_blossom_cluster/petal"));
+    EXPECT_TRUE(materials.count("organ_blossom_cluster/stem"));
   }
   EXPECT_NE(run.output.find("flowering: "), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("(flower "), std::string::npos) << run.output;

@@ -40,6 +40,11 @@ TEST(SpeciesCanopy, BundledAppleHasTheFourSeasons) {
   // Winter: buds only.
   for (const std::string& r : s.canopy.FindSeason("winter")->rules)
     EXPECT_EQ(s.canopy.FindRule(r)->organ, "bud") << r;
+  // Flowering: clusters of blossoms, an inflorescence spec beside the species.
+  const OrganTemplateSpec* cluster = s.canopy.FindTemplate("blossom_cluster");
+  ASSERT_NE(cluster, nullptr);
+  EXPECT_EQ(cluster->shape, "inflorescence");
+  EXPECT_EQ(cluster->inflorescence, "../inflorescences/apple_cluster.json");
   // Read, write, read: the same JSON.
   Species back;
   ASSERT_TRUE(Parse(SpeciesToJson(s), &back).ok());

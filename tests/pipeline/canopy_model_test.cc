@@ -85,8 +85,13 @@ TEST(CanopyModel, SeasonsChangeTheOrgans) {
   EXPECT_EQ(winter.counts.count("leaf"), 0u);
   EXPECT_GT(winter.counts.at("bud"), 0);
   const CanopyResult flowering = Build(apple, "flowering");
-  // A whorl of 5 blossoms at the shoot and the lateral tops.
-  EXPECT_EQ(flowering.counts.at("flower"), 10);
+  // A cluster of 5 blossoms (the apple's corymb-like cyme) at the shoot and
+  // the lateral tops.
+  EXPECT_EQ(flowering.counts.at("flower"), 2);
+  int blossoms = 0;
+  for (const canopy::PlacedOrgan& o : flowering.organs)
+    if (o.organ == "flower") blossoms += flowering.templates[o.templ].flowers;
+  EXPECT_EQ(blossoms, 10);
   for (const canopy::PlacedOrgan& o : flowering.organs)
     if (o.organ == "leaf")
       EXPECT_EQ(flowering.templates[o.templ].stage, "tender");
