@@ -132,6 +132,8 @@ int RunInflorescence(int argc, char** argv) {
     j["stored_vertices"] = summary.stored_vertices;
     j["stored_triangles"] = summary.stored_triangles;
     j["templates"] = summary.templates;
+    j["instanced_pedicels"] = summary.instanced_pedicels;
+    j["pedicel_templates"] = summary.pedicel_templates;
     j["meshes"] = scene.meshes.size();
     j["seconds"] = summary.seconds;
     std::cout << j.dump() << "\n";

@@ -104,8 +104,14 @@ TEST(InflorescenceCommandTest, InstancedGlbExpandedObjAndInfoAgree) {
             built["stored_triangles"].get<long long>());
   EXPECT_LT(info["instanced_triangles"].get<long long>(),
             info["triangles"].get<long long>());
+  // Axes and curved pedicels own a mesh, straight pedicels share a unit
+  // tube, flowers a few templates.
+  EXPECT_GT(built["instanced_pedicels"].get<int>(), 0);
+  EXPECT_EQ(built["pedicel_templates"].get<int>(), 1);
   EXPECT_EQ(info["meshes"].get<int>(),
-            built["axes"].get<int>() + built["templates"].get<int>());
+            built["axes"].get<int>() - built["instanced_pedicels"].get<int>() +
+                built["pedicel_templates"].get<int>() +
+                built["templates"].get<int>());
   // The same inflorescence through EXT_mesh_gpu_instancing.
   r = Inflorescence("--preset thyrse -o '" + gpu + "' --gpu-instancing");
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -68,8 +68,13 @@ TEST(InflorescenceInstancing, EveryPresetStoresOneMeshPerFlowerTemplate) {
         other_meshes.insert(n.mesh);
       }
     }
-    // Axes own their mesh; flowers share a few templates.
-    EXPECT_EQ(other_meshes.size(), static_cast<size_t>(summary.axes)) << name;
+    // Axes and curved pedicels own their mesh, straight pedicels share a
+    // unit tube; flowers share a few templates.
+    EXPECT_EQ(other_meshes.size(),
+              static_cast<size_t>(summary.axes - summary.instanced_pedicels +
+                                  summary.pedicel_templates))
+        << name;
+    EXPECT_LE(summary.pedicel_templates, 1) << name;
     EXPECT_EQ(flower_meshes.size(), static_cast<size_t>(summary.templates))
         << name;
     EXPECT_LE(flower_meshes.size(), groups) << name;

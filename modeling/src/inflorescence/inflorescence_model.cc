@@ -625,9 +625,58 @@ Status BuildInflorescence(const InflorescencePattern& pattern,
   const int stem_material = scene->FindOrAddMaterial(
       pattern.name + "/stem", Eigen::Vector4f(0.35f, 0.55f, 0.2f, 1.0f));
   int piece = 0;
+  // Straight pedicels share one unit tube per point count (z in [0, 1],
+  // radius 1 tapering to 0.6), scaled (r, r, length) by their node: 10^4
+  // pedicels store one mesh instead of 10^4.
+  std::map<size_t, int> unit_pedicel;
   for (const AxisPiece& a : layout.axes) {
     SceneNode node;
     TriangleMesh mesh;
+    const Eigen::Vector3d chord = a.points.back() - a.points.front();
+    const double length = chord.norm();
+    bool straight = a.pedicel && a.receptacle_profile.empty() &&
+                    a.points.size() >= 2 && length > 0;
+    for (size_t i = 0; straight && i < a.points.size(); ++i) {
+      const Eigen::Vector3d even =
+          a.points.front() +
+          chord * (static_cast<double>(i) / (a.points.size() - 1));
+      straight = (a.points[i] - even).norm() <= 1e-9 * length;
+    }
+    if (straight) {
+      auto it = unit_pedicel.find(a.points.size());
+      if (it == unit_pedicel.end()) {
+        const size_t n = a.points.size();
+        std::vector<Eigen::Vector3d> unit(n);
+        std::vector<double> radii(n);
+        for (size_t i = 0; i < n; ++i) {
+          unit[i] = Eigen::Vector3d(0, 0, static_cast<double>(i) / (n - 1));
+          radii[i] = 1.0 - 0.4 * i / (n - 1);
+        }
+        TriangleMesh tube = flower::internal::TubeMesh(
+            unit, radii, options.stem_sides, false, false);
+        s.stored_vertices += tube.num_vertices();
+        s.stored_triangles += tube.num_triangles();
+        const int pool = scene->AddMesh(std::move(tube), stem_material,
+                                        pattern.name + "/pedicel");
+        it = unit_pedicel.emplace(n, pool).first;
+        ++s.pedicel_templates;
+      }
+      node.name = "pedicel_" + std::to_string(piece++);
+      node.string_metadata["organ"] = "pedicel";
+      node.organ = OrganType::kOther;
+      node.number_metadata["level"] = a.level;
+      node.mesh = it->second;
+      node.transform.translation = a.points.front();
+      node.transform.rotation =
+          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), chord);
+      node.transform.scale = Eigen::Vector3d(a.radius, a.radius, length);
+      s.vertices += scene->meshes[it->second].geometry.num_vertices();
+      s.triangles += scene->meshes[it->second].geometry.num_triangles();
+      scene->nodes.push_back(std::move(node));
+      ++s.axes;
+      ++s.instanced_pedicels;
+      continue;
+    }
     if (!a.receptacle_profile.empty()) {
       mesh = flower::Receptacle(a.receptacle_profile).Mesh(24, 1);
       flower::internal::Transform(a.receptacle_rotation, 1.0, a.points.front(),

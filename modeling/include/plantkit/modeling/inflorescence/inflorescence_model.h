@@ -93,12 +93,17 @@ struct InflorescenceSummary {
   long long stored_vertices = 0, stored_triangles = 0;
   /// Flower template meshes in the pool: one per (model, material group) used.
   int templates = 0;
+  /// Straight pedicels drawn by a shared unit tube (node scale (r, r, length))
+  /// and the unit tubes in the pool; curved ones own their mesh.
+  int instanced_pedicels = 0;
+  int pedicel_templates = 0;
   double seconds = 0.0;
   std::string BriefReport() const;
 };
 
 /// Builds the inflorescence into *scene: axis nodes ("axis_<i>", "pedicel_<i>",
-/// organ = axis | pedicel), a receptacle for heads, and one node per flower
+/// organ = axis | pedicel; a straight pedicel references one unit tube scaled
+/// by its node), a receptacle for heads, and one node per flower
 /// ("flower_<i>") tagged organ = flower, pattern, order, age, model, level.
 /// Flowers are instanced: each (model, material group) is one template mesh
 /// of the pool, placed by the flower node's transform (translation = flower
