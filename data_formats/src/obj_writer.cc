@@ -37,8 +37,12 @@ std::string TextureFileName(const std::string& obj_path,
                             const Scene& scene,
                             int t) {
   const SceneTexture& texture = scene.textures[t];
-  return StemOf(obj_path) + "_" +
-         Token(texture.name, "texture_" + std::to_string(t)) +
+  // One file beside the OBJ: a part's name ("organ_cluster/petal") must not
+  // name a directory.
+  std::string name = Token(texture.name, "texture_" + std::to_string(t));
+  for (char& c : name)
+    if (c == '/' || c == '\\' || c == ':') c = '_';
+  return StemOf(obj_path) + "_" + name +
          (texture.mime_type == "image/jpeg" ? ".jpg" : ".png");
 }
 

@@ -123,9 +123,10 @@ TEST(TexturesCommand, MissingSpeciesImageNamesItsJsonPathAndWritesNothing) {
   species["branch_types"][0]["texture"] = "no_such_bark.png";
   // The species' other files stay where the bundled species is.
   for (nlohmann::json& t : species["organs"]["templates"])
-    if (t.contains("file"))
-      t["file"] = std::string(PLANTKIT_SOURCE_DIR) + "/examples/data/species/" +
-                  t["file"].get<std::string>();
+    for (const char* member : {"file", "inflorescence"})
+      if (t.contains(member))
+        t[member] = std::string(PLANTKIT_SOURCE_DIR) +
+                    "/examples/data/species/" + t[member].get<std::string>();
   for (nlohmann::json& b : species["branch_types"])
     if (b.contains("texture") && b["texture"] != "no_such_bark.png")
       b["texture"] = std::string(PLANTKIT_SOURCE_DIR) +

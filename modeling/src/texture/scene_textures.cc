@@ -44,11 +44,26 @@ Source SourceOf(const Species& species, const Material& m) {
     return s;
   }
   if (!StartsWith(m.name, "organ_")) return s;
-  const std::string name = m.name.substr(6);
+  std::string name = m.name.substr(6);
+  std::string part;  // a part of a template of several materials
+  const size_t slash = name.find('/');
+  if (slash != std::string::npos) {
+    part = name.substr(name.rfind('/') + 1);  // "bud/petal" -> petal
+    name.resize(slash);
+  }
   const std::vector<OrganTemplateSpec>& list = species.canopy.templates;
   for (size_t i = 0; i < list.size(); ++i) {
     if (list[i].name != name) continue;
     s.spec = &list[i];
+    if (!part.empty()) {
+      // A flower's (or cluster's) petals and sepals get the petal gradient
+      // in their own colour; stamens, pistils and stalks stay plain. The
+      // template's image is drawn for a whole organ, not for one part.
+      s.kind = part == "petal" || part == "sepal" || part == "tepal"
+                   ? Source::kPetal
+                   : Source::kNone;
+      return s;
+    }
     s.file = list[i].texture;
     s.where = "/organs/templates/" + std::to_string(i) + "/texture";
     const std::string& organ = list[i].organ;
