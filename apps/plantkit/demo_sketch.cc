@@ -57,8 +57,8 @@ Status DemoSketchStep(
       {out("sketch_tree.glb"), "branch mesh of the sketched tree"});
 
   // The sketched skeleton dressed as a measured one is: the bundled apple's
-  // summer leaves and fruits, its axes segmented into internodes by the
-  // species' law so the leaves have nodes to grow on.
+  // summer leaves and fruits on the sketch's own nodes (the branch mesh is
+  // the one of sketch_tree.glb).
   const std::string species_path = FindBundledData("species/apple.json");
   if (species_path.empty()) {
     log << "  sketch canopy: species/apple.json not found, skipped\n";
@@ -71,6 +71,7 @@ Status DemoSketchStep(
                                          &canopy.plant))
            .ok())
     return s;
+  canopy.plant.segment = false;
   canopy.plant.textures = textures;
   canopy.plant.progress = nullptr;
   canopy.season = "summer";
