@@ -37,15 +37,14 @@ void AppendLeFloat(float value, std::string* out) {
 Status WritePly(const std::string& path,
                 const Scene& scene,
                 const SceneWriteOptions& options) {
-  // Scene::Merged's order, with each vertex's material colour beside it.
-  TriangleMesh mesh;
+  const TriangleMesh mesh = scene.Merged();
+  // Each vertex's material colour, in Scene::Merged's order (node by node, a
+  // node's world mesh has its pool mesh's vertex count).
   std::vector<std::array<unsigned char, 3>> colors;
-  {
-    const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
+  if (options.ply_vertex_colors) {
+    colors.reserve(mesh.positions.size());
     for (size_t k = 0; k < scene.nodes.size(); ++k) {
       if (scene.nodes[k].mesh < 0) continue;
-      mesh.Append(scene.WorldMesh(static_cast<int>(k), world));
-      if (!options.ply_vertex_colors) continue;
       const int material = scene.MaterialOf(static_cast<int>(k));
       const Eigen::Vector4f c = material >= 0
                                     ? scene.materials[material].base_color
@@ -55,7 +54,9 @@ Status WritePly(const std::string& path,
         rgb[i] = static_cast<unsigned char>(
             std::lround(255.0f * std::min(1.0f, std::max(0.0f, c[i]))));
       }
-      colors.resize(mesh.positions.size(), rgb);
+      colors.resize(
+          colors.size() + scene.MeshOf(static_cast<int>(k)).positions.size(),
+          rgb);
     }
   }
   const bool rgb = options.ply_vertex_colors;
