@@ -346,15 +346,62 @@ void EmitAxis(const PlantGraph& input,
       const PlantNode& n0 = input.node(poly.ids[segment]);
       const PlantNode& n1 = input.node(poly.ids[segment + 1]);
       const Eigen::Vector3d p = n0.position + t * (n1.position - n0.position);
-      const double r = n0.radius + t * (n1.radius - n0.radius);
+      // Interpolated only between two known radii: toward an unknown one (0)
+      // it would fall to nothing and be kept as if measured, pinching the axis.
+      const bool known = n0.radius > 0.0 && n1.radius > 0.0;
+      const double r = known ? n0.radius + t * (n1.radius - n0.radius) : 0.0;
       const int parent = j == 0 ? attach[axis.base_node] : emitted->back();
       index = out->AddNode(parent,
                            j == 0 ? EdgeType::kBranch : EdgeType::kSuccessor, p,
                            r, type);
-      out->mutable_node(index).features["segmented"] = "1";
-      out->mutable_node(index).position_source = PositionSource::kDerived;
+      PlantNode& made = out->mutable_node(index);
+      made.features["segmented"] = "1";
+      made.position_source = PositionSource::kDerived;
+      made.radius_source =
+          known ? ValueSource::kDerived : ValueSource::kUnknown;
     }
     emitted->push_back(index);
+  }
+}
+
+// Step 4b: a known radius on an original node that the division dropped (a
+// sketch stroke's width at its start, a caliper reading between internodes)
+// moves to the nearest new node still without one, so it is not lost.
+void CarryDroppedRadii(const PlantGraph& input,
+                       const Axis& axis,
+                       const Polyline& poly,
+                       const std::vector<NewNode>& nodes,
+                       const std::vector<int>& emitted,
+                       PlantGraph* out) {
+  // `nodes` is sorted by arc length; a kept original sits at its own arc.
+  const auto by_s = [](const NewNode& n, double v) { return n.s < v; };
+  for (size_t k = (axis.base_node >= 0 ? 1 : 0); k < poly.ids.size(); ++k) {
+    const PlantNode& src = input.node(poly.ids[k]);
+    if (!(src.radius > 0.0)) continue;
+    const auto at =
+        std::lower_bound(nodes.begin(), nodes.end(), poly.s[k], by_s);
+    bool kept = false;
+    for (auto q = at; q != nodes.end() && q->s <= poly.s[k]; ++q)
+      kept |= q->original == poly.ids[k];
+    if (kept) continue;
+    auto after = at;
+    while (after != nodes.end() && after->original >= 0) ++after;
+    auto before = nodes.end();
+    for (auto q = at; q != nodes.begin();) {
+      if ((--q)->original < 0) {
+        before = q;
+        break;
+      }
+    }
+    auto nearest = after;
+    if (before != nodes.end() &&
+        (after == nodes.end() || poly.s[k] - before->s < after->s - poly.s[k]))
+      nearest = before;
+    if (nearest == nodes.end()) continue;
+    PlantNode& node = out->mutable_node(emitted[nearest - nodes.begin()]);
+    if (node.radius > 0.0) continue;
+    node.radius = src.radius;
+    node.radius_source = src.radius_source;
   }
 }
 
@@ -440,6 +487,7 @@ Status SegmentInternodes(const PlantGraph& input,
         info.chord_length += out.InternodeLength(emitted[j]);
       }
     }
+    CarryDroppedRadii(input, axis, poly, nodes, emitted, &out);
     RecordAttachments(input, axis, poly, nodes, emitted, &attach);
     sum.axes.push_back(info);
   }

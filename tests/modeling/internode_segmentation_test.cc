@@ -52,6 +52,61 @@ TEST(InternodeSegmentation, EqualByLengthSplitsEachSegment) {
   EXPECT_EQ(summary.axes[0].original_internodes, 2);
 }
 
+// A sketch or scan often knows only the root's radius: the new nodes must
+// stay unknown for the pipe model, not fall linearly to 0 above the root.
+TEST(InternodeSegmentation, NewNodesNextToAnUnknownRadiusStayUnknown) {
+  PlantGraph in;
+  in.AddRoot(Eigen::Vector3d(0, 0, 0), 0.03);
+  in.mutable_node(0).radius_source = ValueSource::kMeasured;
+  in.AddNode(0, EdgeType::kSuccessor, Eigen::Vector3d(0, 0, 0.4), 0.0);
+  in.AddNode(1, EdgeType::kSuccessor, Eigen::Vector3d(0, 0, 1.0), 0.0);
+  InternodeSegmentationOptions o;
+  o.mode = SegmentationMode::kEqual;
+  o.internode_length = 0.1;
+  PlantGraph out;
+  ASSERT_TRUE(SegmentInternodes(in, o, &out, nullptr).ok());
+  ASSERT_EQ(out.size(), 11);
+  EXPECT_DOUBLE_EQ(out.node(0).radius, 0.03);
+  EXPECT_EQ(out.node(0).radius_source, ValueSource::kMeasured);
+  for (int i = 1; i < out.size(); ++i) {
+    EXPECT_EQ(out.node(i).radius, 0.0) << "node " << i;
+    EXPECT_EQ(out.node(i).radius_source, ValueSource::kUnknown) << "node " << i;
+  }
+}
+
+// Allometric division drops original nodes that bear nothing; a radius
+// measured on one moves to the nearest new node instead of being lost.
+TEST(InternodeSegmentation, DroppedMeasuredRadiusMovesToTheNearestNewNode) {
+  PlantGraph in;
+  in.AddRoot(Eigen::Vector3d(0, 0, 0), 0.03);
+  in.AddNode(0, EdgeType::kSuccessor, Eigen::Vector3d(0, 0, 0.47), 0.02);
+  in.AddNode(1, EdgeType::kSuccessor, Eigen::Vector3d(0, 0, 1.0), 0.0);
+  in.mutable_node(0).radius_source = ValueSource::kMeasured;
+  in.mutable_node(1).radius_source = ValueSource::kMeasured;
+  InternodeSegmentationOptions o;
+  o.mode = SegmentationMode::kAllometric;
+  o.law = [](int) { return 0.1; };
+  PlantGraph out;
+  ASSERT_TRUE(SegmentInternodes(in, o, &out, nullptr).ok());
+  ASSERT_EQ(out.size(), 11);
+  for (int i = 0; i < out.size(); ++i) {
+    const double z = out.node(i).position.z();
+    SCOPED_TRACE("z = " + std::to_string(z));
+    if (i == 0) {
+      EXPECT_EQ(out.node(i).radius_source, ValueSource::kMeasured);
+    } else if (z < 0.47) {  // between two known radii: interpolated
+      EXPECT_NEAR(out.node(i).radius, 0.03 - 0.01 * z / 0.47, 1e-12);
+      EXPECT_EQ(out.node(i).radius_source, ValueSource::kDerived);
+    } else if (std::abs(z - 0.5) < 1e-9) {  // nearest to the dropped node
+      EXPECT_DOUBLE_EQ(out.node(i).radius, 0.02);
+      EXPECT_EQ(out.node(i).radius_source, ValueSource::kMeasured);
+    } else {  // toward the unknown tip: left to the pipe model
+      EXPECT_EQ(out.node(i).radius, 0.0);
+      EXPECT_EQ(out.node(i).radius_source, ValueSource::kUnknown);
+    }
+  }
+}
+
 TEST(InternodeSegmentation, EqualByCountSharesByLength) {
   const PlantGraph in = StraightTrunk({0.0, 0.3, 1.0});
   InternodeSegmentationOptions o;
