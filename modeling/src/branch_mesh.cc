@@ -1,6 +1,7 @@
 #include "plantkit/modeling/branch_mesh.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include "plantkit/geometry/rotation_minimizing_frames.h"
 #include "plantkit/geometry/tube_sweep.h"
 #include "plantkit/modeling/pipe_model_radii.h"
+#include "plantkit/modeling/texture/procedural_texture.h"
 
 namespace plantkit {
 
@@ -102,6 +104,36 @@ long long BranchTubeTriangleCount(const BranchMeshOptions& options,
 }
 
 namespace {
+
+// "#rrggbb" (sRGB, as an edit or a drawing gives it) -> linear RGBA.
+bool ParseHexColour(const std::string& hex, Eigen::Vector4f* rgba) {
+  if (hex.size() != 7 || hex[0] != '#') return false;
+  for (int k = 0; k < 3; ++k) {
+    int v = 0;
+    for (int d = 0; d < 2; ++d) {
+      const char c = static_cast<char>(
+          std::tolower(static_cast<unsigned char>(hex[1 + 2 * k + d])));
+      const int digit = c >= '0' && c <= '9'   ? c - '0'
+                        : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                                               : -1;
+      if (digit < 0) return false;
+      v = 16 * v + digit;
+    }
+    (*rgba)[k] = texture::SrgbToLinear(v / 255.0f);
+  }
+  (*rgba)[3] = 1.0f;
+  return true;
+}
+
+// The last component of a path as one token for a material name.
+std::string FileNameToken(const std::string& path) {
+  std::string name = path.substr(path.find_last_of('/') + 1);
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-')
+      c = '_';
+  }
+  return name;
+}
 
 constexpr double kBulgeHalfWidth = 0.25;  // internode fraction
 constexpr double kBulgeFullLengthRadii = 8.0;
@@ -454,6 +486,26 @@ Status BuildBranchMesh(const PlantGraph& input,
     const BranchTypeProperties p = properties(type);
     return out.FindOrAddMaterial("bark_" + ToString(type), p.color);
   };
+  // An axis edited to its own colour or bark image (a batch property edit
+  // stores them as features of its nodes) gets a material of its own.
+  auto axis_material = [&](const Axis& axis) {
+    const PlantNode& first = plant->node(axis.nodes.front());
+    const auto colour = first.features.find("colour");
+    const auto texture = first.features.find("texture");
+    Eigen::Vector4f rgba = properties(axis.branch_type).color;
+    const bool coloured =
+        colour != first.features.end() && ParseHexColour(colour->second, &rgba);
+    const bool textured =
+        texture != first.features.end() && !texture->second.empty();
+    if (!coloured && !textured) return material_of(axis.branch_type);
+    std::string name = "bark_" + ToString(axis.branch_type);
+    if (coloured) name += "/" + colour->second.substr(1);
+    if (textured) name += "/" + FileNameToken(texture->second);
+    const int k = out.FindOrAddMaterial(name, rgba);
+    if (textured) out.materials[k].image_file = texture->second;
+    out.materials[k].procedural_image = coloured && !textured;
+    return k;
+  };
 
   SceneNode merged_node;
   SceneMesh merged_mesh;
@@ -534,8 +586,7 @@ Status BuildBranchMesh(const PlantGraph& input,
       node.string_metadata["branch_type"] = ToString(axis.branch_type);
       node.number_metadata["order"] = axis.order;
       node.number_metadata["axis_id"] = a;
-      node.mesh =
-          out.AddMesh(TriangleMesh(), material_of(axis.branch_type), node.name);
+      node.mesh = out.AddMesh(TriangleMesh(), axis_material(axis), node.name);
       TriangleMesh& m = out.meshes[node.mesh].geometry;
       m.positions.resize(tube.num_vertices);
       m.normals.resize(tube.num_vertices);

@@ -355,6 +355,12 @@ void EmitAxis(const PlantGraph& input,
                            j == 0 ? EdgeType::kBranch : EdgeType::kSuccessor, p,
                            r, type);
       PlantNode& made = out->mutable_node(index);
+      // The branch's own look and organ list (batch edits set them on every
+      // node of a branch) carry over from the next original node.
+      for (const char* key : {"colour", "texture", "organs"}) {
+        const auto it = n1.features.find(key);
+        if (it != n1.features.end()) made.features.insert(*it);
+      }
       made.features["segmented"] = "1";
       made.position_source = PositionSource::kDerived;
       made.radius_source =

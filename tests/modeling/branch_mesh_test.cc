@@ -124,6 +124,48 @@ TEST(BranchMeshTest, OptionsValidationNamesTheField) {
   EXPECT_TRUE(scene.nodes.empty());
 }
 
+// Batch edits store a colour or an image on every node of a branch type;
+// those axes get a material of their own, the others keep the species'.
+TEST(BranchMeshTest, EditedColourAndTextureGiveTheAxisItsOwnMaterial) {
+  PlantGraph g = SmallTree();
+  for (int i = 0; i < g.size(); ++i) {
+    PlantNode& n = g.mutable_node(i);
+    if (n.branch_type == BranchType::kMainBranch)
+      n.features["colour"] = "#ff8000";
+    if (n.branch_type == BranchType::kLateralBranch)
+      n.features["texture"] = "/data/my bark.png";
+  }
+  Scene scene;
+  BranchMeshSummary summary;
+  ASSERT_TRUE(BuildBranchMesh(g, DefaultAppleSpecies(), BranchMeshOptions(),
+                              &scene, &summary)
+                  .ok());
+  std::map<std::string, std::string> material_of_type;
+  for (const SceneNode& node : scene.nodes) {
+    const Material& m = scene.materials[scene.meshes[node.mesh].material];
+    const std::string type = node.string_metadata.at("branch_type");
+    EXPECT_TRUE(material_of_type.emplace(type, m.name).second ||
+                material_of_type[type] == m.name);
+    if (type == "main_branch") {
+      // #ff8000 in linear RGB: 1, SrgbToLinear(128 / 255) = 0.2158605, 0.
+      EXPECT_FLOAT_EQ(m.base_color[0], 1.0f);
+      EXPECT_NEAR(m.base_color[1], 0.2158605f, 1e-6);
+      EXPECT_FLOAT_EQ(m.base_color[2], 0.0f);
+      EXPECT_TRUE(m.image_file.empty());
+      EXPECT_TRUE(m.procedural_image);
+    } else if (type == "lateral_branch") {
+      EXPECT_EQ(m.image_file, "/data/my bark.png");
+      EXPECT_FALSE(m.procedural_image);
+    } else {
+      EXPECT_TRUE(m.image_file.empty());
+    }
+  }
+  EXPECT_EQ(material_of_type.at("trunk"), "bark_trunk");
+  EXPECT_EQ(material_of_type.at("main_branch"), "bark_main_branch/ff8000");
+  EXPECT_EQ(material_of_type.at("lateral_branch"),
+            "bark_lateral_branch/my_bark.png");
+}
+
 TEST(BranchMeshTest, EmptyPlantIsBadInput) {
   Scene scene;
   BranchMeshSummary summary;

@@ -54,12 +54,16 @@ TEST(InternodeSegmentation, EqualByLengthSplitsEachSegment) {
 
 // A sketch or scan often knows only the root's radius: the new nodes must
 // stay unknown for the pipe model, not fall linearly to 0 above the root.
-TEST(InternodeSegmentation, NewNodesNextToAnUnknownRadiusStayUnknown) {
+TEST(InternodeSegmentation,
+     NewNodesKeepTheBranchLookAndAnUnknownRadius) {
   PlantGraph in;
   in.AddRoot(Eigen::Vector3d(0, 0, 0), 0.03);
   in.mutable_node(0).radius_source = ValueSource::kMeasured;
   in.AddNode(0, EdgeType::kSuccessor, Eigen::Vector3d(0, 0, 0.4), 0.0);
   in.AddNode(1, EdgeType::kSuccessor, Eigen::Vector3d(0, 0, 1.0), 0.0);
+  // A batch edit's branch colour is on every node; new nodes keep it too.
+  for (int i = 0; i < in.size(); ++i)
+    in.mutable_node(i).features["colour"] = "#aa3300";
   InternodeSegmentationOptions o;
   o.mode = SegmentationMode::kEqual;
   o.internode_length = 0.1;
@@ -69,6 +73,7 @@ TEST(InternodeSegmentation, NewNodesNextToAnUnknownRadiusStayUnknown) {
   EXPECT_DOUBLE_EQ(out.node(0).radius, 0.03);
   EXPECT_EQ(out.node(0).radius_source, ValueSource::kMeasured);
   for (int i = 1; i < out.size(); ++i) {
+    EXPECT_EQ(out.node(i).features.at("colour"), "#aa3300") << "node " << i;
     EXPECT_EQ(out.node(i).radius, 0.0) << "node " << i;
     EXPECT_EQ(out.node(i).radius_source, ValueSource::kUnknown) << "node " << i;
   }

@@ -176,6 +176,17 @@ TEST(SkeletonEditTest, BatchPropertiesByType) {
   EXPECT_EQ(g.node(NodeId(5)).features.at("organs"), "leaf,flower");
   EXPECT_DOUBLE_EQ(g.node(NodeId(5)).radius, 0.004);
   EXPECT_DOUBLE_EQ(g.node(NodeId(6)).radius, 0.0);  // lateral: not a shoot
+  // A radius given by the user is kept like a measurement.
+  EXPECT_EQ(g.node(NodeId(5)).radius_source, ValueSource::kMeasured);
+  for (const char* bad : {"", "leaf,", ",leaf", "leaf fruit", "leaf;bud"}) {
+    p.property = "organs";
+    p.value = bad;
+    const Status s = ApplySkeletonEdit(p, &g);
+    EXPECT_FALSE(s.ok()) << "'" << bad << "'";
+    EXPECT_NE(s.message().find("organ types"), std::string::npos)
+        << s.message();
+  }
+  EXPECT_EQ(g.node(NodeId(5)).features.at("organs"), "leaf,flower");
 }
 
 TEST(SkeletonEditTest, ClusterBranchesAlongABranch) {

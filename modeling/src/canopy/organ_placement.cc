@@ -48,6 +48,22 @@ bool Carries(const OrganRule& rule, BranchType type) {
          rule.branch_types.end();
 }
 
+// A node's "organs" feature (set by a batch edit) lists the organ types that
+// may grow on it: "none", or names separated by commas. Absent: every type.
+bool Admits(const PlantNode& node, const std::string& organ) {
+  const auto it = node.features.find("organs");
+  if (it == node.features.end()) return true;
+  const std::string& list = it->second;
+  for (size_t start = 0; start <= list.size();) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    if (list.compare(start, comma - start, organ) == 0 &&
+        comma - start == organ.size())
+      return true;
+    start = comma + 1;
+  }
+  return false;
+}
+
 // Nodes of an axis that end an internode (the trunk's root does not).
 std::vector<int> InternodeNodes(const PlantGraph& plant, const Axis& axis) {
   std::vector<int> nodes;
@@ -228,6 +244,7 @@ Status PlaceOrgans(const PlantGraph& plant,
           std::fabs(f.inclination_deg) > kInclinationLawThresholdDeg;
       for (int k = 0; k < n; ++k) {
         const int node = f.nodes[k];
+        if (!Admits(plant.node(node), rule.organ)) continue;
         const int rank = ranks[node];
         if (rule.nodes == "top" && rank != 1) continue;
         if (rule.nodes == "range" &&

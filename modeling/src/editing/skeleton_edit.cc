@@ -114,6 +114,22 @@ bool IsColour(const std::string& v) {
          });
 }
 
+// "none" or organ type names ("leaf,fruit"): letters, digits, '_' and '-'.
+bool IsOrganList(const std::string& v) {
+  if (v == "none") return true;
+  size_t start = 0;
+  while (start <= v.size()) {
+    const size_t comma = std::min(v.find(',', start), v.size());
+    if (comma == start) return false;
+    for (size_t k = start; k < comma; ++k) {
+      const unsigned char c = static_cast<unsigned char>(v[k]);
+      if (!std::isalnum(c) && c != '_' && c != '-') return false;
+    }
+    start = comma + 1;
+  }
+  return true;
+}
+
 }  // namespace
 
 const char* ToString(SkeletonEditOp op) {
@@ -279,6 +295,11 @@ Status ApplySkeletonEdit(const SkeletonEdit& e,
         if (e.property == "colour" && !IsColour(e.value)) {
           return Bad("colour '" + e.value + "' is not #rrggbb");
         }
+        if (e.property == "organs" && !IsOrganList(e.value)) {
+          return Bad("organs '" + e.value +
+                     "' is not 'none' or a comma-separated list of organ "
+                     "types (e.g. 'leaf,fruit')");
+        }
       }
       double radius = 0;
       if (e.property == "radius") {
@@ -298,7 +319,11 @@ Status ApplySkeletonEdit(const SkeletonEdit& e,
         if (e.op == SkeletonEditOp::kSetType) {
           d.branch_type = e.new_type;
         } else if (e.property == "radius") {
+          // Given by the user, kept like a measurement; 0 hands the node
+          // back to the pipe model.
           d.radius = radius;
+          d.radius_source =
+              radius > 0 ? ValueSource::kMeasured : ValueSource::kUnknown;
         } else {
           d.features[e.property] = e.value;
         }

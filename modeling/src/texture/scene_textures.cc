@@ -27,6 +27,7 @@ struct Source {
   enum Kind { kNone, kBark, kLeaf, kPetal, kFruit } kind = kNone;
   std::string file;   ///< species-relative image path, "" = procedural
   std::string where;  ///< JSON path of the file member, for errors
+  bool species_relative = true;  ///< else as given (cwd or absolute)
   BranchType branch = BranchType::kTrunk;
   const OrganTemplateSpec* spec = nullptr;
 };
@@ -34,10 +35,18 @@ struct Source {
 Source SourceOf(const Species& species, const Material& m) {
   Source s;
   if (StartsWith(m.name, "bark_")) {
-    if (!FromString(m.name.substr(5), &s.branch)) return s;
+    // "bark_<type>" or an edited axis' "bark_<type>/<colour>/<image>".
+    if (!FromString(m.name.substr(5, m.name.find('/') - 5), &s.branch))
+      return s;
     s.kind = Source::kBark;
+    if (!m.image_file.empty()) {
+      s.file = m.image_file;
+      s.species_relative = false;
+      return s;
+    }
     for (size_t i = 0; i < species.branch_types.size(); ++i) {
-      if (species.branch_types[i].type != s.branch) continue;
+      if (species.branch_types[i].type != s.branch || m.procedural_image)
+        continue;
       s.file = species.branch_types[i].texture;
       s.where = "/branch_types/" + std::to_string(i) + "/texture";
     }
@@ -167,11 +176,16 @@ Status AddSceneTextures(const Species& species,
     TextureImage image;
     bool alpha = false;
     if (!src.file.empty()) {
-      const std::string path = Resolve(species, src.file);
+      const std::string path =
+          src.species_relative ? Resolve(species, src.file) : src.file;
       auto found = file_texture.find(path);
       if (found == file_texture.end()) {
         SceneTexture t;
         Status s = ReadImageFile(path, &image, &t.data);
+        if (!s.ok() && !src.species_relative)
+          return Status::InvalidInput("plant: texture '" + src.file +
+                                      "' set on " + ToString(src.branch) +
+                                      " branches: " + s.message());
         if (!s.ok())
           return Status::InvalidInput(source + ": " + src.where + ": '" +
                                       src.file + "': " + s.message());

@@ -107,6 +107,37 @@ TEST(OrganPlacement, CountsEqualWhatTheRulesImply) {
   EXPECT_EQ(Place(c, only).organs.size(), 9u);
 }
 
+// A batch edit's "organs" feature (skeleton_edit.h) limits what grows on
+// the nodes it is set on: "none" clears the shoot, "bud" keeps only buds.
+TEST(OrganPlacement, NodeOrganListLimitsWhatGrows) {
+  CanopySpec c;
+  c.templates = {Template("blade", "leaf", "leaf"),
+                 Template("bud", "bud", "bud")};
+  c.rules.push_back(Rule("leaves", "leaf", {}));
+  c.rules.push_back(Rule("buds", "bud", {}));
+  const Placed all = Place(c);
+  PlantGraph plant = testing::CanopyTestPlant();
+  for (int i = 0; i < plant.size(); ++i) {
+    PlantNode& n = plant.mutable_node(i);
+    if (n.branch_type == BranchType::kShoot) n.features["organs"] = "none";
+    if (n.branch_type == BranchType::kLateralBranch)
+      n.features["organs"] = "flower,bud";
+  }
+  const Placed some = Place(c, {}, plant);
+  const int all_internodes = testing::kTrunkInternodes +
+                             testing::kShootInternodes +
+                             testing::kLateralInternodes;
+  EXPECT_EQ(all.summary.organs.at("leaf"), all_internodes);
+  EXPECT_EQ(some.summary.organs.at("leaf"), testing::kTrunkInternodes);
+  EXPECT_EQ(some.summary.organs.at("bud"),
+            testing::kTrunkInternodes + testing::kLateralInternodes);
+  for (const PlacedOrgan& o : some.organs) {
+    const BranchType t = plant.node(o.node).branch_type;
+    EXPECT_NE(t, BranchType::kShoot);
+    if (t == BranchType::kLateralBranch) EXPECT_EQ(o.organ, "bud");
+  }
+}
+
 TEST(OrganPlacement, LeavesOnASteepBranchFollowTheInclinationLaw) {
   CanopySpec c;
   c.templates = {Template("blade", "leaf", "leaf")};

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "common/test_util.h"
@@ -169,6 +170,80 @@ TEST(SceneTextures, SpeciesImageFileIsEmbeddedAsRead) {
                        SceneTextureOptions(), &g.scene);
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message().find("broken.png"), std::string::npos);
+}
+
+// An axis edited to its own bark image (BuildBranchMesh names the material
+// "bark_<type>/..." and sets image_file) gets that file as read, not the
+// species' or a procedural bark; a missing one names the file and the type.
+TEST(SceneTextures, EditedBranchImageIsEmbeddedAsRead) {
+  Fixture f = MakeFixture();
+  const std::string dir = testing::TempDir("scene_textures_edit");
+  TextureImage image = TextureImage::Blank(16, 16, 3);
+  for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = i % 13;
+  std::string png;
+  ASSERT_TRUE(EncodePng(image, &png).ok());
+  std::ofstream(dir + "/edited.png", std::ios::binary) << png;
+  TriangleMesh tube = f.templates[0].mesh;
+  const int k =
+      f.scene.FindOrAddMaterial("bark_trunk/edited.png", {0.3f, 0.2f, 0.1f, 1});
+  f.scene.materials[k].image_file = dir + "/edited.png";
+  f.scene.AddMeshNode("axis_2", tube, k);
+  SceneTextureSummary summary;
+  ASSERT_TRUE(AddSceneTextures(f.species, f.templates, "apple.json",
+                               SceneTextureOptions(), &f.scene, &summary)
+                  .ok());
+  EXPECT_EQ(summary.from_files, 1);
+  const Material& edited = f.scene.materials[k];
+  ASSERT_GE(edited.base_color_texture, 0);
+  EXPECT_EQ(f.scene.textures[edited.base_color_texture].data, png);
+  EXPECT_TRUE(f.scene.textures[edited.base_color_texture].repeat);
+  // The unedited trunk keeps its procedural bark.
+  const Material& trunk = f.scene.materials[0];
+  ASSERT_GE(trunk.base_color_texture, 0);
+  EXPECT_NE(trunk.base_color_texture, edited.base_color_texture);
+
+  // An axis edited to its own colour gets the procedural bark in that
+  // colour, even though the species names a bark image for its type.
+  Fixture c = MakeFixture();
+  c.species.branch_types[0].texture = dir + "/edited.png";
+  const int red =
+      c.scene.FindOrAddMaterial("bark_trunk/ff0000", {1.0f, 0.0f, 0.0f, 1});
+  c.scene.materials[red].procedural_image = true;
+  c.scene.AddMeshNode("axis_2", tube, red);
+  SceneTextureSummary by_colour;
+  ASSERT_TRUE(AddSceneTextures(c.species, c.templates, "apple.json",
+                               SceneTextureOptions(), &c.scene, &by_colour)
+                  .ok());
+  EXPECT_EQ(by_colour.from_files, 1);  // the unedited trunk's image
+  const SceneTexture& drawn =
+      c.scene.textures[c.scene.materials[red].base_color_texture];
+  EXPECT_NE(drawn.data, png);
+  // Red bark: the ratio of its red to its green channel is more than twice
+  // that of the unedited procedural brown bark of `f`.
+  auto red_over_green = [](const SceneTexture& t) {
+    TextureImage image;
+    EXPECT_TRUE(DecodeImage(t.data, t.name, &image).ok());
+    double r = 0, g = 0;
+    for (size_t i = 0; i + 2 < image.pixels.size(); i += image.channels) {
+      r += image.pixels[i];
+      g += image.pixels[i + 1];
+    }
+    return r / std::max(g, 1.0);
+  };
+  EXPECT_GT(red_over_green(drawn),
+            2 * red_over_green(f.scene.textures[trunk.base_color_texture]));
+
+  Fixture g = MakeFixture();
+  const int m =
+      g.scene.FindOrAddMaterial("bark_trunk/gone.png", {0.3f, 0.2f, 0.1f, 1});
+  g.scene.materials[m].image_file = dir + "/gone.png";
+  g.scene.AddMeshNode("axis_2", tube, m);
+  const Status s = AddSceneTextures(g.species, g.templates, "apple.json",
+                                    SceneTextureOptions(), &g.scene);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("texture '" + dir + "/gone.png' set on trunk"),
+            std::string::npos)
+      << s.message();
 }
 
 }  // namespace

@@ -38,6 +38,13 @@ struct Material {
   bool alpha_mask = false;
   float alpha_cutoff = 0.5f;  ///< [0, 1]
   bool double_sided = false;  ///< both faces drawn (leaves, petals)
+  /// An image file the texturing step draws this material from instead of
+  /// the species' or a procedural one (a per-branch `texture` edit); absolute
+  /// or relative to the working directory. Not written by any format.
+  std::string image_file;
+  /// The texturing step draws its procedural image in base_color even where
+  /// the species names an image file (an axis edited to its own colour).
+  bool procedural_image = false;
 };
 
 /// An encoded image a material samples (glTF image + texture + sampler, an

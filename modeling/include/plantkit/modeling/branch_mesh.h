@@ -120,8 +120,14 @@ long long BranchTubeTriangleCount(const BranchMeshOptions& options,
 /// nodes named "axis_<i>" (i = index in PlantGraph::Axes()), each drawing its
 /// own mesh (same name), tagged OrganType::kBranch with metadata branch_type,
 /// order, axis_id, and one material per branch type ("bark_" + type name,
-/// colour from the species); with `merged` there is one node and mesh
-/// "branches" with the trunk's material. Output is deterministic.
+/// colour from the species). An axis whose first node has the feature
+/// `colour` ("#rrggbb", sRGB) or `texture` (an image file), as a batch edit
+/// sets them (skeleton_edit.h), gets its own material
+/// "bark_<type>/<rrggbb>" (its bark drawn procedurally in that colour, even
+/// where the species has a bark image) or "bark_<type>/.../<image file name>"
+/// (Material::image_file). With `merged` there is one node and
+/// mesh "branches" with the trunk's material (per-axis colours are lost).
+/// Output is deterministic.
 ///
 /// Georeferenced plants (a root beyond 1 km of the origin, e.g. UTM
 /// coordinates of 5 x 10^6 m) are meshed relative to a local origin, the root

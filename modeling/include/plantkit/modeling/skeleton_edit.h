@@ -63,10 +63,14 @@ struct SkeletonEdit {
   /// kSetType / kSetProperty: the branches of this type ...
   BranchType branch_type = BranchType::kShoot;
   BranchType new_type = BranchType::kShoot;  ///< kSetType
-  /// kSetProperty: "colour" (#rrggbb), "texture" (file), "organs"
-  /// (comma-separated organ types that may grow) or "radius" (metres, every
-  /// node of the branch). Non-geometric properties go to node features
-  /// ("colour", "texture", "organs") of every node of the branch.
+  /// kSetProperty: "colour" (#rrggbb, sRGB), "texture" (an image file,
+  /// absolute or relative to the working directory), "organs" ("none" or the
+  /// comma-separated organ types that may grow, e.g. "leaf,fruit") or
+  /// "radius" (metres, every node of the branch; kept like a measurement, 0
+  /// hands it back to the pipe model). Non-geometric properties go to node
+  /// features ("colour", "texture", "organs") of every node of the branch:
+  /// BuildBranchMesh gives such an axis its own material and image, the
+  /// canopy places on a node only the organ types its "organs" names.
   std::string property;
   std::string value;
   /// kAddClusterBranches: count, length [m], angle to the bearer [deg],
