@@ -59,8 +59,12 @@ Status DemoCanopyStep(
       LightAnalysisOptions light;
       light.optimize = false;
       LightAnalysis a;
+      // The skeleton the canopy pass used places the hemisphere (a GLB
+      // read back has only its branch mesh for that).
+      for (const PlantNode& n : result.model.plant.nodes())
+        points.push_back(n.position);
       if (LeavesFromScene(result.model.scene, kDemoCanopyOutputs[k], &leaves,
-                          &points)
+                          nullptr)
               .ok() &&
           AnalyzeLight(std::move(leaves), points, light, &a).ok()) {
         log << "    light: " << a.visibility.total_before

@@ -12,7 +12,9 @@
 // still dresses plants (leaves on flat axes keep their rule's inclination)
 // and says so in the result.
 #if __has_include("plantkit/modeling/canopy/leaf_visibility.h")
+#include "plantkit/modeling/canopy/canopy_scene.h"
 #include "plantkit/modeling/canopy/leaf_visibility.h"
+#include "plantkit/pipeline/light_analysis.h"
 #define PLANTKIT_HAVE_LEAF_VISIBILITY 1
 #else
 #define PLANTKIT_HAVE_LEAF_VISIBILITY 0
@@ -100,9 +102,12 @@ Status Laws(const Species& species,
   return Status::Ok();
 }
 
-// Leaves on flat axes turned toward open sky; every leaf occludes.
-void OrientForVisibility(const PlantGraph& plant,
-                         const Scene& scene,
+// Leaves on flat axes turned toward open sky; every leaf occludes. Each
+// leaf is the mesh that will be drawn (petiole included) seen from its area
+// centroid, what `plantkit light` reads back from the written model, so a
+// recount with the same skeleton gives the same total.
+void OrientForVisibility(const CanopySpec& spec,
+                         const PlantGraph& plant,
                          const CanopyOptions& options,
                          CanopyResult* r) {
   std::vector<int> leaf_organs;
@@ -130,15 +135,17 @@ void OrientForVisibility(const PlantGraph& plant,
   std::vector<VisibilityLeaf> leaves(leaf_organs.size());
   for (size_t k = 0; k < leaf_organs.size(); ++k) {
     const PlacedOrgan& o = r->organs[leaf_organs[k]];
-    shapes[k] = r->templates[o.templ].mesh;
-    Eigen::Vector3f lo, hi;
+    const OrganRule& rule = spec.rules[o.rule];
+    for (const OrganPart& part : TemplatePartsWithPetiole(
+             r->templates[o.templ], rule.petiole_length_ratio,
+             rule.petiole_radius_ratio))
+      shapes[k].Append(part.mesh);
     for (Eigen::Vector3f& p : shapes[k].positions)
       p = p.cwiseProduct(o.scale.cast<float>());
-    shapes[k].Bounds(&lo, &hi);
     leaves[k].shape = &shapes[k];
     leaves[k].insertion = o.insertion;
     leaves[k].orientation = o.orientation;
-    leaves[k].centre_local = (0.5f * (lo + hi)).cast<double>();
+    leaves[k].centre_local = LeafAreaCentroid(shapes[k]);
     leaves[k].optimize = o.optimize;
   }
   std::vector<Eigen::Vector3d> skeleton;
@@ -172,10 +179,9 @@ void OrientForVisibility(const PlantGraph& plant,
         kDeg;
     rec.optimized = true;
   }
-  (void)scene;
 #else
+  (void)spec;
   (void)plant;
-  (void)scene;
   r->visibility_note =
       "the maximum-visibility pass is not in this build; leaves on flat "
       "axes keep their rule's inclination";
@@ -270,7 +276,7 @@ Status BuildCanopy(const PlantGraph& plant,
   r.counts = r.placement.organs;
 
   const auto t1 = std::chrono::steady_clock::now();
-  OrientForVisibility(r.model.plant, r.model.scene, options, &r);
+  OrientForVisibility(species.canopy, r.model.plant, options, &r);
   r.visibility_seconds = Seconds(t1);
 
   s = canopy::AddOrgansToScene(species.canopy, r.templates, r.organs,

@@ -32,9 +32,19 @@ double BearingAxisInclinationDeg(const Scene& scene, int k) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-// Area-weighted centroid of the triangles (the first vertex when none has an
-// area).
-Eigen::Vector3d AreaCentroid(const TriangleMesh& mesh) {
+void AppendTransformed(const TriangleMesh& mesh,
+                       const Eigen::Affine3d& to_leaf,
+                       TriangleMesh* out) {
+  const std::uint32_t base = static_cast<std::uint32_t>(out->positions.size());
+  for (const Eigen::Vector3f& p : mesh.positions) {
+    out->positions.push_back((to_leaf * p.cast<double>()).cast<float>());
+  }
+  for (std::uint32_t i : mesh.indices) out->indices.push_back(base + i);
+}
+
+}  // namespace
+
+Eigen::Vector3d LeafAreaCentroid(const TriangleMesh& mesh) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double area = 0.0;
   for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
@@ -52,17 +62,17 @@ Eigen::Vector3d AreaCentroid(const TriangleMesh& mesh) {
   return mesh.positions.front().cast<double>();
 }
 
-void AppendTransformed(const TriangleMesh& mesh,
-                       const Eigen::Affine3d& to_leaf,
-                       TriangleMesh* out) {
-  const std::uint32_t base = static_cast<std::uint32_t>(out->positions.size());
-  for (const Eigen::Vector3f& p : mesh.positions) {
-    out->positions.push_back((to_leaf * p.cast<double>()).cast<float>());
+std::vector<Eigen::Vector3d> BranchPoints(const Scene& scene) {
+  const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
+  std::vector<Eigen::Vector3d> points;
+  for (size_t k = 0; k < scene.nodes.size(); ++k) {
+    const SceneNode& node = scene.nodes[k];
+    if (node.organ != OrganType::kBranch || node.mesh < 0) continue;
+    for (const Eigen::Vector3f& p : scene.MeshOf(static_cast<int>(k)).positions)
+      points.push_back(world[k] * p.cast<double>());
   }
-  for (std::uint32_t i : mesh.indices) out->indices.push_back(base + i);
+  return points;
 }
-
-}  // namespace
 
 Status LeavesFromScene(const Scene& scene,
                        const std::string& source,
@@ -110,17 +120,14 @@ Status LeavesFromScene(const Scene& scene,
       const int leaf = leaf_of_node[owner[k]];
       AppendTransformed(mesh, leaf_inverse[leaf] * world[k],
                         &found[leaf].shape);
-    } else if (node.organ == OrganType::kBranch && branch_points) {
-      for (const Eigen::Vector3f& p : mesh.positions) {
-        branch_points->push_back(world[k] * p.cast<double>());
-      }
     }
   }
+  if (branch_points) *branch_points = BranchPoints(scene);
   leaves->clear();
   for (SceneLeaf& leaf : found) {
     if (!any_inclination) leaf.optimize = true;
     if (leaf.shape.indices.empty()) continue;
-    leaf.centre_local = AreaCentroid(leaf.shape);
+    leaf.centre_local = LeafAreaCentroid(leaf.shape);
     leaves->push_back(std::move(leaf));
   }
   if (leaves->empty()) {

@@ -11,6 +11,8 @@
 #include "common/test_util.h"
 #include "modeling/canopy/canopy_test_plant.h"
 #include "plantkit/data_formats/scene_io.h"
+#include "plantkit/pipeline/light_analysis.h"
+#include "plantkit/reconstruct/read_plant.h"
 
 namespace plantkit {
 namespace {
@@ -76,6 +78,46 @@ TEST(CanopyModel, SummerCountsFollowTheAppleRules) {
         (law->Get("a0") * std::exp(-o.rank / law->Get("a1")) + law->Get("a2")) /
         kDeg;
     EXPECT_NEAR(o.inclination_deg, want, 0.1);
+  }
+}
+
+// The canopy's visibility pass counts what `plantkit light` recounts from
+// the model it wrote: the same leaf meshes (petioles included) and centres,
+// so with the same skeleton the totals agree on the dressed young apple.
+TEST(CanopyModel, VisibilityAgreesWithTheLightRecountOfTheModel) {
+  Species apple;
+  ASSERT_TRUE(ReadSpecies(PLANTKIT_SOURCE_DIR
+                          "/examples/data/species/apple.json",
+                          &apple)
+                  .ok());
+  PlantGraph tree;
+  ASSERT_TRUE(ReadPlant(testing::DataPath("digitizer/young_apple.txt"),
+                        ReadPlantOptions(), &tree)
+                  .ok());
+  for (const char* season : {"summer", "flowering"}) {
+    SCOPED_TRACE(season);
+    CanopyOptions o;
+    o.species_source = "apple.json";
+    ASSERT_TRUE(
+        PlantModelOptionsFromSpecies(apple, "apple.json", &o.plant).ok());
+    o.plant.textures = false;
+    o.season = season;
+    CanopyResult r;
+    const Status s = BuildCanopy(tree, apple, o, &r);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    ASSERT_TRUE(r.visibility_run);
+    EXPECT_GT(r.visibility_after, r.visibility_before);
+    std::vector<SceneLeaf> leaves;
+    std::vector<Eigen::Vector3d> points;
+    ASSERT_TRUE(LeavesFromScene(r.model.scene, "model", &leaves, nullptr).ok());
+    for (const PlantNode& n : r.model.plant.nodes())
+      points.push_back(n.position);
+    EXPECT_EQ(leaves.size(), static_cast<size_t>(r.counts.at("leaf")));
+    LightAnalysisOptions light;
+    light.optimize = false;
+    LightAnalysis a;
+    ASSERT_TRUE(AnalyzeLight(std::move(leaves), points, light, &a).ok());
+    EXPECT_EQ(a.visibility.total_before, r.visibility_after);
   }
 }
 
