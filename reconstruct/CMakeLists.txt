@@ -1,8 +1,7 @@
-find_package(tinyxml2 REQUIRED)
 # FLANN's kd-tree is header-only; its headers reference LZ4. Ceres (TinySolver) fits the cloud radii.
 find_path(PLANTKIT_FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 plantkit_add_library(NAME reconstruct
   DEPS plantkit::data_formats
-  PRIVATE_DEPS nlohmann_json::nlohmann_json tinyxml2::tinyxml2 Ceres::ceres PkgConfig::LZ4)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json Ceres::ceres PkgConfig::LZ4)
 target_include_directories(plantkit_reconstruct SYSTEM PRIVATE ${PLANTKIT_FLANN_INCLUDE_DIR})

@@ -6,6 +6,8 @@
 /// stroke per axis, read from SVG (Inkscape or any SVG writer) or from a JSON
 /// list of polylines. Strokes are returned in the sketch plane in metres,
 /// x to the right and y up (SVG's y axis points down; it is flipped here).
+/// The SVG geometry is read by data_formats/svg_polylines.h; this reader adds
+/// the sketch meaning (branch type, scale rule) on top.
 ///
 /// SVG: `path` (every command of SVG 1.1: M L H V C S Q T A Z, absolute and
 /// relative; Béziers and arcs flattened so no point of the curve is farther
