@@ -1,10 +1,14 @@
 #include "plantkit/modeling/flower/flower_description.h"
 
+#include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/svg_polylines.h"
 #include "plantkit/modeling/flower/floral_formula.h"
 
 namespace plantkit {
@@ -19,9 +23,55 @@ struct FieldError {
   std::string message;
 };
 
+// Where a stroke read from an SVG element is placed, per field (the
+// conventions of organ_shapes.h; the header comment documents them).
+enum class StrokeFrame {
+  kAsDrawn,   // lamina left, right, vein: one frame, measured from the vein
+  kFromBase,  // stamen filament, anther: translated to start at (0, 0)
+  kOutline,   // pistil outline: its bounding box's bottom centre at (0, 0)
+  kAcross,    // cross-section across: x span -> u in [-1, 1], y from start
+  kAlong,     // cross-section along: x span -> v in [0, 1], y from start
+};
+
+constexpr size_t kMaxStrokePoints = 10000;
+
+// SVG files named by a description: resolved against the description's
+// directory, each read once.
+class SvgFiles {
+ public:
+  explicit SvgFiles(std::string directory) : directory_(std::move(directory)) {}
+
+  // The drawing of `file` (as written in the description), or its error.
+  const std::pair<Status, SvgDrawing>& Get(const std::string& file) {
+    std::filesystem::path path(file);
+    if (path.is_relative() && !directory_.empty())
+      path = std::filesystem::path(directory_) / path;
+    const std::string key = path.lexically_normal().string();
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    SvgReadOptions options;
+    options.units = SvgReadOptions::Units::kMetres;
+    options.missing_scale_hint =
+        "give a data-scale attribute (metres per SVG user unit) on the <svg> "
+        "element (a drawing's paper size is not the flower's size)";
+    options.flatten_tolerance = 0.1;  // user units, as the sketch reader
+    options.max_points = 1000000;
+    options.allow_empty = true;  // "no element with id" says more
+    SvgDrawing drawing;
+    Status status = ReadSvgPolylines(key, options, &drawing);
+    return cache_.emplace(key, std::make_pair(status, std::move(drawing)))
+        .first->second;
+  }
+
+ private:
+  std::string directory_;
+  std::map<std::string, std::pair<Status, SvgDrawing>> cache_;
+};
+
 class Reader {
  public:
-  Reader(const json& j, std::string path) : j_(j), path_(std::move(path)) {}
+  Reader(const json& j, std::string path, SvgFiles* svg = nullptr)
+      : j_(j), path_(std::move(path)), svg_(svg) {}
 
   [[noreturn]] void Fail(const std::string& key,
                          const std::string& message) const {
@@ -40,7 +90,10 @@ class Reader {
   }
   bool Has(const std::string& key) const { return j_.contains(key); }
   Reader Child(const std::string& key) const {
-    return Reader(j_.at(key), Field(key));
+    return Reader(j_.at(key), Field(key), svg_);
+  }
+  Reader Element(const json& j, const std::string& key) const {
+    return Reader(j, Field(key), svg_);
   }
 
   double Number(const std::string& key, double current) const {
@@ -102,6 +155,21 @@ class Reader {
     }
     return out;
   }
+  // A stroke field: an array of [x, y] pairs, or "FILE.svg#ID" naming an
+  // element of an SVG drawing, placed by `frame`.
+  std::vector<Eigen::Vector2d> Stroke(
+      const std::string& key,
+      const std::vector<Eigen::Vector2d>& current,
+      StrokeFrame frame) const {
+    if (!Has(key)) return current;
+    const json& v = j_.at(key);
+    if (!v.is_string()) {
+      if (!v.is_array())
+        Fail(key, "must be an array of [x, y] pairs or \"FILE.svg#ID\"");
+      return Points(key, current);
+    }
+    return SvgStroke(key, v.get<std::string>(), frame);
+  }
   Eigen::Vector4f Color(const std::string& key,
                         const Eigen::Vector4f& current) const {
     if (!Has(key)) return current;
@@ -121,8 +189,91 @@ class Reader {
   const std::string& path() const { return path_; }
 
  private:
+  std::vector<Eigen::Vector2d> SvgStroke(const std::string& key,
+                                         const std::string& ref,
+                                         StrokeFrame frame) const {
+    const std::string quoted = "'" + ref.substr(0, 200) + "'";
+    const size_t hash = ref.rfind('#');
+    if (hash == std::string::npos || hash == 0 || hash + 1 == ref.size())
+      Fail(key, quoted +
+                    ": expected \"FILE.svg#ID\" (an SVG file and the id "
+                    "of one of its elements)");
+    const std::string file = ref.substr(0, hash), id = ref.substr(hash + 1);
+    std::string ext = file.size() >= 4 ? file.substr(file.size() - 4) : "";
+    for (char& c : ext) c = static_cast<char>(std::tolower(c));
+    if (ext != ".svg") Fail(key, quoted + ": not an .svg file");
+    if (!svg_) Fail(key, quoted + ": SVG strokes are read from a file");
+    const std::pair<Status, SvgDrawing>& read = svg_->Get(file);
+    if (!read.first.ok()) Fail(key, quoted + ": " + read.first.message());
+    const SvgDrawing& drawing = read.second;
+    const SvgPolyline* found = nullptr;
+    int matches = 0;
+    for (const SvgPolyline& p : drawing.polylines) {
+      if (p.id != id) continue;
+      if (!found) found = &p;
+      ++matches;
+    }
+    if (!found) {
+      for (const SvgSkippedElement& e : drawing.skipped) {
+        if (e.id != id) continue;
+        Fail(key, quoted + ": <" + e.element + "> id '" + id + "' (line " +
+                      std::to_string(e.line) +
+                      ") is not a stroke: " + e.reason);
+      }
+      Fail(key, quoted + ": no element with id '" + id + "'");
+    }
+    if (matches > 1) {
+      Fail(key, quoted + ": id '" + id + "' names " + std::to_string(matches) +
+                    " lines (subpaths of one path, or a repeated id); a "
+                    "stroke field takes one");
+    }
+    std::vector<Eigen::Vector2d> points = found->points;
+    if (points.size() > kMaxStrokePoints) {
+      Fail(key, quoted + ": " + std::to_string(points.size()) +
+                    " points after flattening, more than " +
+                    std::to_string(kMaxStrokePoints));
+    }
+    const Eigen::Vector2d first = points.front();
+    switch (frame) {
+      case StrokeFrame::kAsDrawn:
+        break;
+      case StrokeFrame::kFromBase:
+        for (Eigen::Vector2d& p : points) p -= first;
+        break;
+      case StrokeFrame::kOutline: {
+        if (points.size() > 2 && points.back() == points.front())
+          points.pop_back();  // the closing point of a closed path
+        Eigen::Vector2d lo = points.front(), hi = points.front();
+        for (const Eigen::Vector2d& p : points) {
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+        const Eigen::Vector2d base(0.5 * (lo.x() + hi.x()), lo.y());
+        for (Eigen::Vector2d& p : points) p -= base;
+        break;
+      }
+      case StrokeFrame::kAcross:
+      case StrokeFrame::kAlong: {
+        const double span = points.back().x() - first.x();
+        if (!(span > 0.0)) {
+          Fail(key, quoted +
+                        ": a cross-section stroke is drawn from left to "
+                        "right (its last point right of its first)");
+        }
+        for (Eigen::Vector2d& p : points) {
+          const double t = (p.x() - first.x()) / span;
+          p = Eigen::Vector2d(frame == StrokeFrame::kAcross ? 2.0 * t - 1.0 : t,
+                              p.y() - first.y());
+        }
+        break;
+      }
+    }
+    return points;
+  }
+
   const json& j_;
   std::string path_;
+  SvgFiles* svg_;
 };
 
 void Check(bool ok, const std::string& field, const std::string& error) {
@@ -143,9 +294,9 @@ void ReadLamina(const Reader& r, LaminaShape* s) {
   s->widest_at = r.Number("widest_at", s->widest_at);
   s->base_width = r.Number("base_width", s->base_width);
   s->tip_width = r.Number("tip_width", s->tip_width);
-  s->left = r.Points("left", s->left);
-  s->right = r.Points("right", s->right);
-  s->vein = r.Points("vein", s->vein);
+  s->left = r.Stroke("left", s->left, StrokeFrame::kAsDrawn);
+  s->right = r.Stroke("right", s->right, StrokeFrame::kAsDrawn);
+  s->vein = r.Stroke("vein", s->vein, StrokeFrame::kAsDrawn);
   s->tilt_deg = r.Number("tilt_deg", s->tilt_deg);
   s->noise = r.Number("noise", s->noise);
   s->tube_fraction = r.Number("tube_fraction", s->tube_fraction);
@@ -156,7 +307,7 @@ void ReadLamina(const Reader& r, LaminaShape* s) {
     if (a.size() > 100) r.Fail("strokes", "at most 100 strokes");
     s->strokes.clear();
     for (size_t i = 0; i < a.size(); ++i) {
-      const Reader c(a[i], r.Field("strokes[" + std::to_string(i) + "]"));
+      const Reader c = r.Element(a[i], "strokes[" + std::to_string(i) + "]");
       c.AllowOnly({"direction", "points", "at", "local", "local_width"});
       CrossSectionStroke stroke;
       const std::string dir = c.String("direction", "across");
@@ -168,7 +319,11 @@ void ReadLamina(const Reader& r, LaminaShape* s) {
         c.Fail("direction", "'" + dir + "' is not one of across, along");
       }
       if (!c.Has("points")) c.Fail("points", "missing");
-      stroke.points = c.Points("points", {});
+      stroke.points =
+          c.Stroke("points", {},
+                   stroke.direction == CrossSectionStroke::Direction::kAcross
+                       ? StrokeFrame::kAcross
+                       : StrokeFrame::kAlong);
       stroke.at = c.Number("at", stroke.at);
       stroke.local = c.Bool("local", stroke.local);
       stroke.local_width = c.Number("local_width", stroke.local_width);
@@ -185,10 +340,10 @@ void ReadStamen(const Reader& r, StamenShape* s) {
                "anther_color"});
   s->length = r.Number("length", s->length);
   s->filament_radius = r.Number("filament_radius", s->filament_radius);
-  s->filament = r.Points("filament", s->filament);
+  s->filament = r.Stroke("filament", s->filament, StrokeFrame::kFromBase);
   s->anther_length = r.Number("anther_length", s->anther_length);
   s->anther_width = r.Number("anther_width", s->anther_width);
-  s->anther = r.Points("anther", s->anther);
+  s->anther = r.Stroke("anther", s->anther, StrokeFrame::kFromBase);
   s->tilt_deg = r.Number("tilt_deg", s->tilt_deg);
   s->adnation_height = r.Number("adnation_height", s->adnation_height);
   s->color = r.Color("color", s->color);
@@ -205,7 +360,7 @@ void ReadPistil(const Reader& r, PistilShape* s) {
   s->style_length = r.Number("style_length", s->style_length);
   s->style_width = r.Number("style_width", s->style_width);
   s->stigma_width = r.Number("stigma_width", s->stigma_width);
-  s->outline = r.Points("outline", s->outline);
+  s->outline = r.Stroke("outline", s->outline, StrokeFrame::kOutline);
   s->tilt_deg = r.Number("tilt_deg", s->tilt_deg);
   s->color = r.Color("color", s->color);
   std::string error;
@@ -298,8 +453,9 @@ Status ParseFlowerDescription(const std::string& text,
   } catch (const std::exception& e) {
     return Status::InvalidInput(source + ": not JSON: " + e.what());
   }
+  SvgFiles svg(std::filesystem::path(source).parent_path().string());
   try {
-    const Reader r(root, "");
+    const Reader r(root, "", &svg);
     if (!root.is_object()) throw FieldError{"(top level)", "must be an object"};
     r.AllowOnly({"name", "formula", "symmetry", "ovary", "regions",
                  "median_deg", "bilateral_strength", "whorls",

@@ -41,6 +41,33 @@
 //     "seed": 1
 //   }
 // Shapes not given keep the defaults of DefaultFlowerDescription().
+//
+// Strokes from SVG. Every stroke field (`left`, `right`, `vein`,
+// `strokes[i].points`, `filament`, `anther`, `outline`) takes either the
+// point array above or a string "FILE.svg#ID": the element with that id in an
+// SVG drawing (Inkscape or any writer; read by data_formats/svg_polylines.h:
+// paths with Béziers and arcs flattened to 0.1 user units, polylines, lines,
+// nested transforms). FILE is relative to the description file's directory
+// (the directory of `source` for ParseFlowerDescription). The element must be
+// one line (a path of one subpath, a polyline, polygon or line). Its points
+// are in the drawing's user units times the root's `data-scale` attribute
+// (metres per user unit; a drawing without one is refused: its paper size
+// says nothing about the flower's size), y up, first point as drawn first,
+// then placed by the field's convention (organ_shapes.h):
+//  - left, right, vein: as drawn. The organ measures them from the vein's
+//    base (or the midpoint of the edges' bases), so draw the three in one
+//    drawing, base at the bottom, tip at the top.
+//  - filament, anther: translated so the stroke starts at (0, 0) (from the
+//    base; the anther from the filament's top), x outward, y up.
+//  - outline (pistil): the closed outline, its closing point dropped,
+//    translated so the bottom centre of its bounding box is at (0, 0).
+//  - strokes[i].points (cross-sections, drawn left to right): the first
+//    coordinate is the stroke's x span mapped to u in [-1, 1] ("across") or
+//    v in [0, 1] ("along"); the second is the displacement [m] relative to the
+//    stroke's first point (so it starts at displacement 0).
+// Errors name the field and the reference:
+// "lily.json: field 'petal.left': 'petal.svg#left': no element with id
+// 'left'". `--describe` writes the resolved points as arrays.
 
 #include <string>
 
@@ -50,7 +77,8 @@
 namespace plantkit {
 namespace flower {
 
-/// Parses a description from memory; `source` names it in errors:
+/// Parses a description from memory; `source` names it in errors and its
+/// directory is where "FILE.svg#ID" strokes are looked for:
 /// "lily.json: field 'petal.width': must be in [1e-5, 10] m" or
 /// "lily.json:3:14: JSON syntax error ...". *description is unchanged on error.
 Status ParseFlowerDescription(const std::string& text,
