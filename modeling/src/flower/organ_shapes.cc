@@ -481,7 +481,26 @@ void StamenMeshes(const StamenShape& shape,
 }
 
 std::vector<Eigen::Vector2d> PistilOutline(const PistilShape& s, int points) {
-  if (!s.outline.empty()) return s.outline;
+  if (!s.outline.empty()) {
+    // Teddy lifts the spine by the distance to the outline vertices it is
+    // joined to, so a long edge (a straight style drawn as one segment) would
+    // inflate into a fin: split every edge longer than perimeter / points.
+    const std::vector<Eigen::Vector2d>& o = s.outline;
+    double perimeter = 0.0;
+    for (size_t i = 0; i < o.size(); ++i)
+      perimeter += (o[(i + 1) % o.size()] - o[i]).norm();
+    const double step = perimeter / std::max(points, 3);
+    std::vector<Eigen::Vector2d> dense;
+    for (size_t i = 0; i < o.size(); ++i) {
+      const Eigen::Vector2d a = o[i], b = o[(i + 1) % o.size()];
+      const int pieces = std::max(
+          1, std::min(100000, static_cast<int>(
+                                  std::ceil((b - a).norm() / step - 1e-9))));
+      for (int k = 0; k < pieces; ++k)
+        dense.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
+    }
+    return dense;
+  }
   // Right half from the base up (ovary bulb, style, stigma cap), mirrored.
   const double ol = s.ovary_length, sl = s.style_length;
   const double stigma_h = std::max(0.5 * s.stigma_width, 1e-6);

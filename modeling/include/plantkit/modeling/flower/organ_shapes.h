@@ -159,8 +159,10 @@ void StamenMeshes(const StamenShape& shape,
                   const OrganResolution& resolution,
                   TriangleMesh* filament,
                   TriangleMesh* anther);
-/// The silhouette the pistil is inflated from (the outline or the
-/// parametric ovary, style and stigma), counter-clockwise.
+/// The silhouette the pistil is inflated from: the parametric ovary, style
+/// and stigma (`points` points, counter-clockwise), or the given outline with
+/// every edge longer than 1/`points` of its perimeter split evenly (its own
+/// vertices kept, its orientation as given).
 std::vector<Eigen::Vector2d> PistilOutline(const PistilShape& shape,
                                            int points);
 TriangleMesh PistilMesh(const PistilShape& shape,
