@@ -141,6 +141,20 @@ TEST(FlowerCommandTest, BadInputNamesThePlaceExitsTwoAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("syntax.json:3:"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+  // A stroke naming an SVG element that is not there: the field and the
+  // reference in the message, exit 2, no file.
+  std::ofstream(dir + "/petal.svg")
+      << "<svg data-scale='0.001'><path id='vein' d='M0 0 L0 -30'/></svg>";
+  const std::string lily = dir + "/lily.json";
+  std::ofstream(lily) << R"j({"formula": "* P3+3 A3+3 G(3)", "tepal": )j"
+                      << R"j({"left": "petal.svg#left", "right": [[0, 1]]}})j";
+  r = Flower("'" + lily + "' -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("lily.json: field 'tepal.left': 'petal.svg#left': "
+                          "no element with id 'left'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
   r = Flower("--formula 'K5' -o '" + dir + "/f.stl'");
   EXPECT_EQ(r.exit_code, 2);
   r = Flower("-o '" + out + "'");
