@@ -1,6 +1,5 @@
 #include "plantkit/reconstruct/sketch_strokes.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <cmath>

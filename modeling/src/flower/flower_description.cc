@@ -200,7 +200,8 @@ class Reader {
                     "of one of its elements)");
     const std::string file = ref.substr(0, hash), id = ref.substr(hash + 1);
     std::string ext = file.size() >= 4 ? file.substr(file.size() - 4) : "";
-    for (char& c : ext) c = static_cast<char>(std::tolower(c));
+    for (char& c : ext)
+      c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".svg") Fail(key, quoted + ": not an .svg file");
     if (!svg_) Fail(key, quoted + ": SVG strokes are read from a file");
     const std::pair<Status, SvgDrawing>& read = svg_->Get(file);
