@@ -272,6 +272,10 @@ class Builder {
                  const Eigen::Vector3d& base,
                  double base_radius);
 
+  // The steps of Build, in order.
+  Status FindPlant();
+  Status ChooseScale();
+
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
   PlantFromMtgSummary* summary_;
@@ -283,6 +287,7 @@ class Builder {
   bool diameter_is_radius_ = false;
 
   // Per document vertex.
+  std::vector<char> in_plant_;  // a component of the plant, at any scale
   std::vector<char> selected_;  // of the plant, at the scale, of the classes
   std::vector<int> father_;     // -1: a component of the plant with no father
   std::vector<MtgEdge> edge_;
@@ -594,10 +599,10 @@ void Builder::PlaceAxis(const std::vector<int>& axis,
   }
 }
 
-Status Builder::Build(PlantGraph* graph) {
+// The plant: the first scale-1 vertex (or the one of options.plant_index).
+Status Builder::FindPlant() {
   const int n = static_cast<int>(doc_.vertices.size());
   summary_->vertices = n;
-  // The plant.
   for (int v = 0; v < n; ++v) {
     const MtgVertex& vertex = doc_.vertices[v];
     if (vertex.scale != 1) continue;
@@ -615,20 +620,23 @@ Status Builder::Build(PlantGraph* graph) {
              : "no plant with index " + std::to_string(options_.plant_index)));
   }
   summary_->plant_label = doc_.vertices[plant_].label;
-  Status status = ResolveUnits();
-  if (!status.ok()) return status;
+  return Status::Ok();
+}
 
-  // The scale: the finest one of the plant that carries coordinates.
-  std::vector<char> in_plant(n, 0);
+// The scale: the finest one of the plant that carries coordinates, refused
+// when only coarse vertices have them (the plant would collapse).
+Status Builder::ChooseScale() {
+  const int n = static_cast<int>(doc_.vertices.size());
+  in_plant_.assign(n, 0);
   int finest = 0, finest_xyz = 0;
   for (int v = 0; v < n; ++v) {
     if (doc_.ComplexAtScale(v, 1) != plant_) continue;
-    in_plant[v] = 1;
+    in_plant_[v] = 1;
     const MtgVertex& vertex = doc_.vertices[v];
     finest = std::max(finest, vertex.scale);
     bool known = false;
     Eigen::Vector3d p;
-    status = ReadPoint(v, &known, &p);
+    const Status status = ReadPoint(v, &known, &p);
     if (!status.ok()) return status;
     if (known) finest_xyz = std::max(finest_xyz, vertex.scale);
   }
@@ -640,7 +648,7 @@ Status Builder::Build(PlantGraph* graph) {
     // them would silently collapse the plant to a point or two.
     int at_scale = 0, at_finest = 0;
     for (int v = 0; v < n; ++v) {
-      if (!in_plant[v]) continue;
+      if (!in_plant_[v]) continue;
       at_scale += doc_.vertices[v].scale == scale_;
       at_finest += doc_.vertices[v].scale == finest;
     }
@@ -653,6 +661,17 @@ Status Builder::Build(PlantGraph* graph) {
           " has them); the plant would collapse to its root");
     }
   }
+  return Status::Ok();
+}
+
+Status Builder::Build(PlantGraph* graph) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status = FindPlant();
+  if (!status.ok()) return status;
+  status = ResolveUnits();
+  if (!status.ok()) return status;
+  status = ChooseScale();
+  if (!status.ok()) return status;
 
   // Organ classes: the file's own declaration, then the options.
   std::map<std::string, OrganType> organ_classes;
@@ -684,7 +703,7 @@ Status Builder::Build(PlantGraph* graph) {
   edge_.assign(n, MtgEdge::kNone);
   for (int v = 0; v < n; ++v) {
     const MtgVertex& vertex = doc_.vertices[v];
-    if (!in_plant[v] || vertex.scale != scale_) continue;
+    if (!in_plant_[v] || vertex.scale != scale_) continue;
     if (organ_classes.count(vertex.symbol)) {
       organ_vertices.push_back(v);
       continue;
@@ -869,7 +888,7 @@ Status Builder::Build(PlantGraph* graph) {
   std::vector<int> complex_of(n, -1);
   for (int v = 0; v < n; ++v) {
     const MtgVertex& vertex = doc_.vertices[v];
-    if (!in_plant[v] || vertex.scale >= scale_) continue;
+    if (!in_plant_[v] || vertex.scale >= scale_) continue;
     PlantComplex c;
     c.scale = vertex.scale;
     c.label = vertex.label;
