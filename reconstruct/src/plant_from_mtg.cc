@@ -275,6 +275,8 @@ class Builder {
   // The steps of Build, in order.
   Status FindPlant();
   Status ChooseScale();
+  void ReadOrganClasses();
+  Status SelectVertices();
 
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
@@ -300,6 +302,10 @@ class Builder {
   std::vector<char> collapsed_;     // put at its base (keep_unplaced_axes)
   std::map<int, int> chain_start_;  // complex -> its first component
   std::map<int, Eigen::Vector3d> branch_base_;  // see kBranchBase
+
+  // Class symbol -> organ type: entities of these classes become organs.
+  std::map<std::string, OrganType> organ_classes_;
+  std::vector<int> organ_vertices_;  // of the plant at the scale, file order
 
   Eigen::Vector3d root_position_ = Eigen::Vector3d::Zero();
   double root_radius_ = 0.0;
@@ -664,17 +670,9 @@ Status Builder::ChooseScale() {
   return Status::Ok();
 }
 
-Status Builder::Build(PlantGraph* graph) {
-  const int n = static_cast<int>(doc_.vertices.size());
-  Status status = FindPlant();
-  if (!status.ok()) return status;
-  status = ResolveUnits();
-  if (!status.ok()) return status;
-  status = ChooseScale();
-  if (!status.ok()) return status;
-
-  // Organ classes: the file's own declaration, then the options.
-  std::map<std::string, OrganType> organ_classes;
+// Organ classes: the file's own declaration ("plantkit: organ_classes=" in a
+// comment, as our writer puts it), then the options, which win.
+void Builder::ReadOrganClasses() {
   for (const auto& comment : doc_.comments) {
     const std::string key = "plantkit: organ_classes=";
     const size_t at = comment.second.find(key);
@@ -689,23 +687,27 @@ Status Builder::Build(PlantGraph* graph) {
       OrganType type;
       if (colon != std::string::npos &&
           FromString(item.substr(colon + 1), &type) && IsPlantOrganType(type)) {
-        organ_classes[item.substr(0, colon)] = type;
+        organ_classes_[item.substr(0, colon)] = type;
       }
       start = comma + 1;
     }
   }
   for (const auto& kv : options_.organ_classes)
-    organ_classes[kv.first] = kv.second;
-  std::vector<int> organ_vertices;
+    organ_classes_[kv.first] = kv.second;
+}
 
+// The vertices of the plant at the scale: organ entities set aside, the
+// others selected unless their class is not or their bearer was left out.
+Status Builder::SelectVertices() {
+  const int n = static_cast<int>(doc_.vertices.size());
   selected_.assign(n, 0);
   father_.assign(n, -1);
   edge_.assign(n, MtgEdge::kNone);
   for (int v = 0; v < n; ++v) {
     const MtgVertex& vertex = doc_.vertices[v];
     if (!in_plant_[v] || vertex.scale != scale_) continue;
-    if (organ_classes.count(vertex.symbol)) {
-      organ_vertices.push_back(v);
+    if (organ_classes_.count(vertex.symbol)) {
+      organ_vertices_.push_back(v);
       continue;
     }
     ++summary_->vertices_at_scale;
@@ -730,6 +732,22 @@ Status Builder::Build(PlantGraph* graph) {
         doc_.source_name + ": plant " + summary_->plant_label +
         " has no entity at scale " + std::to_string(scale_));
   }
+  return Status::Ok();
+}
+
+Status Builder::Build(PlantGraph* graph) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status = FindPlant();
+  if (!status.ok()) return status;
+  status = ResolveUnits();
+  if (!status.ok()) return status;
+  status = ChooseScale();
+  if (!status.ok()) return status;
+
+  ReadOrganClasses();
+  status = SelectVertices();
+  if (!status.ok()) return status;
+
   // Successor chains among the selected, then fathers the file leaves
   // implicit.
   successor_.assign(n, -1);
@@ -1037,7 +1055,7 @@ Status Builder::Build(PlantGraph* graph) {
         "the plant would collapse to its root");
   }
   // Organs on the nodes of their bearers.
-  for (int v : organ_vertices) {
+  for (int v : organ_vertices_) {
     const MtgVertex& vertex = doc_.vertices[v];
     const int bearer = vertex.parent;
     if (bearer < 0 || node_of[bearer] < 0) {
@@ -1045,7 +1063,7 @@ Status Builder::Build(PlantGraph* graph) {
       continue;
     }
     Organ organ;
-    organ.type = organ_classes.at(vertex.symbol);
+    organ.type = organ_classes_.at(vertex.symbol);
     organ.node = g.id_of(node_of[bearer]);
     organ.label = vertex.label;
     organ.position = g.node(node_of[bearer]).position;
