@@ -277,6 +277,9 @@ class Builder {
   Status ChooseScale();
   void ReadOrganClasses();
   Status SelectVertices();
+  void LinkAxes();
+  Status ReadBranchBases();
+  Status CheckValues();
 
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
@@ -735,21 +738,11 @@ Status Builder::SelectVertices() {
   return Status::Ok();
 }
 
-Status Builder::Build(PlantGraph* graph) {
+// The axes: successor chains among the selected, then the fathers the file
+// leaves implicit (InferFathers), then the chains again; a second '<' child
+// is read as a branch.
+void Builder::LinkAxes() {
   const int n = static_cast<int>(doc_.vertices.size());
-  Status status = FindPlant();
-  if (!status.ok()) return status;
-  status = ResolveUnits();
-  if (!status.ok()) return status;
-  status = ChooseScale();
-  if (!status.ok()) return status;
-
-  ReadOrganClasses();
-  status = SelectVertices();
-  if (!status.ok()) return status;
-
-  // Successor chains among the selected, then fathers the file leaves
-  // implicit.
   successor_.assign(n, -1);
   for (int v = 0; v < n; ++v) {
     if (selected_[v] && father_[v] >= 0 && edge_[v] == MtgEdge::kSuccessor &&
@@ -776,8 +769,13 @@ Status Builder::Build(PlantGraph* graph) {
       edge_[v] = MtgEdge::kBranch;
     }
   }
+}
 
-  // Tops known from the insertion point of a unit borne there (kBranchBase).
+// Tops known from the insertion point of a unit borne there (kBranchBase):
+// the first point found up a borne unit's complexes, kept for its bearer.
+Status Builder::ReadBranchBases() {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status;
   for (int w = 0; w < n; ++w) {
     if (!selected_[w] || father_[w] < 0) continue;
     for (int a = doc_.vertices[w].complex; a >= 0 && a != plant_;
@@ -794,8 +792,14 @@ Status Builder::Build(PlantGraph* graph) {
       }
     }
   }
+  return Status::Ok();
+}
 
-  // Check every coordinate and diameter once (errors name the line).
+// Every coordinate and diameter of the selected vertices read once, so that
+// a bad value fails here, naming its line, before anything is placed.
+Status Builder::CheckValues() {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status;
   for (int v = 0; v < n; ++v) {
     if (!selected_[v]) continue;
     bool known = false;
@@ -806,6 +810,29 @@ Status Builder::Build(PlantGraph* graph) {
     status = ReadDiameter(v, &known, &r);
     if (!status.ok()) return status;
   }
+  return Status::Ok();
+}
+
+Status Builder::Build(PlantGraph* graph) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status = FindPlant();
+  if (!status.ok()) return status;
+  status = ResolveUnits();
+  if (!status.ok()) return status;
+  status = ChooseScale();
+  if (!status.ok()) return status;
+
+  ReadOrganClasses();
+  status = SelectVertices();
+  if (!status.ok()) return status;
+
+  LinkAxes();
+
+  status = ReadBranchBases();
+  if (!status.ok()) return status;
+
+  status = CheckValues();
+  if (!status.ok()) return status;
 
   // The trunk: the first component of the plant without a father. The root
   // (its base) takes the coordinates of the nearest complex that has them.
