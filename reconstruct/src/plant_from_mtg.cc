@@ -280,12 +280,16 @@ class Builder {
   void LinkAxes();
   Status ReadBranchBases();
   Status CheckValues();
+  Status FindTrunk();
+  Status PlaceRoot();
+  void PlaceAxes();
 
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
   PlantFromMtgSummary* summary_;
 
   int plant_ = -1;
+  int trunk_ = -1;  // the trunk's first vertex
   int scale_ = 0;
   double length_factor_ = 0.001;  // [m] per file unit
   double diameter_factor_ = 0.0;  // [m] per file unit of the diameter
@@ -813,41 +817,28 @@ Status Builder::CheckValues() {
   return Status::Ok();
 }
 
-Status Builder::Build(PlantGraph* graph) {
+// The trunk: the first component of the plant without a father.
+Status Builder::FindTrunk() {
   const int n = static_cast<int>(doc_.vertices.size());
-  Status status = FindPlant();
-  if (!status.ok()) return status;
-  status = ResolveUnits();
-  if (!status.ok()) return status;
-  status = ChooseScale();
-  if (!status.ok()) return status;
-
-  ReadOrganClasses();
-  status = SelectVertices();
-  if (!status.ok()) return status;
-
-  LinkAxes();
-
-  status = ReadBranchBases();
-  if (!status.ok()) return status;
-
-  status = CheckValues();
-  if (!status.ok()) return status;
-
-  // The trunk: the first component of the plant without a father. The root
-  // (its base) takes the coordinates of the nearest complex that has them.
-  int trunk = -1;
-  for (int v = 0; v < n && trunk < 0; ++v) {
-    if (selected_[v] && father_[v] < 0) trunk = v;
+  for (int v = 0; v < n && trunk_ < 0; ++v) {
+    if (selected_[v] && father_[v] < 0) trunk_ = v;
   }
-  if (trunk < 0) {
+  if (trunk_ < 0) {
     return Status::InvalidInput(
         doc_.source_name + ": plant " + summary_->plant_label +
         " has no first component at scale " + std::to_string(scale_));
   }
+  return Status::Ok();
+}
+
+// The root (the trunk's base): the XX YY ZZ and diameter of the nearest
+// complex of the trunk that has them, else the origin; a BottomDiameter on
+// the trunk or its complexes wins for the radius.
+Status Builder::PlaceRoot() {
+  Status status;
   summary_->root_origin = "origin (0,0,0): no complex of " +
-                          doc_.vertices[trunk].label + " has XX YY ZZ";
-  for (int c = doc_.vertices[trunk].complex; c >= 0;
+                          doc_.vertices[trunk_].label + " has XX YY ZZ";
+  for (int c = doc_.vertices[trunk_].complex; c >= 0;
        c = doc_.vertices[c].complex) {
     bool known = false;
     Eigen::Vector3d p;
@@ -868,24 +859,26 @@ Status Builder::Build(PlantGraph* graph) {
     }
     break;
   }
-  {
-    // A BottomDiameter on the trunk's first component (or its complexes, as
-    // PlantFrame propagates it) is the root's diameter.
-    for (int c = trunk; c >= 0; c = doc_.vertices[c].complex) {
-      const auto it = doc_.vertices[c].features.find("BottomDiameter");
-      double value = 0.0;
-      if (it != doc_.vertices[c].features.end() &&
-          ParseNumber(it->second, &value) && value > 0.0 &&
-          diameter_factor_ > 0.0) {
-        root_radius_ = 0.5 * value * diameter_factor_;
-        root_radius_measured_ = true;
-        break;
-      }
+  // A BottomDiameter on the trunk's first component (or its complexes, as
+  // PlantFrame propagates it) is the root's diameter.
+  for (int c = trunk_; c >= 0; c = doc_.vertices[c].complex) {
+    const auto it = doc_.vertices[c].features.find("BottomDiameter");
+    double value = 0.0;
+    if (it != doc_.vertices[c].features.end() &&
+        ParseNumber(it->second, &value) && value > 0.0 &&
+        diameter_factor_ > 0.0) {
+      root_radius_ = 0.5 * value * diameter_factor_;
+      root_radius_measured_ = true;
+      break;
     }
   }
+  return Status::Ok();
+}
 
-  // Place axis by axis, in file order of their first vertex: a bearer's axis
-  // starts before anything it bears.
+// Place axis by axis, in file order of their first vertex: a bearer's axis
+// starts before anything it bears. Axes that cannot be placed are counted.
+void Builder::PlaceAxes() {
+  const int n = static_cast<int>(doc_.vertices.size());
   placed_.assign(n, 0);
   position_.assign(n, Eigen::Vector3d::Zero());
   radius_.assign(n, 0.0);
@@ -915,7 +908,37 @@ Status Builder::Build(PlantGraph* graph) {
           static_cast<int>(axis.size());
     }
   }
-  if (root_radius_ <= 0.0 && placed_[trunk]) root_radius_ = radius_[trunk];
+  if (root_radius_ <= 0.0 && placed_[trunk_]) root_radius_ = radius_[trunk_];
+}
+
+Status Builder::Build(PlantGraph* graph) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status = FindPlant();
+  if (!status.ok()) return status;
+  status = ResolveUnits();
+  if (!status.ok()) return status;
+  status = ChooseScale();
+  if (!status.ok()) return status;
+
+  ReadOrganClasses();
+  status = SelectVertices();
+  if (!status.ok()) return status;
+
+  LinkAxes();
+
+  status = ReadBranchBases();
+  if (!status.ok()) return status;
+
+  status = CheckValues();
+  if (!status.ok()) return status;
+
+  status = FindTrunk();
+  if (!status.ok()) return status;
+
+  status = PlaceRoot();
+  if (!status.ok()) return status;
+
+  PlaceAxes();
 
   // The graph, in file order (fathers come first).
   PlantGraph g;
@@ -972,7 +995,7 @@ Status Builder::Build(PlantGraph* graph) {
     int parent = 0;
     EdgeType edge = EdgeType::kBranch;
     int order = 1;
-    if (v == trunk) {
+    if (v == trunk_) {
       edge = EdgeType::kSuccessor;
       order = 0;
     } else if (father_[v] >= 0) {
