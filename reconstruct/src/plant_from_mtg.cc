@@ -283,6 +283,8 @@ class Builder {
   Status FindTrunk();
   Status PlaceRoot();
   void PlaceAxes();
+  void AddRootNode(PlantGraph* g);
+  Status AddComplexes(PlantGraph* g);
 
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
@@ -307,6 +309,7 @@ class Builder {
   std::vector<MtgPlacement> how_;
   std::vector<int> successor_;      // first '<' child among the selected
   std::vector<char> collapsed_;     // put at its base (keep_unplaced_axes)
+  std::vector<int> complex_of_;     // its PlantComplex, -1: none
   std::map<int, int> chain_start_;  // complex -> its first component
   std::map<int, Eigen::Vector3d> branch_base_;  // see kBranchBase
 
@@ -911,6 +914,60 @@ void Builder::PlaceAxes() {
   if (root_radius_ <= 0.0 && placed_[trunk_]) root_radius_ = radius_[trunk_];
 }
 
+// The root node: at the root's place, its radius measured (a diameter or
+// BottomDiameter read) or derived (from the trunk).
+void Builder::AddRootNode(PlantGraph* g) {
+  g->AddRoot(root_position_, root_radius_, BranchType::kTrunk);
+  if (root_radius_measured_) {
+    g->mutable_node(0).radius_source = ValueSource::kMeasured;
+  } else if (root_radius_ > 0.0) {
+    g->mutable_node(0).radius_source = ValueSource::kDerived;
+  }
+  summary_->placement.assign(1, MtgPlacement::kRoot);
+  summary_->vertex_of_node.assign(1, -1);
+}
+
+// The coarser scales: every vertex of the plant above the node scale
+// becomes a PlantComplex, so a writer can give the decomposition back.
+// File order puts a vertex's complex and parent before it.
+Status Builder::AddComplexes(PlantGraph* g) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status;
+  complex_of_.assign(n, -1);
+  for (int v = 0; v < n; ++v) {
+    const MtgVertex& vertex = doc_.vertices[v];
+    if (!in_plant_[v] || vertex.scale >= scale_) continue;
+    PlantComplex c;
+    c.scale = vertex.scale;
+    c.label = vertex.label;
+    c.complex = vertex.complex >= 0 ? complex_of_[vertex.complex] : -1;
+    c.parent = vertex.parent >= 0 ? complex_of_[vertex.parent] : -1;
+    c.edge = vertex.edge == MtgEdge::kBranch ? EdgeType::kBranch
+                                             : EdgeType::kSuccessor;
+    bool known_p = false, known_r = false;
+    Eigen::Vector3d p;
+    status = ReadPoint(v, &known_p, &p);
+    if (!status.ok()) return status;
+    if (known_p) c.position = p;
+    double r = 0.0;
+    status = ReadDiameter(v, &known_r, &r);
+    if (!status.ok()) return status;
+    if (known_r) c.radius = r;
+    for (const auto& kv : vertex.features) {
+      const bool is_point =
+          kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ";
+      // As for nodes, the diameter is `radius` (0 or less: not measured).
+      if ((is_point && known_p) || kv.first == summary_->diameter_feature) {
+        continue;
+      }
+      c.features[kv.first] = kv.second;
+    }
+    complex_of_[v] = g->AddComplex(c);
+  }
+  summary_->complexes = static_cast<int>(g->complexes().size());
+  return Status::Ok();
+}
+
 Status Builder::Build(PlantGraph* graph) {
   const int n = static_cast<int>(doc_.vertices.size());
   Status status = FindPlant();
@@ -942,49 +999,9 @@ Status Builder::Build(PlantGraph* graph) {
 
   // The graph, in file order (fathers come first).
   PlantGraph g;
-  g.AddRoot(root_position_, root_radius_, BranchType::kTrunk);
-  if (root_radius_measured_) {
-    g.mutable_node(0).radius_source = ValueSource::kMeasured;
-  } else if (root_radius_ > 0.0) {
-    g.mutable_node(0).radius_source = ValueSource::kDerived;
-  }
-  summary_->placement.assign(1, MtgPlacement::kRoot);
-  summary_->vertex_of_node.assign(1, -1);
-  // The coarser scales: every vertex of the plant above the node scale
-  // becomes a PlantComplex, so a writer can give the decomposition back.
-  // File order puts a vertex's complex and parent before it.
-  std::vector<int> complex_of(n, -1);
-  for (int v = 0; v < n; ++v) {
-    const MtgVertex& vertex = doc_.vertices[v];
-    if (!in_plant_[v] || vertex.scale >= scale_) continue;
-    PlantComplex c;
-    c.scale = vertex.scale;
-    c.label = vertex.label;
-    c.complex = vertex.complex >= 0 ? complex_of[vertex.complex] : -1;
-    c.parent = vertex.parent >= 0 ? complex_of[vertex.parent] : -1;
-    c.edge = vertex.edge == MtgEdge::kBranch ? EdgeType::kBranch
-                                             : EdgeType::kSuccessor;
-    bool known_p = false, known_r = false;
-    Eigen::Vector3d p;
-    status = ReadPoint(v, &known_p, &p);
-    if (!status.ok()) return status;
-    if (known_p) c.position = p;
-    double r = 0.0;
-    status = ReadDiameter(v, &known_r, &r);
-    if (!status.ok()) return status;
-    if (known_r) c.radius = r;
-    for (const auto& kv : vertex.features) {
-      const bool is_point =
-          kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ";
-      // As for nodes, the diameter is `radius` (0 or less: not measured).
-      if ((is_point && known_p) || kv.first == summary_->diameter_feature) {
-        continue;
-      }
-      c.features[kv.first] = kv.second;
-    }
-    complex_of[v] = g.AddComplex(c);
-  }
-  summary_->complexes = static_cast<int>(g.complexes().size());
+  AddRootNode(&g);
+  status = AddComplexes(&g);
+  if (!status.ok()) return status;
   std::vector<int> node_of(n, -1);
   std::vector<int> order_of(n, 0);
   std::vector<BranchType> type_of(n, BranchType::kTrunk);
@@ -1042,7 +1059,7 @@ Status Builder::Build(PlantGraph* graph) {
     type_of[v] = type;
     PlantNode& node = g.mutable_node(id);
     node.label = vertex.label;
-    if (vertex.complex >= 0) node.complex = complex_of[vertex.complex];
+    if (vertex.complex >= 0) node.complex = complex_of_[vertex.complex];
     switch (how_[v]) {
       case MtgPlacement::kInterpolated:
         node.position_source = PositionSource::kInterpolated;
