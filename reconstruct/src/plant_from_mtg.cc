@@ -285,6 +285,10 @@ class Builder {
   void PlaceAxes();
   void AddRootNode(PlantGraph* g);
   Status AddComplexes(PlantGraph* g);
+  BranchType AxisBranchType(int v, int order);
+  void DescribeNode(int v, PlantNode* node) const;
+  void CountPlacement(int v);
+  Status AddNodes(PlantGraph* g);
 
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
@@ -310,6 +314,7 @@ class Builder {
   std::vector<int> successor_;      // first '<' child among the selected
   std::vector<char> collapsed_;     // put at its base (keep_unplaced_axes)
   std::vector<int> complex_of_;     // its PlantComplex, -1: none
+  std::vector<int> node_of_;        // its node in the graph, -1: none
   std::map<int, int> chain_start_;  // complex -> its first component
   std::map<int, Eigen::Vector3d> branch_base_;  // see kBranchBase
 
@@ -968,6 +973,147 @@ Status Builder::AddComplexes(PlantGraph* g) {
   return Status::Ok();
 }
 
+// The branch type of the axis starting at v, of branch order `order`: a
+// BranchType (or branch_type) feature on any vertex of the axis, by name or
+// code, wins over the order's default.
+BranchType Builder::AxisBranchType(int v, int order) {
+  BranchType type = DefaultBranchTypeForOrder(order);
+  for (int k = v; k >= 0; k = successor_[k]) {
+    const auto& f = doc_.vertices[k].features;
+    auto it = f.find("BranchType");
+    if (it == f.end()) it = f.find("branch_type");
+    if (it == f.end()) continue;
+    BranchType parsed;
+    int code = 0;
+    const auto r = std::from_chars(it->second.data(),
+                                   it->second.data() + it->second.size(), code);
+    if (FromString(it->second, &parsed)) {
+      type = parsed;
+    } else if (r.ec == std::errc() &&
+               r.ptr == it->second.data() + it->second.size() && code >= 0 &&
+               code <= 100000) {
+      type = static_cast<BranchType>(code);
+    } else {
+      summary_->warnings.push_back(
+          doc_.source_name + ":" + std::to_string(doc_.vertices[k].line) +
+          ": unknown branch type '" + it->second + "'");
+    }
+    break;
+  }
+  return type;
+}
+
+// The node of v: its label and complex, where its position and radius come
+// from, and the vertex's other features kept as strings.
+void Builder::DescribeNode(int v, PlantNode* node) const {
+  const MtgVertex& vertex = doc_.vertices[v];
+  const std::string& dia = summary_->diameter_feature;
+  node->label = vertex.label;
+  if (vertex.complex >= 0) node->complex = complex_of_[vertex.complex];
+  switch (how_[v]) {
+    case MtgPlacement::kInterpolated:
+      node->position_source = PositionSource::kInterpolated;
+      break;
+    case MtgPlacement::kExtrapolated:
+      node->position_source = collapsed_[v] ? PositionSource::kUnplaced
+                                            : PositionSource::kExtrapolated;
+      break;
+    default:
+      node->position_source = PositionSource::kMeasured;
+  }
+  // A diameter of the vertex itself is measured; one spread from a
+  // neighbour is derived.
+  node->radius_source = radius_measured_[v]  ? ValueSource::kMeasured
+                        : node->radius > 0.0 ? ValueSource::kDerived
+                                             : ValueSource::kUnknown;
+  for (const auto& kv : vertex.features) {
+    if (kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ" ||
+        kv.first == dia || kv.first == "BranchType" ||
+        kv.first == "branch_type") {
+      continue;
+    }
+    // Our writer's flag for positions that were not measured.
+    PositionSource source;
+    if (kv.first == "PositionSource" && FromString(kv.second, &source)) {
+      if (node->position_source == PositionSource::kMeasured) {
+        node->position_source = source;
+      }
+      continue;
+    }
+    node->features[kv.first] = kv.second;
+  }
+}
+
+// The summary's record of the node of v: its placement and the counts.
+void Builder::CountPlacement(int v) {
+  summary_->placement.push_back(how_[v]);
+  summary_->vertex_of_node.push_back(v);
+  switch (how_[v]) {
+    case MtgPlacement::kMeasured:
+      ++summary_->with_coordinates;
+      break;
+    case MtgPlacement::kInterpolated:
+      ++summary_->interpolated;
+      break;
+    case MtgPlacement::kExtrapolated:
+      ++(collapsed_[v] ? summary_->collapsed : summary_->extrapolated);
+      break;
+    case MtgPlacement::kBranchBase:
+      ++summary_->from_branch_base;
+      break;
+    case MtgPlacement::kRoot:
+      break;
+  }
+}
+
+// The nodes, in file order (fathers come first): one per placed vertex, on
+// its father's node (the trunk and fatherless axes on the root), the branch
+// order counted along '+' edges, the branch type kept along '<' edges.
+Status Builder::AddNodes(PlantGraph* g) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  node_of_.assign(n, -1);
+  std::vector<int> order_of(n, 0);
+  std::vector<BranchType> type_of(n, BranchType::kTrunk);
+  for (int v = 0; v < n; ++v) {
+    if (!selected_[v] || !placed_[v]) continue;
+    int parent = 0;
+    EdgeType edge = EdgeType::kBranch;
+    int order = 1;
+    if (v == trunk_) {
+      edge = EdgeType::kSuccessor;
+      order = 0;
+    } else if (father_[v] >= 0) {
+      parent = node_of_[father_[v]];
+      edge = edge_[v] == MtgEdge::kSuccessor ? EdgeType::kSuccessor
+                                             : EdgeType::kBranch;
+      order = order_of[father_[v]] + (edge == EdgeType::kBranch ? 1 : 0);
+    } else if (g->Successor(0) < 0) {
+      edge = EdgeType::kSuccessor;
+      order = 0;
+    }
+    const BranchType type = edge == EdgeType::kSuccessor && father_[v] >= 0
+                                ? type_of[father_[v]]
+                                : AxisBranchType(v, order);
+    const int id = g->AddNode(parent, edge, position_[v], radius_[v], type);
+    node_of_[v] = id;
+    order_of[v] = order;
+    type_of[v] = type;
+    DescribeNode(v, &g->mutable_node(id));
+    CountPlacement(v);
+  }
+  // Entities without any coordinates used to collapse silently onto the root
+  // (every node at the same point).
+  if (summary_->with_coordinates == 0 && summary_->vertices_at_scale > 0) {
+    return Status::InvalidInput(
+        doc_.source_name + ": none of the " +
+        std::to_string(summary_->vertices_at_scale) + " entities at scale " +
+        std::to_string(scale_) +
+        " can be placed (no XX YY ZZ coordinates on them or their axes); "
+        "the plant would collapse to its root");
+  }
+  return Status::Ok();
+}
+
 Status Builder::Build(PlantGraph* graph) {
   const int n = static_cast<int>(doc_.vertices.size());
   Status status = FindPlant();
@@ -1002,138 +1148,21 @@ Status Builder::Build(PlantGraph* graph) {
   AddRootNode(&g);
   status = AddComplexes(&g);
   if (!status.ok()) return status;
-  std::vector<int> node_of(n, -1);
-  std::vector<int> order_of(n, 0);
-  std::vector<BranchType> type_of(n, BranchType::kTrunk);
-  const std::string& dia = summary_->diameter_feature;
-  for (int v = 0; v < n; ++v) {
-    if (!selected_[v] || !placed_[v]) continue;
-    const MtgVertex& vertex = doc_.vertices[v];
-    int parent = 0;
-    EdgeType edge = EdgeType::kBranch;
-    int order = 1;
-    if (v == trunk_) {
-      edge = EdgeType::kSuccessor;
-      order = 0;
-    } else if (father_[v] >= 0) {
-      parent = node_of[father_[v]];
-      edge = edge_[v] == MtgEdge::kSuccessor ? EdgeType::kSuccessor
-                                             : EdgeType::kBranch;
-      order = order_of[father_[v]] + (edge == EdgeType::kBranch ? 1 : 0);
-    } else if (g.Successor(0) < 0) {
-      edge = EdgeType::kSuccessor;
-      order = 0;
-    }
-    BranchType type;
-    if (edge == EdgeType::kSuccessor && father_[v] >= 0) {
-      type = type_of[father_[v]];
-    } else {
-      type = DefaultBranchTypeForOrder(order);
-      // A branch type feature on any vertex of the axis wins.
-      for (int k = v; k >= 0; k = successor_[k]) {
-        const auto& f = doc_.vertices[k].features;
-        auto it = f.find("BranchType");
-        if (it == f.end()) it = f.find("branch_type");
-        if (it == f.end()) continue;
-        BranchType parsed;
-        int code = 0;
-        const auto r = std::from_chars(
-            it->second.data(), it->second.data() + it->second.size(), code);
-        if (FromString(it->second, &parsed)) {
-          type = parsed;
-        } else if (r.ec == std::errc() &&
-                   r.ptr == it->second.data() + it->second.size() &&
-                   code >= 0 && code <= 100000) {
-          type = static_cast<BranchType>(code);
-        } else {
-          summary_->warnings.push_back(
-              doc_.source_name + ":" + std::to_string(doc_.vertices[k].line) +
-              ": unknown branch type '" + it->second + "'");
-        }
-        break;
-      }
-    }
-    const int id = g.AddNode(parent, edge, position_[v], radius_[v], type);
-    node_of[v] = id;
-    order_of[v] = order;
-    type_of[v] = type;
-    PlantNode& node = g.mutable_node(id);
-    node.label = vertex.label;
-    if (vertex.complex >= 0) node.complex = complex_of_[vertex.complex];
-    switch (how_[v]) {
-      case MtgPlacement::kInterpolated:
-        node.position_source = PositionSource::kInterpolated;
-        break;
-      case MtgPlacement::kExtrapolated:
-        node.position_source = collapsed_[v] ? PositionSource::kUnplaced
-                                             : PositionSource::kExtrapolated;
-        break;
-      default:
-        node.position_source = PositionSource::kMeasured;
-    }
-    // A diameter of the vertex itself is measured; one spread from a
-    // neighbour is derived.
-    node.radius_source = radius_measured_[v] ? ValueSource::kMeasured
-                         : node.radius > 0.0 ? ValueSource::kDerived
-                                             : ValueSource::kUnknown;
-    for (const auto& kv : vertex.features) {
-      if (kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ" ||
-          kv.first == dia || kv.first == "BranchType" ||
-          kv.first == "branch_type") {
-        continue;
-      }
-      // Our writer's flag for positions that were not measured.
-      PositionSource source;
-      if (kv.first == "PositionSource" && FromString(kv.second, &source)) {
-        if (node.position_source == PositionSource::kMeasured) {
-          node.position_source = source;
-        }
-        continue;
-      }
-      node.features[kv.first] = kv.second;
-    }
-    summary_->placement.push_back(how_[v]);
-    summary_->vertex_of_node.push_back(v);
-    switch (how_[v]) {
-      case MtgPlacement::kMeasured:
-        ++summary_->with_coordinates;
-        break;
-      case MtgPlacement::kInterpolated:
-        ++summary_->interpolated;
-        break;
-      case MtgPlacement::kExtrapolated:
-        ++(collapsed_[v] ? summary_->collapsed : summary_->extrapolated);
-        break;
-      case MtgPlacement::kBranchBase:
-        ++summary_->from_branch_base;
-        break;
-      case MtgPlacement::kRoot:
-        break;
-    }
-  }
-  // Entities without any coordinates used to collapse silently onto the root
-  // (every node at the same point).
-  if (summary_->with_coordinates == 0 && summary_->vertices_at_scale > 0) {
-    return Status::InvalidInput(
-        doc_.source_name + ": none of the " +
-        std::to_string(summary_->vertices_at_scale) + " entities at scale " +
-        std::to_string(scale_) +
-        " can be placed (no XX YY ZZ coordinates on them or their axes); "
-        "the plant would collapse to its root");
-  }
+  status = AddNodes(&g);
+  if (!status.ok()) return status;
   // Organs on the nodes of their bearers.
   for (int v : organ_vertices_) {
     const MtgVertex& vertex = doc_.vertices[v];
     const int bearer = vertex.parent;
-    if (bearer < 0 || node_of[bearer] < 0) {
+    if (bearer < 0 || node_of_[bearer] < 0) {
       ++summary_->unplaced_organs;
       continue;
     }
     Organ organ;
     organ.type = organ_classes_.at(vertex.symbol);
-    organ.node = g.id_of(node_of[bearer]);
+    organ.node = g.id_of(node_of_[bearer]);
     organ.label = vertex.label;
-    organ.position = g.node(node_of[bearer]).position;
+    organ.position = g.node(node_of_[bearer]).position;
     bool known = false;
     Eigen::Vector3d top;
     Status st = ReadPoint(v, &known, &top);
