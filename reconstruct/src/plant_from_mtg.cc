@@ -289,6 +289,13 @@ class Builder {
   void DescribeNode(int v, PlantNode* node) const;
   void CountPlacement(int v);
   Status AddNodes(PlantGraph* g);
+  Status OrganNumber(const MtgVertex& vertex,
+                     const char* name,
+                     double* out,
+                     bool* present) const;
+  Status ReadOrganMeasures(const MtgVertex& vertex, Organ* organ) const;
+  Status AddOrgan(int v, PlantGraph* g);
+  Status AddOrgans(PlantGraph* g);
 
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
@@ -1114,6 +1121,109 @@ Status Builder::AddNodes(PlantGraph* g) {
   return Status::Ok();
 }
 
+// A numeric feature of an organ entity; *present false when it is absent or
+// empty.
+Status Builder::OrganNumber(const MtgVertex& vertex,
+                            const char* name,
+                            double* out,
+                            bool* present) const {
+  *present = false;
+  const auto it = vertex.features.find(name);
+  if (it == vertex.features.end() || it->second.empty()) return Status::Ok();
+  if (!ParseNumber(it->second, out)) {
+    return Error(vertex.line, std::string(name) + " of " + vertex.label +
+                                  " is not a number: '" + it->second + "'");
+  }
+  *present = true;
+  return Status::Ok();
+}
+
+// An organ's own measures: its base (BaseXX BaseYY BaseZZ; else its bearer's
+// node), length and width in the length unit, angles in degrees.
+Status Builder::ReadOrganMeasures(const MtgVertex& vertex, Organ* organ) const {
+  Status st;
+  bool present = false;
+  double b[3];
+  int base_known = 0;
+  const char* const kBase[3] = {"BaseXX", "BaseYY", "BaseZZ"};
+  for (int k = 0; k < 3; ++k) {
+    st = OrganNumber(vertex, kBase[k], &b[k], &present);
+    if (!st.ok()) return st;
+    base_known += present;
+  }
+  if (base_known == 3) {
+    organ->position = Eigen::Vector3d(b[0], b[1], b[2]) * length_factor_;
+    // The writer puts the base as the top of an organ without a tip (a
+    // measured tip is never on its base): no tip.
+    if (organ->tip && *organ->tip == organ->position) organ->tip.reset();
+  }
+  double value = 0.0;
+  st = OrganNumber(vertex, "Length", &value, &present);
+  if (!st.ok()) return st;
+  if (present && value >= 0) organ->length = value * length_factor_;
+  st = OrganNumber(vertex, "Width", &value, &present);
+  if (!st.ok()) return st;
+  if (present && value >= 0) organ->width = value * length_factor_;
+  if (organ->length > 0 || organ->width > 0)
+    organ->size_source = ValueSource::kMeasured;
+  constexpr double kRad = 3.14159265358979323846 / 180.0;
+  struct Angle {
+    const char* name;
+    std::optional<double>* out;
+  };
+  for (const Angle& a :
+       {Angle{"Inclination", &organ->inclination},
+        Angle{"Azimuth", &organ->azimuth}, Angle{"Roll", &organ->roll}}) {
+    st = OrganNumber(vertex, a.name, &value, &present);
+    if (!st.ok()) return st;
+    if (present) *a.out = value * kRad;
+  }
+  return Status::Ok();
+}
+
+// The organ of entity v on the node of its bearer (counted as unplaced when
+// the bearer was left out); its features other than the measures kept.
+Status Builder::AddOrgan(int v, PlantGraph* g) {
+  const MtgVertex& vertex = doc_.vertices[v];
+  const int bearer = vertex.parent;
+  if (bearer < 0 || node_of_[bearer] < 0) {
+    ++summary_->unplaced_organs;
+    return Status::Ok();
+  }
+  Organ organ;
+  organ.type = organ_classes_.at(vertex.symbol);
+  organ.node = g->id_of(node_of_[bearer]);
+  organ.label = vertex.label;
+  organ.position = g->node(node_of_[bearer]).position;
+  bool known = false;
+  Eigen::Vector3d top;
+  Status st = ReadPoint(v, &known, &top);
+  if (!st.ok()) return st;
+  if (known) organ.tip = top;
+  st = ReadOrganMeasures(vertex, &organ);
+  if (!st.ok()) return st;
+  for (const auto& kv : vertex.features) {
+    static const char* const kOwn[] = {
+        "XX",     "YY",    "ZZ",          "BaseXX",  "BaseYY", "BaseZZ",
+        "Length", "Width", "Inclination", "Azimuth", "Roll"};
+    if (std::find(std::begin(kOwn), std::end(kOwn), kv.first) != std::end(kOwn))
+      continue;
+    organ.features[kv.first] = kv.second;
+  }
+  g->AddOrgan(organ);
+  ++summary_->organs;
+  return Status::Ok();
+}
+
+// Organs on the nodes of their bearers, in file order.
+Status Builder::AddOrgans(PlantGraph* g) {
+  for (int v : organ_vertices_) {
+    const Status status = AddOrgan(v, g);
+    if (!status.ok()) return status;
+  }
+  return Status::Ok();
+}
+
 Status Builder::Build(PlantGraph* graph) {
   const int n = static_cast<int>(doc_.vertices.size());
   Status status = FindPlant();
@@ -1150,85 +1260,8 @@ Status Builder::Build(PlantGraph* graph) {
   if (!status.ok()) return status;
   status = AddNodes(&g);
   if (!status.ok()) return status;
-  // Organs on the nodes of their bearers.
-  for (int v : organ_vertices_) {
-    const MtgVertex& vertex = doc_.vertices[v];
-    const int bearer = vertex.parent;
-    if (bearer < 0 || node_of_[bearer] < 0) {
-      ++summary_->unplaced_organs;
-      continue;
-    }
-    Organ organ;
-    organ.type = organ_classes_.at(vertex.symbol);
-    organ.node = g.id_of(node_of_[bearer]);
-    organ.label = vertex.label;
-    organ.position = g.node(node_of_[bearer]).position;
-    bool known = false;
-    Eigen::Vector3d top;
-    Status st = ReadPoint(v, &known, &top);
-    if (!st.ok()) return st;
-    if (known) organ.tip = top;
-    // A numeric feature of the organ entity; *present false when absent.
-    bool present = false;
-    auto number = [&](const char* name, double* out) -> Status {
-      present = false;
-      const auto it = vertex.features.find(name);
-      if (it == vertex.features.end() || it->second.empty())
-        return Status::Ok();
-      if (!ParseNumber(it->second, out)) {
-        return Error(vertex.line, std::string(name) + " of " + vertex.label +
-                                      " is not a number: '" + it->second + "'");
-      }
-      present = true;
-      return Status::Ok();
-    };
-    double b[3];
-    int base_known = 0;
-    const char* const kBase[3] = {"BaseXX", "BaseYY", "BaseZZ"};
-    for (int k = 0; k < 3; ++k) {
-      st = number(kBase[k], &b[k]);
-      if (!st.ok()) return st;
-      base_known += present;
-    }
-    if (base_known == 3) {
-      organ.position = Eigen::Vector3d(b[0], b[1], b[2]) * length_factor_;
-      // The writer puts the base as the top of an organ without a tip (a
-      // measured tip is never on its base): no tip.
-      if (organ.tip && *organ.tip == organ.position) organ.tip.reset();
-    }
-    double value = 0.0;
-    st = number("Length", &value);
-    if (!st.ok()) return st;
-    if (present && value >= 0) organ.length = value * length_factor_;
-    st = number("Width", &value);
-    if (!st.ok()) return st;
-    if (present && value >= 0) organ.width = value * length_factor_;
-    if (organ.length > 0 || organ.width > 0)
-      organ.size_source = ValueSource::kMeasured;
-    constexpr double kRad = 3.14159265358979323846 / 180.0;
-    struct Angle {
-      const char* name;
-      std::optional<double>* out;
-    };
-    for (const Angle& a :
-         {Angle{"Inclination", &organ.inclination},
-          Angle{"Azimuth", &organ.azimuth}, Angle{"Roll", &organ.roll}}) {
-      st = number(a.name, &value);
-      if (!st.ok()) return st;
-      if (present) *a.out = value * kRad;
-    }
-    for (const auto& kv : vertex.features) {
-      static const char* const kOwn[] = {
-          "XX",     "YY",    "ZZ",          "BaseXX",  "BaseYY", "BaseZZ",
-          "Length", "Width", "Inclination", "Azimuth", "Roll"};
-      if (std::find(std::begin(kOwn), std::end(kOwn), kv.first) !=
-          std::end(kOwn))
-        continue;
-      organ.features[kv.first] = kv.second;
-    }
-    g.AddOrgan(organ);
-    ++summary_->organs;
-  }
+  status = AddOrgans(&g);
+  if (!status.ok()) return status;
   summary_->nodes = g.size();
   summary_->axes = static_cast<int>(g.Axes().size());
   *graph = std::move(g);
