@@ -261,19 +261,9 @@ class Builder {
     return Status::InvalidInput(
         FileLineMessage(doc_.source_name, line, message));
   }
-  Status ResolveUnits();
-  Status ReadPoint(int v, bool* known, Eigen::Vector3d* p);
-  Status ReadDiameter(int v, bool* known, double* radius);
-  // Increment of index from the previous vertex on the axis (-1: axis base).
-  double Increment(int prev, int v) const;
-  void InferFathers();
-  int ChainTip(int complex) const;
-  void PlaceAxis(const std::vector<int>& axis,
-                 const Eigen::Vector3d& base,
-                 double base_radius);
-
-  // The steps of Build, in order.
+  // The steps of Build, in order: each fills the members the next ones read.
   Status FindPlant();
+  Status ResolveUnits();
   Status ChooseScale();
   void ReadOrganClasses();
   Status SelectVertices();
@@ -285,17 +275,28 @@ class Builder {
   void PlaceAxes();
   void AddRootNode(PlantGraph* g);
   Status AddComplexes(PlantGraph* g);
+  Status AddNodes(PlantGraph* g);
+  Status AddOrgans(PlantGraph* g);
+
+  // What the steps share.
+  Status ReadPoint(int v, bool* known, Eigen::Vector3d* p);
+  Status ReadDiameter(int v, bool* known, double* radius);
+  // Increment of index from the previous vertex on the axis (-1: axis base).
+  double Increment(int prev, int v) const;
+  void InferFathers();
+  int ChainTip(int complex) const;
+  void PlaceAxis(const std::vector<int>& axis,
+                 const Eigen::Vector3d& base,
+                 double base_radius);
   BranchType AxisBranchType(int v, int order);
   void DescribeNode(int v, PlantNode* node) const;
   void CountPlacement(int v);
-  Status AddNodes(PlantGraph* g);
   Status OrganNumber(const MtgVertex& vertex,
                      const char* name,
                      double* out,
                      bool* present) const;
   Status ReadOrganMeasures(const MtgVertex& vertex, Organ* organ) const;
   Status AddOrgan(int v, PlantGraph* g);
-  Status AddOrgans(PlantGraph* g);
 
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
@@ -1224,33 +1225,30 @@ Status Builder::AddOrgans(PlantGraph* g) {
   return Status::Ok();
 }
 
+// The plant as a PlantGraph, step by step; *graph is set only when every
+// step succeeded.
 Status Builder::Build(PlantGraph* graph) {
-  const int n = static_cast<int>(doc_.vertices.size());
+  // What to read: the plant, its units, the scale, the vertices.
   Status status = FindPlant();
   if (!status.ok()) return status;
   status = ResolveUnits();
   if (!status.ok()) return status;
   status = ChooseScale();
   if (!status.ok()) return status;
-
   ReadOrganClasses();
   status = SelectVertices();
   if (!status.ok()) return status;
 
+  // Axes and places, on the document's vertices.
   LinkAxes();
-
   status = ReadBranchBases();
   if (!status.ok()) return status;
-
   status = CheckValues();
   if (!status.ok()) return status;
-
   status = FindTrunk();
   if (!status.ok()) return status;
-
   status = PlaceRoot();
   if (!status.ok()) return status;
-
   PlaceAxes();
 
   // The graph, in file order (fathers come first).
