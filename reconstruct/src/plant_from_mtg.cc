@@ -279,6 +279,9 @@ class Builder {
   Status AddOrgans(PlantGraph* g);
 
   // What the steps share.
+  void ResolveLengthUnit();
+  Status FindDiameterFeature(const MtgFeature** found);
+  void ResolveDiameterUnit(const MtgFeature& feature);
   Status ReadPoint(int v, bool* known, Eigen::Vector3d* p);
   Status ReadDiameter(int v, bool* known, double* radius);
   // Increment of index from the previous vertex on the axis (-1: axis base).
@@ -335,7 +338,20 @@ class Builder {
   bool root_radius_measured_ = false;
 };
 
+// The units: XX YY ZZ's, then the diameter feature and its unit; each says
+// where it comes from (a comment, the .drf, an option, an assumption).
 Status Builder::ResolveUnits() {
+  ResolveLengthUnit();
+  const MtgFeature* feature = nullptr;
+  const Status status = FindDiameterFeature(&feature);
+  if (!status.ok()) return status;
+  if (!feature) return Status::Ok();
+  ResolveDiameterUnit(*feature);
+  return Status::Ok();
+}
+
+// The unit of XX YY ZZ: a units comment wins over the option; mm assumed.
+void Builder::ResolveLengthUnit() {
   std::string unit;
   const int line = UnitFromComments(doc_, false, &unit);
   if (line > 0) {
@@ -360,8 +376,12 @@ Status Builder::ResolveUnits() {
   if (options_.dressing_found) {
     summary_->dressing_file = options_.dressing.source_name;
   }
+}
 
-  // The diameter feature.
+// The diameter feature: the option's, the one our writer names in a comment,
+// else the first of the usual names (a radius feature is doubled); *found is
+// null when there is none.
+Status Builder::FindDiameterFeature(const MtgFeature** found) {
   const MtgFeature* feature = nullptr;
   if (!options_.diameter_feature.empty()) {
     feature = doc_.FindFeature(options_.diameter_feature);
@@ -391,8 +411,14 @@ Status Builder::ResolveUnits() {
       }
     }
   }
-  if (!feature) return Status::Ok();
-  summary_->diameter_feature = feature->name;
+  *found = feature;
+  return Status::Ok();
+}
+
+// The diameter's unit: a comment, the .drf dressing file, the option, tenths
+// of the length unit for INT diameters, else the length unit.
+void Builder::ResolveDiameterUnit(const MtgFeature& feature) {
+  summary_->diameter_feature = feature.name;
   const DressingFile& drf = options_.dressing;
   std::string dunit;
   const int dline = UnitFromComments(doc_, true, &dunit);
@@ -419,7 +445,7 @@ Status Builder::ResolveUnits() {
   } else if (options_.diameter_unit != "auto") {
     diameter_factor_ = MetresPerUnit(options_.diameter_unit);
     summary_->diameter_unit_source = "option";
-  } else if (feature->type == "INT") {
+  } else if (feature.type == "INT") {
     // agraf.drf and walnut.drf: DiameterUnit = 10, integer diameters in
     // tenths of the length unit.
     diameter_factor_ = 0.1 * length_factor_;
@@ -437,7 +463,6 @@ Status Builder::ResolveUnits() {
   }
   summary_->diameter_unit = UnitName(diameter_factor_);
   summary_->diameter_metres_per_unit = diameter_factor_;
-  return Status::Ok();
 }
 
 Status Builder::ReadPoint(int v, bool* known, Eigen::Vector3d* p) {
