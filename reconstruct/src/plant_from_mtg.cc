@@ -563,6 +563,31 @@ void Builder::InferFathers() {
   }
 }
 
+// Radii along an axis: linear in the cumulated index increments `cum`
+// between the known ones (known_r), from the bearer's radius at the base;
+// constant after the last known one (0 when none is).
+void InterpolateRadii(const std::vector<double>& cum,
+                      const std::vector<char>& known_r,
+                      double base_radius,
+                      std::vector<double>* radii) {
+  std::vector<double>& r = *radii;
+  const int n = static_cast<int>(cum.size());
+  int last_r = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!known_r[i]) continue;
+    const double from = last_r >= 0 ? r[last_r] : base_radius;
+    const double c0 = last_r >= 0 ? cum[last_r] : 0.0;
+    for (int j = last_r + 1; j < i; ++j) {
+      r[j] = from > 0.0 ? from + (cum[j] - c0) / (cum[i] - c0) * (r[i] - from)
+                        : r[i];
+    }
+    last_r = i;
+  }
+  for (int j = last_r + 1; j < n; ++j) {
+    r[j] = last_r >= 0 ? r[last_r] : 0.0;
+  }
+}
+
 void Builder::PlaceAxis(const std::vector<int>& axis,
                         const Eigen::Vector3d& base,
                         double base_radius) {
@@ -577,7 +602,7 @@ void Builder::PlaceAxis(const std::vector<int>& axis,
   std::vector<double> r(n, 0.0);
   for (int i = 0; i < n; ++i) {
     bool k = false;
-    ReadPoint(axis[i], &k, &p[i]);  // errors were reported in Build
+    ReadPoint(axis[i], &k, &p[i]);  // errors were reported by CheckValues
     known[i] = k;
 
     bool kr = false;
@@ -629,22 +654,7 @@ void Builder::PlaceAxis(const std::vector<int>& axis,
       how_[axis[j]] = MtgPlacement::kExtrapolated;
     }
   }
-  // Radii: linear in the increments between known diameters, from the
-  // bearer's radius at the base; constant after the last known one.
-  int last_r = -1;
-  for (int i = 0; i < n; ++i) {
-    if (!known_r[i]) continue;
-    const double from = last_r >= 0 ? r[last_r] : base_radius;
-    const double c0 = last_r >= 0 ? cum[last_r] : 0.0;
-    for (int j = last_r + 1; j < i; ++j) {
-      r[j] = from > 0.0 ? from + (cum[j] - c0) / (cum[i] - c0) * (r[i] - from)
-                        : r[i];
-    }
-    last_r = i;
-  }
-  for (int j = last_r + 1; j < n; ++j) {
-    r[j] = last_r >= 0 ? r[last_r] : 0.0;
-  }
+  InterpolateRadii(cum, known_r, base_radius, &r);
   for (int i = 0; i < n; ++i) {
     placed_[axis[i]] = 1;
     position_[axis[i]] = p[i];
