@@ -261,6 +261,7 @@ class Builder {
     return Status::InvalidInput(
         FileLineMessage(doc_.source_name, line, message));
   }
+
   // The steps of Build, in order: each fills the members the next ones read.
   Status FindPlant();
   Status ResolveUnits();
