@@ -261,7 +261,28 @@ class Builder {
     return Status::InvalidInput(
         FileLineMessage(doc_.source_name, line, message));
   }
+
+  // The steps of Build, in order: each fills the members the next ones read.
+  Status FindPlant();
   Status ResolveUnits();
+  Status ChooseScale();
+  void ReadOrganClasses();
+  Status SelectVertices();
+  void LinkAxes();
+  Status ReadBranchBases();
+  Status CheckValues();
+  Status FindTrunk();
+  Status PlaceRoot();
+  void PlaceAxes();
+  void AddRootNode(PlantGraph* g);
+  Status AddComplexes(PlantGraph* g);
+  Status AddNodes(PlantGraph* g);
+  Status AddOrgans(PlantGraph* g);
+
+  // What the steps share.
+  void ResolveLengthUnit();
+  Status FindDiameterFeature(const MtgFeature** found);
+  void ResolveDiameterUnit(const MtgFeature& feature);
   Status ReadPoint(int v, bool* known, Eigen::Vector3d* p);
   Status ReadDiameter(int v, bool* known, double* radius);
   // Increment of index from the previous vertex on the axis (-1: axis base).
@@ -271,18 +292,29 @@ class Builder {
   void PlaceAxis(const std::vector<int>& axis,
                  const Eigen::Vector3d& base,
                  double base_radius);
+  BranchType AxisBranchType(int v, int order);
+  void DescribeNode(int v, PlantNode* node) const;
+  void CountPlacement(int v);
+  Status OrganNumber(const MtgVertex& vertex,
+                     const char* name,
+                     double* out,
+                     bool* present) const;
+  Status ReadOrganMeasures(const MtgVertex& vertex, Organ* organ) const;
+  Status AddOrgan(int v, PlantGraph* g);
 
   const MtgDocument& doc_;
   const PlantFromMtgOptions& options_;
   PlantFromMtgSummary* summary_;
 
   int plant_ = -1;
+  int trunk_ = -1;  // the trunk's first vertex
   int scale_ = 0;
   double length_factor_ = 0.001;  // [m] per file unit
   double diameter_factor_ = 0.0;  // [m] per file unit of the diameter
   bool diameter_is_radius_ = false;
 
   // Per document vertex.
+  std::vector<char> in_plant_;  // a component of the plant, at any scale
   std::vector<char> selected_;  // of the plant, at the scale, of the classes
   std::vector<int> father_;     // -1: a component of the plant with no father
   std::vector<MtgEdge> edge_;
@@ -293,15 +325,34 @@ class Builder {
   std::vector<MtgPlacement> how_;
   std::vector<int> successor_;      // first '<' child among the selected
   std::vector<char> collapsed_;     // put at its base (keep_unplaced_axes)
+  std::vector<int> complex_of_;     // its PlantComplex, -1: none
+  std::vector<int> node_of_;        // its node in the graph, -1: none
   std::map<int, int> chain_start_;  // complex -> its first component
   std::map<int, Eigen::Vector3d> branch_base_;  // see kBranchBase
+
+  // Class symbol -> organ type: entities of these classes become organs.
+  std::map<std::string, OrganType> organ_classes_;
+  std::vector<int> organ_vertices_;  // of the plant at the scale, file order
 
   Eigen::Vector3d root_position_ = Eigen::Vector3d::Zero();
   double root_radius_ = 0.0;
   bool root_radius_measured_ = false;
 };
 
+// The units: XX YY ZZ's, then the diameter feature and its unit; each says
+// where it comes from (a comment, the .drf, an option, an assumption).
 Status Builder::ResolveUnits() {
+  ResolveLengthUnit();
+  const MtgFeature* feature = nullptr;
+  const Status status = FindDiameterFeature(&feature);
+  if (!status.ok()) return status;
+  if (!feature) return Status::Ok();
+  ResolveDiameterUnit(*feature);
+  return Status::Ok();
+}
+
+// The unit of XX YY ZZ: a units comment wins over the option; mm assumed.
+void Builder::ResolveLengthUnit() {
   std::string unit;
   const int line = UnitFromComments(doc_, false, &unit);
   if (line > 0) {
@@ -326,8 +377,12 @@ Status Builder::ResolveUnits() {
   if (options_.dressing_found) {
     summary_->dressing_file = options_.dressing.source_name;
   }
+}
 
-  // The diameter feature.
+// The diameter feature: the option's, the one our writer names in a comment,
+// else the first of the usual names (a radius feature is doubled); *found is
+// null when there is none.
+Status Builder::FindDiameterFeature(const MtgFeature** found) {
   const MtgFeature* feature = nullptr;
   if (!options_.diameter_feature.empty()) {
     feature = doc_.FindFeature(options_.diameter_feature);
@@ -357,8 +412,14 @@ Status Builder::ResolveUnits() {
       }
     }
   }
-  if (!feature) return Status::Ok();
-  summary_->diameter_feature = feature->name;
+  *found = feature;
+  return Status::Ok();
+}
+
+// The diameter's unit: a comment, the .drf dressing file, the option, tenths
+// of the length unit for INT diameters, else the length unit.
+void Builder::ResolveDiameterUnit(const MtgFeature& feature) {
+  summary_->diameter_feature = feature.name;
   const DressingFile& drf = options_.dressing;
   std::string dunit;
   const int dline = UnitFromComments(doc_, true, &dunit);
@@ -385,7 +446,7 @@ Status Builder::ResolveUnits() {
   } else if (options_.diameter_unit != "auto") {
     diameter_factor_ = MetresPerUnit(options_.diameter_unit);
     summary_->diameter_unit_source = "option";
-  } else if (feature->type == "INT") {
+  } else if (feature.type == "INT") {
     // agraf.drf and walnut.drf: DiameterUnit = 10, integer diameters in
     // tenths of the length unit.
     diameter_factor_ = 0.1 * length_factor_;
@@ -403,7 +464,6 @@ Status Builder::ResolveUnits() {
   }
   summary_->diameter_unit = UnitName(diameter_factor_);
   summary_->diameter_metres_per_unit = diameter_factor_;
-  return Status::Ok();
 }
 
 Status Builder::ReadPoint(int v, bool* known, Eigen::Vector3d* p) {
@@ -504,6 +564,31 @@ void Builder::InferFathers() {
   }
 }
 
+// Radii along an axis: linear in the cumulated index increments `cum`
+// between the known ones (known_r), from the bearer's radius at the base;
+// constant after the last known one (0 when none is).
+void InterpolateRadii(const std::vector<double>& cum,
+                      const std::vector<char>& known_r,
+                      double base_radius,
+                      std::vector<double>* radii) {
+  std::vector<double>& r = *radii;
+  const int n = static_cast<int>(cum.size());
+  int last_r = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!known_r[i]) continue;
+    const double from = last_r >= 0 ? r[last_r] : base_radius;
+    const double c0 = last_r >= 0 ? cum[last_r] : 0.0;
+    for (int j = last_r + 1; j < i; ++j) {
+      r[j] = from > 0.0 ? from + (cum[j] - c0) / (cum[i] - c0) * (r[i] - from)
+                        : r[i];
+    }
+    last_r = i;
+  }
+  for (int j = last_r + 1; j < n; ++j) {
+    r[j] = last_r >= 0 ? r[last_r] : 0.0;
+  }
+}
+
 void Builder::PlaceAxis(const std::vector<int>& axis,
                         const Eigen::Vector3d& base,
                         double base_radius) {
@@ -518,7 +603,7 @@ void Builder::PlaceAxis(const std::vector<int>& axis,
   std::vector<double> r(n, 0.0);
   for (int i = 0; i < n; ++i) {
     bool k = false;
-    ReadPoint(axis[i], &k, &p[i]);  // errors were reported in Build
+    ReadPoint(axis[i], &k, &p[i]);  // errors were reported by CheckValues
     known[i] = k;
 
     bool kr = false;
@@ -570,22 +655,7 @@ void Builder::PlaceAxis(const std::vector<int>& axis,
       how_[axis[j]] = MtgPlacement::kExtrapolated;
     }
   }
-  // Radii: linear in the increments between known diameters, from the
-  // bearer's radius at the base; constant after the last known one.
-  int last_r = -1;
-  for (int i = 0; i < n; ++i) {
-    if (!known_r[i]) continue;
-    const double from = last_r >= 0 ? r[last_r] : base_radius;
-    const double c0 = last_r >= 0 ? cum[last_r] : 0.0;
-    for (int j = last_r + 1; j < i; ++j) {
-      r[j] = from > 0.0 ? from + (cum[j] - c0) / (cum[i] - c0) * (r[i] - from)
-                        : r[i];
-    }
-    last_r = i;
-  }
-  for (int j = last_r + 1; j < n; ++j) {
-    r[j] = last_r >= 0 ? r[last_r] : 0.0;
-  }
+  InterpolateRadii(cum, known_r, base_radius, &r);
   for (int i = 0; i < n; ++i) {
     placed_[axis[i]] = 1;
     position_[axis[i]] = p[i];
@@ -594,10 +664,10 @@ void Builder::PlaceAxis(const std::vector<int>& axis,
   }
 }
 
-Status Builder::Build(PlantGraph* graph) {
+// The plant: the first scale-1 vertex (or the one of options.plant_index).
+Status Builder::FindPlant() {
   const int n = static_cast<int>(doc_.vertices.size());
   summary_->vertices = n;
-  // The plant.
   for (int v = 0; v < n; ++v) {
     const MtgVertex& vertex = doc_.vertices[v];
     if (vertex.scale != 1) continue;
@@ -615,20 +685,23 @@ Status Builder::Build(PlantGraph* graph) {
              : "no plant with index " + std::to_string(options_.plant_index)));
   }
   summary_->plant_label = doc_.vertices[plant_].label;
-  Status status = ResolveUnits();
-  if (!status.ok()) return status;
+  return Status::Ok();
+}
 
-  // The scale: the finest one of the plant that carries coordinates.
-  std::vector<char> in_plant(n, 0);
+// The scale: the finest one of the plant that carries coordinates, refused
+// when only coarse vertices have them (the plant would collapse).
+Status Builder::ChooseScale() {
+  const int n = static_cast<int>(doc_.vertices.size());
+  in_plant_.assign(n, 0);
   int finest = 0, finest_xyz = 0;
   for (int v = 0; v < n; ++v) {
     if (doc_.ComplexAtScale(v, 1) != plant_) continue;
-    in_plant[v] = 1;
+    in_plant_[v] = 1;
     const MtgVertex& vertex = doc_.vertices[v];
     finest = std::max(finest, vertex.scale);
     bool known = false;
     Eigen::Vector3d p;
-    status = ReadPoint(v, &known, &p);
+    const Status status = ReadPoint(v, &known, &p);
     if (!status.ok()) return status;
     if (known) finest_xyz = std::max(finest_xyz, vertex.scale);
   }
@@ -640,7 +713,7 @@ Status Builder::Build(PlantGraph* graph) {
     // them would silently collapse the plant to a point or two.
     int at_scale = 0, at_finest = 0;
     for (int v = 0; v < n; ++v) {
-      if (!in_plant[v]) continue;
+      if (!in_plant_[v]) continue;
       at_scale += doc_.vertices[v].scale == scale_;
       at_finest += doc_.vertices[v].scale == finest;
     }
@@ -653,9 +726,12 @@ Status Builder::Build(PlantGraph* graph) {
           " has them); the plant would collapse to its root");
     }
   }
+  return Status::Ok();
+}
 
-  // Organ classes: the file's own declaration, then the options.
-  std::map<std::string, OrganType> organ_classes;
+// Organ classes: the file's own declaration ("plantkit: organ_classes=" in a
+// comment, as our writer puts it), then the options, which win.
+void Builder::ReadOrganClasses() {
   for (const auto& comment : doc_.comments) {
     const std::string key = "plantkit: organ_classes=";
     const size_t at = comment.second.find(key);
@@ -670,23 +746,27 @@ Status Builder::Build(PlantGraph* graph) {
       OrganType type;
       if (colon != std::string::npos &&
           FromString(item.substr(colon + 1), &type) && IsPlantOrganType(type)) {
-        organ_classes[item.substr(0, colon)] = type;
+        organ_classes_[item.substr(0, colon)] = type;
       }
       start = comma + 1;
     }
   }
   for (const auto& kv : options_.organ_classes)
-    organ_classes[kv.first] = kv.second;
-  std::vector<int> organ_vertices;
+    organ_classes_[kv.first] = kv.second;
+}
 
+// The vertices of the plant at the scale: organ entities set aside, the
+// others selected unless their class is not or their bearer was left out.
+Status Builder::SelectVertices() {
+  const int n = static_cast<int>(doc_.vertices.size());
   selected_.assign(n, 0);
   father_.assign(n, -1);
   edge_.assign(n, MtgEdge::kNone);
   for (int v = 0; v < n; ++v) {
     const MtgVertex& vertex = doc_.vertices[v];
-    if (!in_plant[v] || vertex.scale != scale_) continue;
-    if (organ_classes.count(vertex.symbol)) {
-      organ_vertices.push_back(v);
+    if (!in_plant_[v] || vertex.scale != scale_) continue;
+    if (organ_classes_.count(vertex.symbol)) {
+      organ_vertices_.push_back(v);
       continue;
     }
     ++summary_->vertices_at_scale;
@@ -711,8 +791,14 @@ Status Builder::Build(PlantGraph* graph) {
         doc_.source_name + ": plant " + summary_->plant_label +
         " has no entity at scale " + std::to_string(scale_));
   }
-  // Successor chains among the selected, then fathers the file leaves
-  // implicit.
+  return Status::Ok();
+}
+
+// The axes: successor chains among the selected, then the fathers the file
+// leaves implicit (InferFathers), then the chains again; a second '<' child
+// is read as a branch.
+void Builder::LinkAxes() {
+  const int n = static_cast<int>(doc_.vertices.size());
   successor_.assign(n, -1);
   for (int v = 0; v < n; ++v) {
     if (selected_[v] && father_[v] >= 0 && edge_[v] == MtgEdge::kSuccessor &&
@@ -739,8 +825,13 @@ Status Builder::Build(PlantGraph* graph) {
       edge_[v] = MtgEdge::kBranch;
     }
   }
+}
 
-  // Tops known from the insertion point of a unit borne there (kBranchBase).
+// Tops known from the insertion point of a unit borne there (kBranchBase):
+// the first point found up a borne unit's complexes, kept for its bearer.
+Status Builder::ReadBranchBases() {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status;
   for (int w = 0; w < n; ++w) {
     if (!selected_[w] || father_[w] < 0) continue;
     for (int a = doc_.vertices[w].complex; a >= 0 && a != plant_;
@@ -757,8 +848,14 @@ Status Builder::Build(PlantGraph* graph) {
       }
     }
   }
+  return Status::Ok();
+}
 
-  // Check every coordinate and diameter once (errors name the line).
+// Every coordinate and diameter of the selected vertices read once, so that
+// a bad value fails here, naming its line, before anything is placed.
+Status Builder::CheckValues() {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status;
   for (int v = 0; v < n; ++v) {
     if (!selected_[v]) continue;
     bool known = false;
@@ -769,21 +866,31 @@ Status Builder::Build(PlantGraph* graph) {
     status = ReadDiameter(v, &known, &r);
     if (!status.ok()) return status;
   }
+  return Status::Ok();
+}
 
-  // The trunk: the first component of the plant without a father. The root
-  // (its base) takes the coordinates of the nearest complex that has them.
-  int trunk = -1;
-  for (int v = 0; v < n && trunk < 0; ++v) {
-    if (selected_[v] && father_[v] < 0) trunk = v;
+// The trunk: the first component of the plant without a father.
+Status Builder::FindTrunk() {
+  const int n = static_cast<int>(doc_.vertices.size());
+  for (int v = 0; v < n && trunk_ < 0; ++v) {
+    if (selected_[v] && father_[v] < 0) trunk_ = v;
   }
-  if (trunk < 0) {
+  if (trunk_ < 0) {
     return Status::InvalidInput(
         doc_.source_name + ": plant " + summary_->plant_label +
         " has no first component at scale " + std::to_string(scale_));
   }
+  return Status::Ok();
+}
+
+// The root (the trunk's base): the XX YY ZZ and diameter of the nearest
+// complex of the trunk that has them, else the origin; a BottomDiameter on
+// the trunk or its complexes wins for the radius.
+Status Builder::PlaceRoot() {
+  Status status;
   summary_->root_origin = "origin (0,0,0): no complex of " +
-                          doc_.vertices[trunk].label + " has XX YY ZZ";
-  for (int c = doc_.vertices[trunk].complex; c >= 0;
+                          doc_.vertices[trunk_].label + " has XX YY ZZ";
+  for (int c = doc_.vertices[trunk_].complex; c >= 0;
        c = doc_.vertices[c].complex) {
     bool known = false;
     Eigen::Vector3d p;
@@ -804,24 +911,26 @@ Status Builder::Build(PlantGraph* graph) {
     }
     break;
   }
-  {
-    // A BottomDiameter on the trunk's first component (or its complexes, as
-    // PlantFrame propagates it) is the root's diameter.
-    for (int c = trunk; c >= 0; c = doc_.vertices[c].complex) {
-      const auto it = doc_.vertices[c].features.find("BottomDiameter");
-      double value = 0.0;
-      if (it != doc_.vertices[c].features.end() &&
-          ParseNumber(it->second, &value) && value > 0.0 &&
-          diameter_factor_ > 0.0) {
-        root_radius_ = 0.5 * value * diameter_factor_;
-        root_radius_measured_ = true;
-        break;
-      }
+  // A BottomDiameter on the trunk's first component (or its complexes, as
+  // PlantFrame propagates it) is the root's diameter.
+  for (int c = trunk_; c >= 0; c = doc_.vertices[c].complex) {
+    const auto it = doc_.vertices[c].features.find("BottomDiameter");
+    double value = 0.0;
+    if (it != doc_.vertices[c].features.end() &&
+        ParseNumber(it->second, &value) && value > 0.0 &&
+        diameter_factor_ > 0.0) {
+      root_radius_ = 0.5 * value * diameter_factor_;
+      root_radius_measured_ = true;
+      break;
     }
   }
+  return Status::Ok();
+}
 
-  // Place axis by axis, in file order of their first vertex: a bearer's axis
-  // starts before anything it bears.
+// Place axis by axis, in file order of their first vertex: a bearer's axis
+// starts before anything it bears. Axes that cannot be placed are counted.
+void Builder::PlaceAxes() {
+  const int n = static_cast<int>(doc_.vertices.size());
   placed_.assign(n, 0);
   position_.assign(n, Eigen::Vector3d::Zero());
   radius_.assign(n, 0.0);
@@ -851,30 +960,37 @@ Status Builder::Build(PlantGraph* graph) {
           static_cast<int>(axis.size());
     }
   }
-  if (root_radius_ <= 0.0 && placed_[trunk]) root_radius_ = radius_[trunk];
+  if (root_radius_ <= 0.0 && placed_[trunk_]) root_radius_ = radius_[trunk_];
+}
 
-  // The graph, in file order (fathers come first).
-  PlantGraph g;
-  g.AddRoot(root_position_, root_radius_, BranchType::kTrunk);
+// The root node: at the root's place, its radius measured (a diameter or
+// BottomDiameter read) or derived (from the trunk).
+void Builder::AddRootNode(PlantGraph* g) {
+  g->AddRoot(root_position_, root_radius_, BranchType::kTrunk);
   if (root_radius_measured_) {
-    g.mutable_node(0).radius_source = ValueSource::kMeasured;
+    g->mutable_node(0).radius_source = ValueSource::kMeasured;
   } else if (root_radius_ > 0.0) {
-    g.mutable_node(0).radius_source = ValueSource::kDerived;
+    g->mutable_node(0).radius_source = ValueSource::kDerived;
   }
   summary_->placement.assign(1, MtgPlacement::kRoot);
   summary_->vertex_of_node.assign(1, -1);
-  // The coarser scales: every vertex of the plant above the node scale
-  // becomes a PlantComplex, so a writer can give the decomposition back.
-  // File order puts a vertex's complex and parent before it.
-  std::vector<int> complex_of(n, -1);
+}
+
+// The coarser scales: every vertex of the plant above the node scale
+// becomes a PlantComplex, so a writer can give the decomposition back.
+// File order puts a vertex's complex and parent before it.
+Status Builder::AddComplexes(PlantGraph* g) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  Status status;
+  complex_of_.assign(n, -1);
   for (int v = 0; v < n; ++v) {
     const MtgVertex& vertex = doc_.vertices[v];
-    if (!in_plant[v] || vertex.scale >= scale_) continue;
+    if (!in_plant_[v] || vertex.scale >= scale_) continue;
     PlantComplex c;
     c.scale = vertex.scale;
     c.label = vertex.label;
-    c.complex = vertex.complex >= 0 ? complex_of[vertex.complex] : -1;
-    c.parent = vertex.parent >= 0 ? complex_of[vertex.parent] : -1;
+    c.complex = vertex.complex >= 0 ? complex_of_[vertex.complex] : -1;
+    c.parent = vertex.parent >= 0 ? complex_of_[vertex.parent] : -1;
     c.edge = vertex.edge == MtgEdge::kBranch ? EdgeType::kBranch
                                              : EdgeType::kSuccessor;
     bool known_p = false, known_r = false;
@@ -895,117 +1011,139 @@ Status Builder::Build(PlantGraph* graph) {
       }
       c.features[kv.first] = kv.second;
     }
-    complex_of[v] = g.AddComplex(c);
+    complex_of_[v] = g->AddComplex(c);
   }
-  summary_->complexes = static_cast<int>(g.complexes().size());
-  std::vector<int> node_of(n, -1);
+  summary_->complexes = static_cast<int>(g->complexes().size());
+  return Status::Ok();
+}
+
+// The branch type of the axis starting at v, of branch order `order`: a
+// BranchType (or branch_type) feature on any vertex of the axis, by name or
+// code, wins over the order's default.
+BranchType Builder::AxisBranchType(int v, int order) {
+  BranchType type = DefaultBranchTypeForOrder(order);
+  for (int k = v; k >= 0; k = successor_[k]) {
+    const auto& f = doc_.vertices[k].features;
+    auto it = f.find("BranchType");
+    if (it == f.end()) it = f.find("branch_type");
+    if (it == f.end()) continue;
+    BranchType parsed;
+    int code = 0;
+    const auto r = std::from_chars(it->second.data(),
+                                   it->second.data() + it->second.size(), code);
+    if (FromString(it->second, &parsed)) {
+      type = parsed;
+    } else if (r.ec == std::errc() &&
+               r.ptr == it->second.data() + it->second.size() && code >= 0 &&
+               code <= 100000) {
+      type = static_cast<BranchType>(code);
+    } else {
+      summary_->warnings.push_back(
+          doc_.source_name + ":" + std::to_string(doc_.vertices[k].line) +
+          ": unknown branch type '" + it->second + "'");
+    }
+    break;
+  }
+  return type;
+}
+
+// The node of v: its label and complex, where its position and radius come
+// from, and the vertex's other features kept as strings.
+void Builder::DescribeNode(int v, PlantNode* node) const {
+  const MtgVertex& vertex = doc_.vertices[v];
+  const std::string& dia = summary_->diameter_feature;
+  node->label = vertex.label;
+  if (vertex.complex >= 0) node->complex = complex_of_[vertex.complex];
+  switch (how_[v]) {
+    case MtgPlacement::kInterpolated:
+      node->position_source = PositionSource::kInterpolated;
+      break;
+    case MtgPlacement::kExtrapolated:
+      node->position_source = collapsed_[v] ? PositionSource::kUnplaced
+                                            : PositionSource::kExtrapolated;
+      break;
+    default:
+      node->position_source = PositionSource::kMeasured;
+  }
+  // A diameter of the vertex itself is measured; one spread from a
+  // neighbour is derived.
+  node->radius_source = radius_measured_[v]  ? ValueSource::kMeasured
+                        : node->radius > 0.0 ? ValueSource::kDerived
+                                             : ValueSource::kUnknown;
+  for (const auto& kv : vertex.features) {
+    if (kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ" ||
+        kv.first == dia || kv.first == "BranchType" ||
+        kv.first == "branch_type") {
+      continue;
+    }
+    // Our writer's flag for positions that were not measured.
+    PositionSource source;
+    if (kv.first == "PositionSource" && FromString(kv.second, &source)) {
+      if (node->position_source == PositionSource::kMeasured) {
+        node->position_source = source;
+      }
+      continue;
+    }
+    node->features[kv.first] = kv.second;
+  }
+}
+
+// The summary's record of the node of v: its placement and the counts.
+void Builder::CountPlacement(int v) {
+  summary_->placement.push_back(how_[v]);
+  summary_->vertex_of_node.push_back(v);
+  switch (how_[v]) {
+    case MtgPlacement::kMeasured:
+      ++summary_->with_coordinates;
+      break;
+    case MtgPlacement::kInterpolated:
+      ++summary_->interpolated;
+      break;
+    case MtgPlacement::kExtrapolated:
+      ++(collapsed_[v] ? summary_->collapsed : summary_->extrapolated);
+      break;
+    case MtgPlacement::kBranchBase:
+      ++summary_->from_branch_base;
+      break;
+    case MtgPlacement::kRoot:
+      break;
+  }
+}
+
+// The nodes, in file order (fathers come first): one per placed vertex, on
+// its father's node (the trunk and fatherless axes on the root), the branch
+// order counted along '+' edges, the branch type kept along '<' edges.
+Status Builder::AddNodes(PlantGraph* g) {
+  const int n = static_cast<int>(doc_.vertices.size());
+  node_of_.assign(n, -1);
   std::vector<int> order_of(n, 0);
   std::vector<BranchType> type_of(n, BranchType::kTrunk);
-  const std::string& dia = summary_->diameter_feature;
   for (int v = 0; v < n; ++v) {
     if (!selected_[v] || !placed_[v]) continue;
-    const MtgVertex& vertex = doc_.vertices[v];
     int parent = 0;
     EdgeType edge = EdgeType::kBranch;
     int order = 1;
-    if (v == trunk) {
+    if (v == trunk_) {
       edge = EdgeType::kSuccessor;
       order = 0;
     } else if (father_[v] >= 0) {
-      parent = node_of[father_[v]];
+      parent = node_of_[father_[v]];
       edge = edge_[v] == MtgEdge::kSuccessor ? EdgeType::kSuccessor
                                              : EdgeType::kBranch;
       order = order_of[father_[v]] + (edge == EdgeType::kBranch ? 1 : 0);
-    } else if (g.Successor(0) < 0) {
+    } else if (g->Successor(0) < 0) {
       edge = EdgeType::kSuccessor;
       order = 0;
     }
-    BranchType type;
-    if (edge == EdgeType::kSuccessor && father_[v] >= 0) {
-      type = type_of[father_[v]];
-    } else {
-      type = DefaultBranchTypeForOrder(order);
-      // A branch type feature on any vertex of the axis wins.
-      for (int k = v; k >= 0; k = successor_[k]) {
-        const auto& f = doc_.vertices[k].features;
-        auto it = f.find("BranchType");
-        if (it == f.end()) it = f.find("branch_type");
-        if (it == f.end()) continue;
-        BranchType parsed;
-        int code = 0;
-        const auto r = std::from_chars(
-            it->second.data(), it->second.data() + it->second.size(), code);
-        if (FromString(it->second, &parsed)) {
-          type = parsed;
-        } else if (r.ec == std::errc() &&
-                   r.ptr == it->second.data() + it->second.size() &&
-                   code >= 0 && code <= 100000) {
-          type = static_cast<BranchType>(code);
-        } else {
-          summary_->warnings.push_back(
-              doc_.source_name + ":" + std::to_string(doc_.vertices[k].line) +
-              ": unknown branch type '" + it->second + "'");
-        }
-        break;
-      }
-    }
-    const int id = g.AddNode(parent, edge, position_[v], radius_[v], type);
-    node_of[v] = id;
+    const BranchType type = edge == EdgeType::kSuccessor && father_[v] >= 0
+                                ? type_of[father_[v]]
+                                : AxisBranchType(v, order);
+    const int id = g->AddNode(parent, edge, position_[v], radius_[v], type);
+    node_of_[v] = id;
     order_of[v] = order;
     type_of[v] = type;
-    PlantNode& node = g.mutable_node(id);
-    node.label = vertex.label;
-    if (vertex.complex >= 0) node.complex = complex_of[vertex.complex];
-    switch (how_[v]) {
-      case MtgPlacement::kInterpolated:
-        node.position_source = PositionSource::kInterpolated;
-        break;
-      case MtgPlacement::kExtrapolated:
-        node.position_source = collapsed_[v] ? PositionSource::kUnplaced
-                                             : PositionSource::kExtrapolated;
-        break;
-      default:
-        node.position_source = PositionSource::kMeasured;
-    }
-    // A diameter of the vertex itself is measured; one spread from a
-    // neighbour is derived.
-    node.radius_source = radius_measured_[v] ? ValueSource::kMeasured
-                         : node.radius > 0.0 ? ValueSource::kDerived
-                                             : ValueSource::kUnknown;
-    for (const auto& kv : vertex.features) {
-      if (kv.first == "XX" || kv.first == "YY" || kv.first == "ZZ" ||
-          kv.first == dia || kv.first == "BranchType" ||
-          kv.first == "branch_type") {
-        continue;
-      }
-      // Our writer's flag for positions that were not measured.
-      PositionSource source;
-      if (kv.first == "PositionSource" && FromString(kv.second, &source)) {
-        if (node.position_source == PositionSource::kMeasured) {
-          node.position_source = source;
-        }
-        continue;
-      }
-      node.features[kv.first] = kv.second;
-    }
-    summary_->placement.push_back(how_[v]);
-    summary_->vertex_of_node.push_back(v);
-    switch (how_[v]) {
-      case MtgPlacement::kMeasured:
-        ++summary_->with_coordinates;
-        break;
-      case MtgPlacement::kInterpolated:
-        ++summary_->interpolated;
-        break;
-      case MtgPlacement::kExtrapolated:
-        ++(collapsed_[v] ? summary_->collapsed : summary_->extrapolated);
-        break;
-      case MtgPlacement::kBranchBase:
-        ++summary_->from_branch_base;
-        break;
-      case MtgPlacement::kRoot:
-        break;
-    }
+    DescribeNode(v, &g->mutable_node(id));
+    CountPlacement(v);
   }
   // Entities without any coordinates used to collapse silently onto the root
   // (every node at the same point).
@@ -1017,85 +1155,147 @@ Status Builder::Build(PlantGraph* graph) {
         " can be placed (no XX YY ZZ coordinates on them or their axes); "
         "the plant would collapse to its root");
   }
-  // Organs on the nodes of their bearers.
-  for (int v : organ_vertices) {
-    const MtgVertex& vertex = doc_.vertices[v];
-    const int bearer = vertex.parent;
-    if (bearer < 0 || node_of[bearer] < 0) {
-      ++summary_->unplaced_organs;
-      continue;
-    }
-    Organ organ;
-    organ.type = organ_classes.at(vertex.symbol);
-    organ.node = g.id_of(node_of[bearer]);
-    organ.label = vertex.label;
-    organ.position = g.node(node_of[bearer]).position;
-    bool known = false;
-    Eigen::Vector3d top;
-    Status st = ReadPoint(v, &known, &top);
-    if (!st.ok()) return st;
-    if (known) organ.tip = top;
-    // A numeric feature of the organ entity; *present false when absent.
-    bool present = false;
-    auto number = [&](const char* name, double* out) -> Status {
-      present = false;
-      const auto it = vertex.features.find(name);
-      if (it == vertex.features.end() || it->second.empty())
-        return Status::Ok();
-      if (!ParseNumber(it->second, out)) {
-        return Error(vertex.line, std::string(name) + " of " + vertex.label +
-                                      " is not a number: '" + it->second + "'");
-      }
-      present = true;
-      return Status::Ok();
-    };
-    double b[3];
-    int base_known = 0;
-    const char* const kBase[3] = {"BaseXX", "BaseYY", "BaseZZ"};
-    for (int k = 0; k < 3; ++k) {
-      st = number(kBase[k], &b[k]);
-      if (!st.ok()) return st;
-      base_known += present;
-    }
-    if (base_known == 3) {
-      organ.position = Eigen::Vector3d(b[0], b[1], b[2]) * length_factor_;
-      // The writer puts the base as the top of an organ without a tip (a
-      // measured tip is never on its base): no tip.
-      if (organ.tip && *organ.tip == organ.position) organ.tip.reset();
-    }
-    double value = 0.0;
-    st = number("Length", &value);
-    if (!st.ok()) return st;
-    if (present && value >= 0) organ.length = value * length_factor_;
-    st = number("Width", &value);
-    if (!st.ok()) return st;
-    if (present && value >= 0) organ.width = value * length_factor_;
-    if (organ.length > 0 || organ.width > 0)
-      organ.size_source = ValueSource::kMeasured;
-    constexpr double kRad = 3.14159265358979323846 / 180.0;
-    struct Angle {
-      const char* name;
-      std::optional<double>* out;
-    };
-    for (const Angle& a :
-         {Angle{"Inclination", &organ.inclination},
-          Angle{"Azimuth", &organ.azimuth}, Angle{"Roll", &organ.roll}}) {
-      st = number(a.name, &value);
-      if (!st.ok()) return st;
-      if (present) *a.out = value * kRad;
-    }
-    for (const auto& kv : vertex.features) {
-      static const char* const kOwn[] = {
-          "XX",     "YY",    "ZZ",          "BaseXX",  "BaseYY", "BaseZZ",
-          "Length", "Width", "Inclination", "Azimuth", "Roll"};
-      if (std::find(std::begin(kOwn), std::end(kOwn), kv.first) !=
-          std::end(kOwn))
-        continue;
-      organ.features[kv.first] = kv.second;
-    }
-    g.AddOrgan(organ);
-    ++summary_->organs;
+  return Status::Ok();
+}
+
+// A numeric feature of an organ entity; *present false when it is absent or
+// empty.
+Status Builder::OrganNumber(const MtgVertex& vertex,
+                            const char* name,
+                            double* out,
+                            bool* present) const {
+  *present = false;
+  const auto it = vertex.features.find(name);
+  if (it == vertex.features.end() || it->second.empty()) return Status::Ok();
+  if (!ParseNumber(it->second, out)) {
+    return Error(vertex.line, std::string(name) + " of " + vertex.label +
+                                  " is not a number: '" + it->second + "'");
   }
+  *present = true;
+  return Status::Ok();
+}
+
+// An organ's own measures: its base (BaseXX BaseYY BaseZZ; else its bearer's
+// node), length and width in the length unit, angles in degrees.
+Status Builder::ReadOrganMeasures(const MtgVertex& vertex, Organ* organ) const {
+  Status st;
+  bool present = false;
+  double b[3];
+  int base_known = 0;
+  const char* const kBase[3] = {"BaseXX", "BaseYY", "BaseZZ"};
+  for (int k = 0; k < 3; ++k) {
+    st = OrganNumber(vertex, kBase[k], &b[k], &present);
+    if (!st.ok()) return st;
+    base_known += present;
+  }
+  if (base_known == 3) {
+    organ->position = Eigen::Vector3d(b[0], b[1], b[2]) * length_factor_;
+    // The writer puts the base as the top of an organ without a tip (a
+    // measured tip is never on its base): no tip.
+    if (organ->tip && *organ->tip == organ->position) organ->tip.reset();
+  }
+  double value = 0.0;
+  st = OrganNumber(vertex, "Length", &value, &present);
+  if (!st.ok()) return st;
+  if (present && value >= 0) organ->length = value * length_factor_;
+  st = OrganNumber(vertex, "Width", &value, &present);
+  if (!st.ok()) return st;
+  if (present && value >= 0) organ->width = value * length_factor_;
+  if (organ->length > 0 || organ->width > 0)
+    organ->size_source = ValueSource::kMeasured;
+  constexpr double kRad = 3.14159265358979323846 / 180.0;
+  struct Angle {
+    const char* name;
+    std::optional<double>* out;
+  };
+  for (const Angle& a :
+       {Angle{"Inclination", &organ->inclination},
+        Angle{"Azimuth", &organ->azimuth}, Angle{"Roll", &organ->roll}}) {
+    st = OrganNumber(vertex, a.name, &value, &present);
+    if (!st.ok()) return st;
+    if (present) *a.out = value * kRad;
+  }
+  return Status::Ok();
+}
+
+// The organ of entity v on the node of its bearer (counted as unplaced when
+// the bearer was left out); its features other than the measures kept.
+Status Builder::AddOrgan(int v, PlantGraph* g) {
+  const MtgVertex& vertex = doc_.vertices[v];
+  const int bearer = vertex.parent;
+  if (bearer < 0 || node_of_[bearer] < 0) {
+    ++summary_->unplaced_organs;
+    return Status::Ok();
+  }
+  Organ organ;
+  organ.type = organ_classes_.at(vertex.symbol);
+  organ.node = g->id_of(node_of_[bearer]);
+  organ.label = vertex.label;
+  organ.position = g->node(node_of_[bearer]).position;
+  bool known = false;
+  Eigen::Vector3d top;
+  Status st = ReadPoint(v, &known, &top);
+  if (!st.ok()) return st;
+  if (known) organ.tip = top;
+  st = ReadOrganMeasures(vertex, &organ);
+  if (!st.ok()) return st;
+  for (const auto& kv : vertex.features) {
+    static const char* const kOwn[] = {
+        "XX",     "YY",    "ZZ",          "BaseXX",  "BaseYY", "BaseZZ",
+        "Length", "Width", "Inclination", "Azimuth", "Roll"};
+    if (std::find(std::begin(kOwn), std::end(kOwn), kv.first) != std::end(kOwn))
+      continue;
+    organ.features[kv.first] = kv.second;
+  }
+  g->AddOrgan(organ);
+  ++summary_->organs;
+  return Status::Ok();
+}
+
+// Organs on the nodes of their bearers, in file order.
+Status Builder::AddOrgans(PlantGraph* g) {
+  for (int v : organ_vertices_) {
+    const Status status = AddOrgan(v, g);
+    if (!status.ok()) return status;
+  }
+  return Status::Ok();
+}
+
+// The plant as a PlantGraph, step by step; *graph is set only when every
+// step succeeded.
+Status Builder::Build(PlantGraph* graph) {
+  // What to read: the plant, its units, the scale, the vertices.
+  Status status = FindPlant();
+  if (!status.ok()) return status;
+  status = ResolveUnits();
+  if (!status.ok()) return status;
+  status = ChooseScale();
+  if (!status.ok()) return status;
+  ReadOrganClasses();
+  status = SelectVertices();
+  if (!status.ok()) return status;
+
+  // Axes and places, on the document's vertices.
+  LinkAxes();
+  status = ReadBranchBases();
+  if (!status.ok()) return status;
+  status = CheckValues();
+  if (!status.ok()) return status;
+  status = FindTrunk();
+  if (!status.ok()) return status;
+  status = PlaceRoot();
+  if (!status.ok()) return status;
+  PlaceAxes();
+
+  // The graph, in file order (fathers come first).
+  PlantGraph g;
+  AddRootNode(&g);
+  status = AddComplexes(&g);
+  if (!status.ok()) return status;
+  status = AddNodes(&g);
+  if (!status.ok()) return status;
+  status = AddOrgans(&g);
+  if (!status.ok()) return status;
   summary_->nodes = g.size();
   summary_->axes = static_cast<int>(g.Axes().size());
   *graph = std::move(g);
