@@ -101,7 +101,14 @@ void AddSketchOptions(CLI::App& app, ReadPlantOptions* o, SketchFlags* flags) {
                  "(repeatable)");
 }
 
-Status FinishSketchOptions(const SketchFlags& flags, ReadPlantOptions* o) {
+Status FinishSketchOptions(const SketchFlags& flags,
+                           ReadPlantOptions* o,
+                           const Species* species) {
+  if (species) {
+    for (const BranchTypeProperties& p : species->branch_types)
+      for (const std::string& colour : p.sketch_colours)
+        o->sketch.colour_types[colour] = p.type;
+  }
   for (const std::string& item : flags.colour_types) {
     const size_t eq = item.find('=');
     std::string colour;

@@ -55,7 +55,10 @@ void AddSketchOptions(CLI::App& app,
                       SketchFlags* flags);
 /// Applies what AddSketchOptions could not bind directly; a bad value is bad
 /// input naming the flag.
-Status FinishSketchOptions(const SketchFlags& flags, ReadPlantOptions* options);
+/// A species' branch-type `sketch_colours` come first; the flags win.
+Status FinishSketchOptions(const SketchFlags& flags,
+                           ReadPlantOptions* options,
+                           const Species* species = nullptr);
 
 /// Adds --units and --diameter-units (the units of a plant file that does
 /// not declare its own) bound to options->length_unit / diameter_unit, and

@@ -149,7 +149,7 @@ Status LoadLightInput(const std::string& path,
   options.seed = flags.seed;
   options.optimize = false;  // this command runs the pass, to report both
   ReadPlantOptions read = flags.read;
-  status = FinishSketchOptions(flags.sketch, &read);
+  status = FinishSketchOptions(flags.sketch, &read, &species);
   if (!status.ok()) return status;
   PlantGraph plant;
   ReadPlantSummary summary;

@@ -182,7 +182,7 @@ int RunCanopy(int argc, char** argv) {
 
   PlantGraph plant;
   ReadPlantSummary read_summary;
-  status = FinishSketchOptions(sketch_flags, &read_options);
+  status = FinishSketchOptions(sketch_flags, &read_options, &species);
   if (!status.ok()) return Fail(kCommand, status);
   status = ReadPlant(input, read_options, &plant, &read_summary);
   if (!status.ok()) return Fail(kCommand, About(input, status));

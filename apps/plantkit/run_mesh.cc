@@ -281,7 +281,7 @@ int RunMesh(int argc, char** argv) {
   // 2. The plant.
   PlantGraph plant;
   ReadPlantSummary read_summary;
-  status = FinishSketchOptions(sketch_flags, &read_options);
+  status = FinishSketchOptions(sketch_flags, &read_options, &species);
   if (!status.ok()) return Fail(kCommand, status);
   status = ReadPlant(f.input, read_options, &plant, &read_summary);
   if (!status.ok()) return Fail(kCommand, About(f.input, status));

@@ -1,15 +1,16 @@
 #include "plantkit/data_formats/species.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "json_path_reader.h"
-#include "species_canopy_json.h"
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/check.h"
 #include "plantkit/data_formats/json_depth.h"
+#include "species_canopy_json.h"
 
 namespace plantkit {
 
@@ -289,6 +290,24 @@ Status ParseBranchType(const Context& ctx,
     if (!(*repeat > 0)) return r.Bad("texture_repeat", "must be > 0");
     p->texture_repeat = *repeat;
   }
+  if (const json* c = r.Member("sketch_colours")) {
+    if (!c->is_array())
+      return r.Bad("sketch_colours", "must be an array of \"#rrggbb\"");
+    for (size_t k = 0; k < c->size(); ++k) {
+      const json& ck = (*c)[k];
+      std::string hex = ck.is_string() ? ck.get<std::string>() : "";
+      bool ok = hex.size() == 7 && hex[0] == '#';
+      for (size_t d = 1; ok && d < hex.size(); ++d) {
+        ok = std::isxdigit(static_cast<unsigned char>(hex[d])) != 0;
+        hex[d] =
+            static_cast<char>(std::tolower(static_cast<unsigned char>(hex[d])));
+      }
+      if (!ok)
+        return r.Bad("sketch_colours/" + std::to_string(k),
+                     "must be a colour \"#rrggbb\"");
+      p->sketch_colours.push_back(hex);
+    }
+  }
   return ctx.Finish(r, at);
 }
 
@@ -467,8 +486,7 @@ Status ParseSpecies(const std::string& json_text,
         internal::ParseCanopySeasons(*v, source, &out.canopy));
   PLANTKIT_RETURN_IF_ERROR(
       r.String("default_season", &out.canopy.default_season));
-  PLANTKIT_RETURN_IF_ERROR(
-      internal::CheckCanopyReferences(out.canopy, source));
+  PLANTKIT_RETURN_IF_ERROR(internal::CheckCanopyReferences(out.canopy, source));
   if (const json* v = r.Member("extensions")) {
     if (!v->is_object()) return r.Bad("extensions", "must be an object");
     for (auto it = v->begin(); it != v->end(); ++it)
@@ -510,6 +528,7 @@ std::string SpeciesToJson(const Species& s) {
     b["texture_mode"] = p.texture_mode;
     b["texture_length"] = p.texture_length;
     b["texture_repeat"] = p.texture_repeat;
+    if (!p.sketch_colours.empty()) b["sketch_colours"] = p.sketch_colours;
     types.push_back(b);
   }
   doc["branch_types"] = types;

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "common/test_util.h"
 #include "plantkit/data_formats/plant_graph_json.h"
@@ -100,6 +101,50 @@ TEST(SketchCommand, BadSketchesExit2WithNoOutput) {
   EXPECT_NE(r.output.find("not well-formed XML"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(dir + "/p.json"));
+}
+
+// Branch type of every meshed axis of a .gltf, in axis order.
+std::vector<std::string> AxisTypes(const std::string& gltf) {
+  std::ifstream in(gltf);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::vector<std::string> types;
+  for (const nlohmann::json& n : j["nodes"])
+    if (n.contains("extras") && n["extras"].contains("branch_type"))
+      types.push_back(n["extras"]["branch_type"]);
+  return types;
+}
+
+// Stroke colours map to branch types from the species file's
+// branch_types[i].sketch_colours; a --colour-type flag wins over it.
+TEST(SketchCommand, SpeciesSketchColoursGiveTheBranchTypes) {
+  const std::string dir = testing::TempDir("sketch_species_colours");
+  std::ofstream(dir + "/s.svg")
+      << "<svg data-scale='0.01'>\n"
+         "<path class='trunk' d='M0 0 L0 -100'/>\n"
+         "<path stroke='#228B22' d='M0 -40 L40 -80'/>\n"
+         "<path style='stroke:#228b22' d='M0 -70 L-30 -100'/>\n</svg>\n";
+  std::ofstream(dir + "/species.json")
+      << R"({"version": 2, "branch_types": [{"type": "trunk"},
+           {"type": "main_branch"}, {"type": "lateral_branch"},
+           {"type": "shoot", "sketch_colours": ["#228b22"]}]})";
+  const std::string svg = "'" + dir + "/s.svg'";
+  CommandResult r =
+      RunCommand(Plantkit() + " mesh " + svg + " -o '" + dir + "/a.gltf'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(AxisTypes(dir + "/a.gltf"),
+            (std::vector<std::string>{"trunk", "main_branch", "main_branch"}));
+  r = RunCommand(Plantkit() + " mesh " + svg + " --species '" + dir +
+                 "/species.json' -o '" + dir + "/b.gltf'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(AxisTypes(dir + "/b.gltf"),
+            (std::vector<std::string>{"trunk", "shoot", "shoot"}));
+  r = RunCommand(Plantkit() + " mesh " + svg + " --species '" + dir +
+                 "/species.json' --colour-type '#228b22=lateral-branch' -o '" +
+                 dir + "/c.gltf'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(
+      AxisTypes(dir + "/c.gltf"),
+      (std::vector<std::string>{"trunk", "lateral_branch", "lateral_branch"}));
 }
 
 }  // namespace

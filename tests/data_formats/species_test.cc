@@ -244,6 +244,32 @@ TEST(Species, UnknownKeysAndWrongTypesNameTheJsonPath) {
                   .ok());
 }
 
+// A branch type's sketch colours: normalized to lower case, written back,
+// and a value that is not "#rrggbb" names its JSON path.
+TEST(Species, SketchColoursReadNormalizedAndRoundTrip) {
+  const std::string v = R"("version": 2, )";
+  Species s;
+  ASSERT_TRUE(Parse("{" + v + R"("branch_types": [{"type": "trunk",
+                     "sketch_colours": ["#8B4513", "#000000"]}]})",
+                    &s)
+                  .ok());
+  ASSERT_EQ(s.branch_types.size(), 1u);
+  EXPECT_EQ(s.branch_types[0].sketch_colours,
+            (std::vector<std::string>{"#8b4513", "#000000"}));
+  Species again;
+  ASSERT_TRUE(ParseSpecies(SpeciesToJson(s), "again.json", &again).ok());
+  EXPECT_EQ(again.branch_types[0].sketch_colours,
+            s.branch_types[0].sketch_colours);
+  EXPECT_NE(ErrorOf("{" + v + R"("branch_types": [{"type": "trunk",
+                     "sketch_colours": ["#8b4513", "brown"]}]})")
+                .find("/branch_types/0/sketch_colours/1: must be a colour"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{" + v + R"("branch_types": [{"type": "trunk",
+                     "sketch_colours": "#8b4513"}]})")
+                .find("/branch_types/0/sketch_colours: must be an array"),
+            std::string::npos);
+}
+
 TEST(Species, MissingFileIsNotFoundOrIoError) {
   Species s;
   const Status st = ReadSpecies("/nonexistent/apple.json", &s);

@@ -65,6 +65,10 @@ struct BranchTypeProperties {
   std::string texture_mode = "tiling";
   double texture_length = 0.1;  ///< [m] for "tiling"
   double texture_repeat = 1.0;  ///< copies per axis, for "repeat"
+  /// Stroke colours ("#rrggbb", lower case) a sketch draws this type with:
+  /// a stroke of one of them without a branch-type class is this type
+  /// (`--colour-type` flags win).
+  std::vector<std::string> sketch_colours;
 };
 
 /// A law y = f(x; p) of one role ("internode_length", "leaf_inclination"),
