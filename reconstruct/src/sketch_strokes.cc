@@ -89,17 +89,26 @@ std::string SketchStroke::Describe() const {
   return d;
 }
 
+namespace {
+
+// The data-scale rule of a sketch: --scale wins, else data-scale, else the
+// file is refused (the paper size says nothing about the plant's size).
+SvgReadOptions SvgOptionsOf(const SketchReadOptions& options) {
+  SvgReadOptions svg;
+  svg.units = SvgReadOptions::Units::kMetres;
+  svg.scale = options.scale;
+  svg.missing_scale_hint =
+      "give --scale (metres per SVG user unit) or a data-scale attribute on "
+      "the <svg> element (a drawing's paper size is not the plant's size)";
+  svg.flatten_tolerance = options.flatten_tolerance;
+  svg.max_points = options.max_points;
+  return svg;
+}
+
+}  // namespace
+
 bool SketchReadOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
-  if (!(scale >= 0) || !std::isfinite(scale))
-    return fail("scale must be >= 0 (0 = from the file)");
-  if (!(flatten_tolerance > 0) || !std::isfinite(flatten_tolerance))
-    return fail("flatten_tolerance must be > 0");
-  if (max_points < 2) return fail("max_points must be >= 2");
-  return true;
+  return SvgOptionsOf(*this).IsValid(error);
 }
 
 bool NormalizeSketchColour(const std::string& raw, std::string* out) {
@@ -114,18 +123,9 @@ Status ParseSvgSketch(const std::string& text,
   std::string why;
   if (!options.IsValid(&why))
     return Status::InvalidInput("sketch options: " + why);
-  // The data-scale rule of a sketch: --scale wins, else data-scale, else the
-  // file is refused (the paper size says nothing about the plant's size).
-  SvgReadOptions svg;
-  svg.units = SvgReadOptions::Units::kMetres;
-  svg.scale = options.scale;
-  svg.missing_scale_hint =
-      "give --scale (metres per SVG user unit) or a data-scale attribute on "
-      "the <svg> element (a drawing's paper size is not the plant's size)";
-  svg.flatten_tolerance = options.flatten_tolerance;
-  svg.max_points = options.max_points;
   SvgDrawing drawing;
-  const Status read = ParseSvgPolylines(text, source_name, svg, &drawing);
+  const Status read =
+      ParseSvgPolylines(text, source_name, SvgOptionsOf(options), &drawing);
   if (!read.ok()) return read;
   std::vector<SketchStroke> result;
   result.reserve(drawing.polylines.size());
