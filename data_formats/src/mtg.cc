@@ -11,21 +11,17 @@
 #include <utility>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/data_formats/enum_names.h"
 #include "plantkit/data_formats/text_scan.h"
 
 namespace plantkit {
 
-const char* ToString(MtgEdge edge) {
-  switch (edge) {
-    case MtgEdge::kSuccessor:
-      return "<";
-    case MtgEdge::kBranch:
-      return "+";
-    case MtgEdge::kNone:
-      break;
-  }
-  return "";
-}
+namespace {
+constexpr EnumName<MtgEdge> kMtgEdgeNames[] = {
+    {MtgEdge::kSuccessor, "<"}, {MtgEdge::kBranch, "+"}, {MtgEdge::kNone, ""}};
+}  // namespace
+
+const char* ToString(MtgEdge edge) { return NameOf(kMtgEdgeNames, edge, ""); }
 
 const MtgClass* MtgDocument::FindClass(const std::string& symbol) const {
   for (const MtgClass& c : classes) {

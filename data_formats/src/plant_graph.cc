@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "plantkit/data_formats/check.h"
+#include "plantkit/data_formats/enum_names.h"
 
 namespace plantkit {
 
@@ -12,60 +13,33 @@ const char* ToString(EdgeType type) {
   return type == EdgeType::kSuccessor ? "<" : "+";
 }
 
+namespace {
+constexpr EnumName<ValueSource> kValueSourceNames[] = {
+    {ValueSource::kUnknown, "unknown"},
+    {ValueSource::kMeasured, "measured"},
+    {ValueSource::kDerived, "derived"}};
+constexpr EnumName<PositionSource> kPositionSourceNames[] = {
+    {PositionSource::kMeasured, "measured"},
+    {PositionSource::kInterpolated, "interpolated"},
+    {PositionSource::kExtrapolated, "extrapolated"},
+    {PositionSource::kDerived, "derived"},
+    {PositionSource::kUnplaced, "unplaced"}};
+}  // namespace
+
 const char* ToString(ValueSource source) {
-  switch (source) {
-    case ValueSource::kUnknown:
-      return "unknown";
-    case ValueSource::kMeasured:
-      return "measured";
-    case ValueSource::kDerived:
-      return "derived";
-  }
-  return "unknown";
+  return NameOf(kValueSourceNames, source);
 }
 
 bool FromString(const std::string& name, ValueSource* source) {
-  for (ValueSource s :
-       {ValueSource::kUnknown, ValueSource::kMeasured, ValueSource::kDerived}) {
-    if (name == ToString(s)) {
-      *source = s;
-      return true;
-    }
-  }
-  return false;
+  return ValueOf(kValueSourceNames, name, source);
 }
 
-namespace {
-constexpr PositionSource kPositionSources[] = {
-    PositionSource::kMeasured, PositionSource::kInterpolated,
-    PositionSource::kExtrapolated, PositionSource::kDerived,
-    PositionSource::kUnplaced};
-}  // namespace
-
 const char* ToString(PositionSource source) {
-  switch (source) {
-    case PositionSource::kMeasured:
-      return "measured";
-    case PositionSource::kInterpolated:
-      return "interpolated";
-    case PositionSource::kExtrapolated:
-      return "extrapolated";
-    case PositionSource::kDerived:
-      return "derived";
-    case PositionSource::kUnplaced:
-      return "unplaced";
-  }
-  return "measured";
+  return NameOf(kPositionSourceNames, source, "measured");
 }
 
 bool FromString(const std::string& name, PositionSource* source) {
-  for (PositionSource s : kPositionSources) {
-    if (name == ToString(s)) {
-      *source = s;
-      return true;
-    }
-  }
-  return false;
+  return ValueOf(kPositionSourceNames, name, source);
 }
 
 // One inverse step of an edit. Each kind is an atomic change of the tree

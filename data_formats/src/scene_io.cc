@@ -6,62 +6,42 @@
 
 #include "plantkit/data_formats/atomic_file.h"
 #include "plantkit/data_formats/coordinate_bounds.h"
+#include "plantkit/data_formats/enum_names.h"
 #include "scene_io_internal.h"
 
 namespace plantkit {
 
+namespace {
+constexpr EnumName<GltfNodeLayout> kGltfNodeLayoutNames[] = {
+    {GltfNodeLayout::kNodePerSceneNode, "node_per_scene_node"},
+    {GltfNodeLayout::kMerged, "merged"}};
+constexpr EnumName<ObjUpAxis> kObjUpAxisNames[] = {{ObjUpAxis::kY, "y"},
+                                                   {ObjUpAxis::kZ, "z"}};
+constexpr EnumName<PlyEncoding> kPlyEncodingNames[] = {
+    {PlyEncoding::kBinaryLittleEndian, "binary_little_endian"},
+    {PlyEncoding::kAscii, "ascii"}};
+}  // namespace
+
 const char* ToString(GltfNodeLayout layout) {
-  switch (layout) {
-    case GltfNodeLayout::kNodePerSceneNode:
-      return "node_per_scene_node";
-    case GltfNodeLayout::kMerged:
-      return "merged";
-  }
-  return "unknown";
+  return NameOf(kGltfNodeLayoutNames, layout);
 }
 
 bool FromString(const std::string& text, GltfNodeLayout* layout) {
-  for (GltfNodeLayout l :
-       {GltfNodeLayout::kNodePerSceneNode, GltfNodeLayout::kMerged}) {
-    if (text == ToString(l)) {
-      *layout = l;
-      return true;
-    }
-  }
-  return false;
+  return ValueOf(kGltfNodeLayoutNames, text, layout);
 }
 
-const char* ToString(ObjUpAxis up) { return up == ObjUpAxis::kZ ? "z" : "y"; }
+const char* ToString(ObjUpAxis up) { return NameOf(kObjUpAxisNames, up, "y"); }
 
 bool FromString(const std::string& text, ObjUpAxis* up) {
-  for (ObjUpAxis u : {ObjUpAxis::kY, ObjUpAxis::kZ}) {
-    if (text == ToString(u)) {
-      *up = u;
-      return true;
-    }
-  }
-  return false;
+  return ValueOf(kObjUpAxisNames, text, up);
 }
 
 const char* ToString(PlyEncoding encoding) {
-  switch (encoding) {
-    case PlyEncoding::kBinaryLittleEndian:
-      return "binary_little_endian";
-    case PlyEncoding::kAscii:
-      return "ascii";
-  }
-  return "unknown";
+  return NameOf(kPlyEncodingNames, encoding);
 }
 
 bool FromString(const std::string& text, PlyEncoding* encoding) {
-  for (PlyEncoding e :
-       {PlyEncoding::kBinaryLittleEndian, PlyEncoding::kAscii}) {
-    if (text == ToString(e)) {
-      *encoding = e;
-      return true;
-    }
-  }
-  return false;
+  return ValueOf(kPlyEncodingNames, text, encoding);
 }
 
 bool SceneWriteOptions::IsValid(std::string* error) const {

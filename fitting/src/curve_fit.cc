@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "plantkit/data_formats/enum_names.h"
 #include "plantkit/data_formats/json_depth.h"
 
 namespace plantkit {
@@ -211,30 +212,22 @@ Json SummaryToJsonObject(const FitSummary& s) {
 
 }  // namespace
 
+namespace {
+// The first name of each value is what ToString writes; the others are
+// accepted aliases.
+constexpr EnumName<LossType> kLossTypeNames[] = {
+    {LossType::kNone, "none"},      {LossType::kNone, "linear"},
+    {LossType::kHuber, "huber"},    {LossType::kCauchy, "cauchy"},
+    {LossType::kSoftL1, "soft-l1"}, {LossType::kSoftL1, "soft_l1"},
+    {LossType::kSoftL1, "softl1"}};
+}  // namespace
+
 const char* ToString(LossType type) {
-  switch (type) {
-    case LossType::kNone:
-      return "none";
-    case LossType::kHuber:
-      return "huber";
-    case LossType::kCauchy:
-      return "cauchy";
-    case LossType::kSoftL1:
-      return "soft-l1";
-  }
-  return "none";
+  return NameOf(kLossTypeNames, type, "none");
 }
 
 bool FromString(const std::string& name, LossType* type) {
-  static const std::map<std::string, LossType> kNames = {
-      {"none", LossType::kNone},      {"linear", LossType::kNone},
-      {"huber", LossType::kHuber},    {"cauchy", LossType::kCauchy},
-      {"soft-l1", LossType::kSoftL1}, {"soft_l1", LossType::kSoftL1},
-      {"softl1", LossType::kSoftL1}};
-  const auto it = kNames.find(name);
-  if (it == kNames.end()) return false;
-  *type = it->second;
-  return true;
+  return ValueOf(kLossTypeNames, name, type);
 }
 
 bool FitOptions::IsValid(std::string* error) const {

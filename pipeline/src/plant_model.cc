@@ -2,35 +2,30 @@
 
 #include <sstream>
 
+#include "plantkit/data_formats/enum_names.h"
 #include "plantkit/pipeline/law_function.h"
 
 namespace plantkit {
 
+namespace {
+constexpr EnumName<PlantModelStage> kPlantModelStageNames[] = {
+    {PlantModelStage::kSegmentation, "segmentation"},
+    {PlantModelStage::kRadii, "radii"},
+    {PlantModelStage::kBranchMesh, "branch_mesh"}};
+constexpr EnumName<RadiiMode> kRadiiModeNames[] = {{RadiiMode::kKeep, "keep"},
+                                                   {RadiiMode::kPipe, "pipe"}};
+}  // namespace
+
 const char* ToString(PlantModelStage stage) {
-  switch (stage) {
-    case PlantModelStage::kSegmentation:
-      return "segmentation";
-    case PlantModelStage::kRadii:
-      return "radii";
-    case PlantModelStage::kBranchMesh:
-      return "branch_mesh";
-  }
-  return "unknown";
+  return NameOf(kPlantModelStageNames, stage);
 }
 
 const char* ToString(RadiiMode mode) {
-  return mode == RadiiMode::kPipe ? "pipe" : "keep";
+  return NameOf(kRadiiModeNames, mode, "keep");
 }
 
 bool FromString(const std::string& name, RadiiMode* mode) {
-  if (name == "keep") {
-    *mode = RadiiMode::kKeep;
-  } else if (name == "pipe") {
-    *mode = RadiiMode::kPipe;
-  } else {
-    return false;
-  }
-  return true;
+  return ValueOf(kRadiiModeNames, name, mode);
 }
 
 bool PlantModelOptions::IsValid(std::string* error) const {

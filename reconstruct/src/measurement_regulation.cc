@@ -9,6 +9,7 @@
 
 #include "plantkit/data_formats/branch_type.h"
 #include "plantkit/data_formats/check.h"
+#include "plantkit/data_formats/enum_names.h"
 
 namespace plantkit {
 namespace {
@@ -86,27 +87,19 @@ bool MeasurementRegulationOptions::IsValid(std::string* error) const {
   return false;
 }
 
-const char* ToString(PressKind kind) {
-  switch (kind) {
-    case PressKind::kFirstPoint:
-      return "first_point";
-    case PressKind::kNode:
-      return "node";
-    case PressKind::kEndOfBranch:
-      return "end_of_branch";
-    case PressKind::kRepeatedTip:
-      return "repeated_tip";
-    case PressKind::kInsertion:
-      return "insertion";
-    case PressKind::kLeafBase:
-      return "leaf";
-    case PressKind::kLeafTip:
-      return "leaf_tip";
-    case PressKind::kLeafWidth:
-      return "leaf_width";
-  }
-  return "unknown";
-}
+namespace {
+constexpr EnumName<PressKind> kPressKindNames[] = {
+    {PressKind::kFirstPoint, "first_point"},
+    {PressKind::kNode, "node"},
+    {PressKind::kEndOfBranch, "end_of_branch"},
+    {PressKind::kRepeatedTip, "repeated_tip"},
+    {PressKind::kInsertion, "insertion"},
+    {PressKind::kLeafBase, "leaf"},
+    {PressKind::kLeafTip, "leaf_tip"},
+    {PressKind::kLeafWidth, "leaf_width"}};
+}  // namespace
+
+const char* ToString(PressKind kind) { return NameOf(kPressKindNames, kind); }
 
 std::string PressOutcome::ToString() const {
   std::ostringstream out;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "plantkit/data_formats/branch_type.h"
+#include "plantkit/data_formats/enum_names.h"
 
 namespace plantkit {
 
@@ -28,20 +29,17 @@ bool FromString(const std::string& name, MtgInterpolation* interpolation) {
   return true;
 }
 
+namespace {
+constexpr EnumName<MtgPlacement> kMtgPlacementNames[] = {
+    {MtgPlacement::kRoot, "root"},
+    {MtgPlacement::kMeasured, "measured"},
+    {MtgPlacement::kInterpolated, "interpolated"},
+    {MtgPlacement::kExtrapolated, "extrapolated"},
+    {MtgPlacement::kBranchBase, "branch_base"}};
+}  // namespace
+
 const char* ToString(MtgPlacement placement) {
-  switch (placement) {
-    case MtgPlacement::kRoot:
-      return "root";
-    case MtgPlacement::kMeasured:
-      return "measured";
-    case MtgPlacement::kInterpolated:
-      return "interpolated";
-    case MtgPlacement::kExtrapolated:
-      return "extrapolated";
-    case MtgPlacement::kBranchBase:
-      return "branch_base";
-  }
-  return "unknown";
+  return NameOf(kMtgPlacementNames, placement);
 }
 
 namespace {
