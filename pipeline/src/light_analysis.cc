@@ -62,18 +62,6 @@ Eigen::Vector3d LeafAreaCentroid(const TriangleMesh& mesh) {
   return mesh.positions.front().cast<double>();
 }
 
-std::vector<Eigen::Vector3d> BranchPoints(const Scene& scene) {
-  const std::vector<Eigen::Affine3d> world = scene.WorldTransforms();
-  std::vector<Eigen::Vector3d> points;
-  for (size_t k = 0; k < scene.nodes.size(); ++k) {
-    const SceneNode& node = scene.nodes[k];
-    if (node.organ != OrganType::kBranch || node.mesh < 0) continue;
-    for (const Eigen::Vector3f& p : scene.MeshOf(static_cast<int>(k)).positions)
-      points.push_back(world[k] * p.cast<double>());
-  }
-  return points;
-}
-
 Status LeavesFromScene(const Scene& scene,
                        const std::string& source,
                        std::vector<SceneLeaf>* leaves,
@@ -120,9 +108,12 @@ Status LeavesFromScene(const Scene& scene,
       const int leaf = leaf_of_node[owner[k]];
       AppendTransformed(mesh, leaf_inverse[leaf] * world[k],
                         &found[leaf].shape);
+    } else if (node.organ == OrganType::kBranch && branch_points) {
+      for (const Eigen::Vector3f& p : mesh.positions) {
+        branch_points->push_back(world[k] * p.cast<double>());
+      }
     }
   }
-  if (branch_points) *branch_points = BranchPoints(scene);
   leaves->clear();
   for (SceneLeaf& leaf : found) {
     if (!any_inclination) leaf.optimize = true;

@@ -1,6 +1,7 @@
 #include "plantkit/modeling/canopy/organ_placement.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <random>
 
@@ -48,20 +49,10 @@ bool Carries(const OrganRule& rule, BranchType type) {
          rule.branch_types.end();
 }
 
-// A node's "organs" feature (set by a batch edit) lists the organ types that
-// may grow on it: "none", or names separated by commas. Absent: every type.
+// The organs a node's "organs" feature admits; absent: every type.
 bool Admits(const PlantNode& node, const std::string& organ) {
   const auto it = node.features.find("organs");
-  if (it == node.features.end()) return true;
-  const std::string& list = it->second;
-  for (size_t start = 0; start <= list.size();) {
-    const size_t comma = std::min(list.find(',', start), list.size());
-    if (list.compare(start, comma - start, organ) == 0 &&
-        comma - start == organ.size())
-      return true;
-    start = comma + 1;
-  }
-  return false;
+  return it == node.features.end() || OrganListNames(it->second, organ);
 }
 
 // Nodes of an axis that end an internode (the trunk's root does not).
@@ -112,6 +103,31 @@ double AxisInclinationDeg(const PlantGraph& plant, const Axis& axis) {
   const Eigen::Vector3d d =
       plant.node(axis.nodes.back()).position - plant.node(first).position;
   return InclinationToGround(d) / kDeg;
+}
+
+bool IsOrganList(const std::string& list) {
+  if (list == "none") return true;
+  for (size_t start = 0; start <= list.size();) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    if (comma == start) return false;
+    for (size_t k = start; k < comma; ++k) {
+      const unsigned char c = static_cast<unsigned char>(list[k]);
+      if (!std::isalnum(c) && c != '_' && c != '-') return false;
+    }
+    start = comma + 1;
+  }
+  return true;
+}
+
+bool OrganListNames(const std::string& list, const std::string& organ) {
+  for (size_t start = 0; start <= list.size();) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    if (comma - start == organ.size() &&
+        list.compare(start, comma - start, organ) == 0)
+      return true;
+    start = comma + 1;
+  }
+  return false;
 }
 
 Status PlaceOrgans(const PlantGraph& plant,

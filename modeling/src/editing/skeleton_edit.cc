@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "plantkit/data_formats/atomic_file.h"
+#include "plantkit/modeling/canopy/organ_placement.h"
 
 namespace plantkit {
 namespace {
@@ -94,12 +95,12 @@ PlantNode NewNode(const Eigen::Vector3d& position,
 }
 
 // Rigid motion or scaling of node positions about `centre`.
-void Transform(PlantGraph* g,
-               const std::vector<NodeId>& nodes,
-               const Eigen::Vector3d& centre,
-               const Eigen::Matrix3d& linear,
-               const Eigen::Vector3d& offset,
-               double radius_factor) {
+void TransformNodes(PlantGraph* g,
+                    const std::vector<NodeId>& nodes,
+                    const Eigen::Vector3d& centre,
+                    const Eigen::Matrix3d& linear,
+                    const Eigen::Vector3d& offset,
+                    double radius_factor) {
   for (NodeId n : nodes) {
     PlantNode& d = g->mutable_node(n);
     d.position = centre + linear * (d.position - centre) + offset;
@@ -112,22 +113,6 @@ bool IsColour(const std::string& v) {
          std::all_of(v.begin() + 1, v.end(), [](char c) {
            return std::isxdigit(static_cast<unsigned char>(c));
          });
-}
-
-// "none" or organ type names ("leaf,fruit"): letters, digits, '_' and '-'.
-bool IsOrganList(const std::string& v) {
-  if (v == "none") return true;
-  size_t start = 0;
-  while (start <= v.size()) {
-    const size_t comma = std::min(v.find(',', start), v.size());
-    if (comma == start) return false;
-    for (size_t k = start; k < comma; ++k) {
-      const unsigned char c = static_cast<unsigned char>(v[k]);
-      if (!std::isalnum(c) && c != '_' && c != '-') return false;
-    }
-    start = comma + 1;
-  }
-  return true;
 }
 
 }  // namespace
@@ -175,16 +160,16 @@ Status ApplySkeletonEdit(const SkeletonEdit& e,
     }
     case SkeletonEditOp::kMoveBranch: {
       const std::vector<NodeId> chain = AxisChain(*g, AxisFirst(*g, id));
-      Transform(g, chain, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
-                e.vector, 1.0);
+      TransformNodes(g, chain, Eigen::Vector3d::Zero(),
+                     Eigen::Matrix3d::Identity(), e.vector, 1.0);
       sum->nodes_moved += static_cast<int>(chain.size());
       sum->branches_changed += 1;
       return Status::Ok();
     }
     case SkeletonEditOp::kMoveGroup: {
       const std::vector<NodeId> nodes = Subtree(*g, AxisFirst(*g, id));
-      Transform(g, nodes, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
-                e.vector, 1.0);
+      TransformNodes(g, nodes, Eigen::Vector3d::Zero(),
+                     Eigen::Matrix3d::Identity(), e.vector, 1.0);
       sum->nodes_moved += static_cast<int>(nodes.size());
       sum->branches_changed += 1;
       return Status::Ok();
@@ -265,8 +250,8 @@ Status ApplySkeletonEdit(const SkeletonEdit& e,
           return Bad("scale factor must be > 0 (got " +
                      std::to_string(e.factor) + ")");
         }
-        Transform(g, nodes, centre, e.factor * Eigen::Matrix3d::Identity(),
-                  Eigen::Vector3d::Zero(), e.factor);
+        TransformNodes(g, nodes, centre, e.factor * Eigen::Matrix3d::Identity(),
+                       Eigen::Vector3d::Zero(), e.factor);
       } else {
         Eigen::Vector3d axis = e.axis;
         if (axis.norm() == 0) {
@@ -277,7 +262,7 @@ Status ApplySkeletonEdit(const SkeletonEdit& e,
         const Eigen::Matrix3d R =
             Eigen::AngleAxisd(e.angle_deg * kPi / 180, axis.normalized())
                 .toRotationMatrix();
-        Transform(g, nodes, centre, R, Eigen::Vector3d::Zero(), 1.0);
+        TransformNodes(g, nodes, centre, R, Eigen::Vector3d::Zero(), 1.0);
       }
       sum->nodes_moved += static_cast<int>(nodes.size());
       sum->branches_changed += 1;
@@ -295,7 +280,7 @@ Status ApplySkeletonEdit(const SkeletonEdit& e,
         if (e.property == "colour" && !IsColour(e.value)) {
           return Bad("colour '" + e.value + "' is not #rrggbb");
         }
-        if (e.property == "organs" && !IsOrganList(e.value)) {
+        if (e.property == "organs" && !canopy::IsOrganList(e.value)) {
           return Bad("organs '" + e.value +
                      "' is not 'none' or a comma-separated list of organ "
                      "types (e.g. 'leaf,fruit')");

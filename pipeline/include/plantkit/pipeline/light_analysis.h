@@ -54,10 +54,6 @@ Status LeavesFromScene(const Scene& scene,
 /// an area): the point of a leaf its visibility is counted from.
 Eigen::Vector3d LeafAreaCentroid(const TriangleMesh& mesh);
 
-/// World vertices of the branch-tagged nodes of `scene`, in node order: the
-/// skeleton stand-in that places and sizes the visibility hemisphere.
-std::vector<Eigen::Vector3d> BranchPoints(const Scene& scene);
-
 struct LightAnalysisOptions {
   LeafVisibilityOptions visibility;
   LightFiguresOptions figures;

@@ -83,6 +83,14 @@ struct PlacementSummary {
   int axes_carrying = 0;       ///< axes with at least one organ
 };
 
+/// A node's "organs" feature, as a batch edit sets it (skeleton_edit.h):
+/// "none", or organ type names separated by commas ("leaf,fruit"; letters,
+/// digits, '_' and '-'). PlaceOrgans grows on such a node only the types it
+/// names.
+bool IsOrganList(const std::string& list);
+/// True when the organ list `list` names `organ` ("none" names nothing).
+bool OrganListNames(const std::string& list, const std::string& organ);
+
 /// Places the organs of the selected rules on `plant` (nodes as segmented).
 /// InvalidInput naming `source` and the rule's JSON path when a rule is
 /// impossible (a rank range beyond every axis it owns, a size law giving a
