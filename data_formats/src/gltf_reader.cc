@@ -293,15 +293,24 @@ class ModelConverter {
       extra.mesh = meshes[p];
       scene->nodes.push_back(std::move(extra));
     }
-    // EXT_mesh_gpu_instancing: one child per instance (and per primitive).
+    // EXT_mesh_gpu_instancing: one child per instance (and per primitive),
+    // each the organ the group stands for, with the group's extras; the
+    // group node itself is then no organ, so every organ counts once.
+    if (!instances.empty()) scene->nodes[*added].organ = OrganType::kNone;
     for (size_t i = 0; i < instances.size(); ++i) {
-      for (int m : meshes) {
+      for (size_t p = 0; p < meshes.size(); ++p) {
         SceneNode instance;
         instance.name = name + "_" + std::to_string(i);
         instance.parent = *added;
         instance.transform = instances[i];
-        instance.mesh = m;
-        instance.organ = organ;
+        instance.mesh = meshes[p];
+        if (p == 0) {
+          instance.organ = organ;
+          instance.string_metadata = scene->nodes[*added].string_metadata;
+          instance.number_metadata = scene->nodes[*added].number_metadata;
+          instance.number_metadata.erase("instances");
+          instance.number_metadata.erase("part_of_instances");
+        }
         scene->nodes.push_back(std::move(instance));
       }
     }

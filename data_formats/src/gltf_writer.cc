@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "plantkit/data_formats/atomic_file.h"
 #include "scene_io_internal.h"
@@ -336,41 +338,90 @@ void AddTextures(const Scene& scene,
   }
 }
 
-// Childless nodes drawing one glTF mesh under one parent, two or more of
-// them: what EXT_mesh_gpu_instancing collapses. Returns, per scene node, the
-// group it belongs to (-1 for none) and the members of each group.
+// Nodes drawing one glTF mesh under one parent, two or more of them: what
+// EXT_mesh_gpu_instancing collapses. A member may have children when they
+// are its further parts (a multi-part organ: childless, untagged, mesh drawn
+// in the organ's frame with no transform of their own); the members of a
+// group then have the same part meshes in the same order, and each part
+// becomes an instancing node of its own beside the organ's, with the same
+// per-instance transforms (untagged, like the parts).
+struct InstanceGroup {
+  std::vector<int> members;      // scene nodes, in scene order
+  std::vector<int> part_meshes;  // scene meshes of the parts, child order
+};
+
+// The part meshes of node k in child order, or false when a child of k is
+// not a plain part (see above).
+bool PartMeshesOf(const Scene& scene,
+                  const std::vector<std::vector<int>>& children_of,
+                  const std::vector<int>& gltf_mesh,
+                  int k,
+                  std::vector<int>* parts) {
+  parts->clear();
+  for (int c : children_of[k]) {
+    const SceneNode& child = scene.nodes[c];
+    if (!children_of[c].empty() || child.mesh < 0 ||
+        gltf_mesh[child.mesh] < 0 || child.organ != OrganType::kNone ||
+        !child.transform.IsIdentity()) {
+      return false;
+    }
+    parts->push_back(child.mesh);
+  }
+  return true;
+}
+
+// Per scene node: the group it belongs to, -1 for none, -2 for a part
+// absorbed into its organ's group (written by the group's part nodes).
 std::vector<int> InstanceGroups(const Scene& scene,
                                 const std::vector<int>& gltf_mesh,
-                                std::vector<std::vector<int>>* groups) {
+                                std::vector<InstanceGroup>* groups) {
   const int n = static_cast<int>(scene.nodes.size());
-  std::vector<bool> has_child(n, false);
-  for (const SceneNode& node : scene.nodes) {
-    if (node.parent >= 0) has_child[node.parent] = true;
+  std::vector<std::vector<int>> children_of(n);
+  for (int k = 0; k < n; ++k) {
+    if (scene.nodes[k].parent >= 0)
+      children_of[scene.nodes[k].parent].push_back(k);
   }
-  std::map<std::pair<int, int>, std::vector<int>> by_key;
+  // The one per-organ value a group keeps (in its extras) is an
+  // inflorescence's flower count, so only organs with the same count group.
+  using Key = std::tuple<int, int, std::vector<int>, double>;
+  std::map<Key, std::vector<int>> by_key;
+  std::vector<int> parts;
   for (int k = 0; k < n; ++k) {
     const SceneNode& node = scene.nodes[k];
-    if (has_child[k] || node.mesh < 0 || gltf_mesh[node.mesh] < 0) continue;
-    by_key[{node.parent, node.mesh}].push_back(k);
+    if (node.mesh < 0 || gltf_mesh[node.mesh] < 0) continue;
+    if (!PartMeshesOf(scene, children_of, gltf_mesh, k, &parts)) continue;
+    const auto flowers = node.number_metadata.find("flowers");
+    by_key[{node.parent, node.mesh, parts,
+            flowers == node.number_metadata.end() ? -1.0 : flowers->second}]
+        .push_back(k);
   }
   std::vector<int> group_of(n, -1);
   for (auto& [key, members] : by_key) {
     if (members.size() < 2) continue;
-    for (int k : members) group_of[k] = static_cast<int>(groups->size());
-    groups->push_back(std::move(members));
+    for (int k : members) {
+      group_of[k] = static_cast<int>(groups->size());
+      for (int c : children_of[k]) group_of[c] = -2;
+    }
+    groups->push_back({std::move(members), std::get<2>(key)});
   }
   return group_of;
 }
 
 // One node carrying every instance of a group (TRS relative to the parent),
-// appended to `out` as a JSON object.
+// appended to `out` as a JSON object. `part` < 0 draws the organs' own mesh,
+// otherwise their part number `part`; a part node's extras say
+// "part_of_instances" instead of "instances" and name no organ, so a reader
+// counts each organ once.
 void AppendInstancingNode(const Scene& scene,
-                          const std::vector<int>& members,
-                          int mesh,
+                          const InstanceGroup& group,
+                          int part,
+                          const std::vector<int>& gltf_mesh,
                           const std::vector<int>& children,
                           GltfBuilder* builder,
                           std::string* out) {
+  const std::vector<int>& members = group.members;
   const SceneNode& first = scene.nodes[members.front()];
+  const int scene_mesh = part < 0 ? first.mesh : group.part_meshes[part];
   std::vector<float> translation, rotation, scale;
   translation.reserve(3 * members.size());
   rotation.reserve(4 * members.size());
@@ -403,17 +454,22 @@ void AppendInstancingNode(const Scene& scene,
   AppendJsonInt(t_accessor, out);
   out->append("}}}");
   AppendKey("extras", &first_key, out);
-  out->append("{\"instances\":");
+  out->append(part < 0 ? "{\"instances\":" : "{\"part_of_instances\":");
   AppendJsonInt(static_cast<long>(count), out);
-  if (first.organ != OrganType::kNone) {
+  if (part < 0 && first.organ != OrganType::kNone) {
     out->append(",\"organ\":");
     AppendJsonString(ToString(first.organ), out);
+    const auto flowers = first.number_metadata.find("flowers");
+    if (flowers != first.number_metadata.end()) {
+      out->append(",\"flowers\":");
+      AppendJsonNumber(flowers->second, out);
+    }
   }
   out->push_back('}');
   AppendKey("mesh", &first_key, out);
-  AppendJsonInt(mesh, out);
+  AppendJsonInt(gltf_mesh[scene_mesh], out);
   AppendKey("name", &first_key, out);
-  AppendJsonString(scene.meshes[first.mesh].name + "_instances", out);
+  AppendJsonString(scene.meshes[scene_mesh].name + "_instances", out);
   out->push_back('}');
 }
 
@@ -433,32 +489,40 @@ NodesJson AddHierarchy(const Scene& scene,
     model.meshes.push_back(std::move(out));
     gltf_mesh[m] = static_cast<int>(model.meshes.size()) - 1;
   }
-  std::vector<std::vector<int>> groups;
+  std::vector<InstanceGroup> groups;
   const std::vector<int> group_of =
       options.gpu_instancing ? InstanceGroups(scene, gltf_mesh, &groups)
                              : std::vector<int>(scene.nodes.size(), -1);
 
-  // glTF indices first (an instancing group is one node, where its first
-  // member is), so that a parent can list its children.
+  // glTF indices first (an instancing group is one node where its first
+  // member is, then one per part), so that a parent can list its children.
+  struct Emitted {
+    int node;       // scene node written (a group's first member)
+    int part = -1;  // for a group: its part drawn (-1: the organ's mesh)
+  };
   const size_t n = scene.nodes.size();
   std::vector<int> gltf_node(n, -1);
-  std::vector<int> emitted;  // scene node written at each glTF index
+  std::vector<Emitted> emitted;
   emitted.reserve(n);
   std::vector<bool> group_written(groups.size(), false);
   for (size_t k = 0; k < n; ++k) {
     const int group = group_of[k];
+    if (group == -2) continue;  // written by its group's part node
     if (group >= 0) {
       if (group_written[group]) continue;
       group_written[group] = true;
     }
     gltf_node[k] = static_cast<int>(emitted.size());
-    emitted.push_back(static_cast<int>(k));
+    emitted.push_back({static_cast<int>(k)});
+    if (group < 0) continue;
+    for (size_t p = 0; p < groups[group].part_meshes.size(); ++p)
+      emitted.push_back({static_cast<int>(k), static_cast<int>(p)});
   }
   std::vector<std::vector<int>> children(emitted.size());
   NodesJson json;
   json.roots = "[";
   for (size_t i = 0; i < emitted.size(); ++i) {
-    const int parent = scene.nodes[emitted[i]].parent;
+    const int parent = scene.nodes[emitted[i].node].parent;
     if (parent >= 0) {
       children[gltf_node[parent]].push_back(static_cast<int>(i));
     } else {
@@ -472,10 +536,10 @@ NodesJson AddHierarchy(const Scene& scene,
   json.nodes.reserve(200 * emitted.size() + 2);
   for (size_t i = 0; i < emitted.size(); ++i) {
     if (i) json.nodes.push_back(',');
-    const SceneNode& node = scene.nodes[emitted[i]];
-    const int group = group_of[emitted[i]];
+    const SceneNode& node = scene.nodes[emitted[i].node];
+    const int group = group_of[emitted[i].node];
     if (group >= 0) {
-      AppendInstancingNode(scene, groups[group], gltf_mesh[node.mesh],
+      AppendInstancingNode(scene, groups[group], emitted[i].part, gltf_mesh,
                            children[i], builder, &json.nodes);
       continue;
     }

@@ -21,8 +21,12 @@ void TriangleMesh::Append(const TriangleMesh& other) {
   } else {
     uvs.clear();
   }
-  indices.reserve(indices.size() + other.indices.size());
-  for (std::uint32_t i : other.indices) indices.push_back(i + offset);
+  // resize, not reserve(size + n): an exact reserve on every call would
+  // reallocate each time and make a loop of appends quadratic.
+  const size_t first = indices.size();
+  indices.resize(first + other.indices.size());
+  for (size_t i = 0; i < other.indices.size(); ++i)
+    indices[first + i] = other.indices[i] + offset;
 }
 
 void TriangleMesh::Bounds(Eigen::Vector3f* min, Eigen::Vector3f* max) const {

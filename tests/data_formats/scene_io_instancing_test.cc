@@ -153,6 +153,120 @@ TEST(SceneIoInstancing, GpuInstancingIsValidAndReadsBackExpanded) {
   ExpectSameWorldGeometry(scene, back, 1e-5f);
 }
 
+// A multi-part organ (a flower: petals, then its stamens and pistil as
+// untagged child nodes drawn in its frame) instances too: one instancing
+// node per part, beside the organ's, with the same per-instance transforms.
+TEST(SceneIoInstancing, GpuInstancingCollapsesMultiPartOrgans) {
+  const std::string dir = TempDir("scene_io_gpu_instancing_parts");
+  Scene scene = LeafScene(6, 20);
+  const int stamens = scene.AddMesh(
+      GridMesh(1, 3, Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.002f, 0, 0),
+               Eigen::Vector3f(0, 0, 0.01f)),
+      scene.FindOrAddMaterial("stamen", Eigen::Vector4f(1, 0.9f, 0.2f, 1)),
+      "flower/stamens");
+  const int pistil = scene.AddMesh(
+      GridMesh(2, 2, Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.003f, 0, 0),
+               Eigen::Vector3f(0, 0.003f, 0.012f)),
+      scene.FindOrAddMaterial("pistil", Eigen::Vector4f(0.4f, 0.8f, 0.3f, 1)),
+      "flower/pistil");
+  const size_t organs = scene.nodes.size();
+  for (size_t k = 0; k < organs; ++k) {
+    if (scene.nodes[k].organ != OrganType::kLeaf) continue;
+    scene.nodes[k].organ = OrganType::kFlower;
+    scene.nodes[k].number_metadata["flowers"] = 5;  // an inflorescence
+    for (int part : {stamens, pistil}) {
+      SceneNode child;
+      child.name = scene.nodes[k].name + "/" + scene.meshes[part].name;
+      child.parent = static_cast<int>(k);
+      child.mesh = part;
+      scene.AddNode(std::move(child));
+    }
+  }
+  SceneWriteOptions options;
+  options.gpu_instancing = true;
+  const std::string path = dir + "/flowers.glb";
+  ASSERT_TRUE(WriteScene(path, scene, options).ok());
+  const testing::CommandResult r = testing::ValidateGltf(path);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json json = GlbJson(path);
+  ASSERT_EQ(json["meshes"].size(), 3u);
+  // plant + 6 axes + per axis one instancing node for the organ and one per
+  // part.
+  ASSERT_EQ(json["nodes"].size(), 1u + 6u + 6u * 3u);
+  int organ_groups = 0, part_groups = 0;
+  for (const nlohmann::json& node : json["nodes"]) {
+    if (!node.contains("extensions")) continue;
+    const nlohmann::json& extras = node["extras"];
+    if (extras.contains("instances")) {
+      ++organ_groups;
+      EXPECT_EQ(extras["instances"], 20);
+      EXPECT_EQ(extras["organ"], "flower");
+    } else {
+      ++part_groups;
+      EXPECT_EQ(extras["part_of_instances"], 20);
+      EXPECT_FALSE(extras.contains("organ"));
+    }
+  }
+  EXPECT_EQ(organ_groups, 6);
+  EXPECT_EQ(part_groups, 12);
+
+  Scene back;
+  ASSERT_TRUE(ReadScene(path, &back).ok());
+  EXPECT_EQ(back.num_triangles(), scene.num_triangles());
+  int organ_nodes = 0;
+  double flowers = 0;
+  for (const SceneNode& node : back.nodes) {
+    if (node.organ == OrganType::kNone) continue;
+    EXPECT_EQ(node.organ, OrganType::kFlower);
+    EXPECT_GE(node.mesh, 0) << node.name;
+    ++organ_nodes;
+    flowers += node.number_metadata.count("flowers")
+                   ? node.number_metadata.at("flowers")
+                   : 0.0;
+  }
+  EXPECT_EQ(organ_nodes, 6 * 20);       // each organ counted once
+  EXPECT_EQ(flowers, 6 * 20 * 5);  // and keeps its flower count
+  // Per mesh, the world geometry of the nodes drawing it, in node order.
+  const auto world_of = [](const Scene& s, const std::string& mesh_name) {
+    const std::vector<Eigen::Affine3d> world = s.WorldTransforms();
+    TriangleMesh merged;
+    for (size_t k = 0; k < s.nodes.size(); ++k) {
+      const int m = s.nodes[k].mesh;
+      if (m >= 0 && s.meshes[m].name == mesh_name)
+        merged.Append(s.WorldMesh(static_cast<int>(k), world));
+    }
+    return merged;
+  };
+  for (const char* name : {"leaf_blade", "flower/stamens", "flower/pistil"}) {
+    const TriangleMesh a = world_of(scene, name);
+    const TriangleMesh b = world_of(back, name);
+    ASSERT_EQ(a.num_vertices(), b.num_vertices()) << name;
+    ASSERT_GT(a.num_vertices(), 0) << name;
+    float worst = 0.0f;
+    for (int i = 0; i < a.num_vertices(); ++i)
+      worst = std::max(worst, (a.positions[i] - b.positions[i]).norm());
+    EXPECT_LE(worst, 1e-5f) << name;
+  }
+
+  // A part with a transform of its own is not a plain part: its organ is
+  // written as a node with its part children, the others still instance.
+  scene.nodes.back().transform.translation.x() = 0.01;
+  ASSERT_TRUE(WriteScene(dir + "/moved.glb", scene, options).ok());
+  EXPECT_EQ(testing::ValidateGltf(dir + "/moved.glb").exit_code, 0);
+  const nlohmann::json moved = GlbJson(dir + "/moved.glb");
+  int instanced = 0, expanded = 0;
+  for (const nlohmann::json& node : moved["nodes"]) {
+    if (node.contains("extras") && node["extras"].contains("instances"))
+      instanced += node["extras"]["instances"].get<int>();
+    if (node.contains("children") && node.contains("mesh")) {
+      ++expanded;
+      EXPECT_EQ(node["children"].size(), 2u);
+    }
+  }
+  EXPECT_EQ(instanced, 6 * 20 - 1);
+  EXPECT_EQ(expanded, 1);
+}
+
 // OBJ and PLY have no instancing: every node's mesh is written in scene
 // coordinates, and the OBJ's own face count (counted here from its lines)
 // equals the expanded count.

@@ -86,6 +86,29 @@ TEST(Scene, MirroringTransformKeepsTrianglesCounterClockwise) {
   }
 }
 
+// Merging a scene appends one node's mesh after another: the index array
+// must grow geometrically (an exact reserve per append reallocated and
+// copied every time, so `info` on a 6-million-triangle canopy took minutes).
+TEST(TriangleMesh, AppendGrowsGeometrically) {
+  const TriangleMesh piece =
+      GridMesh(2, 2, Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, 0, 0),
+               Eigen::Vector3f(0, 1, 0));
+  TriangleMesh merged;
+  int reallocations = 0;
+  size_t capacity = merged.indices.capacity();
+  for (int k = 0; k < 10000; ++k) {
+    merged.Append(piece);
+    if (merged.indices.capacity() != capacity) {
+      ++reallocations;
+      capacity = merged.indices.capacity();
+    }
+  }
+  EXPECT_EQ(merged.num_triangles(), 10000 * piece.num_triangles());
+  EXPECT_EQ(merged.indices[piece.indices.size()],
+            piece.indices[0] + piece.num_vertices());
+  EXPECT_LE(reallocations, 40);  // about log2(240000 / 24) + 1
+}
+
 TEST(Scene, AddNodeRefusesAParentNotYetAdded) {
   Scene scene;
   SceneNode orphan;
