@@ -52,7 +52,11 @@ class EmbreeBvh {
     if (!device_) Fail("Embree could not create a device");
     scene_ = rtcNewScene(device_);
     rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
-    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    // Medium (SAH binning, no spatial splits): the canopy pass builds a
+    // hierarchy per configuration, and on 2,000 apple leaves the high
+    // quality build cost more than its faster rays saved (STAR rays/s equal,
+    // bench/leaf_visibility_bench).
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     float* v = static_cast<float*>(rtcSetNewGeometryBuffer(
         geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,

@@ -114,18 +114,23 @@ int OwnVisibility(const RayQuery& query,
   return visible;
 }
 
+// The visibility of every leaf at `orientations`; the query built for them
+// goes to *query_out (when not null), so a configuration that is kept is
+// not built again for the next pass.
 std::vector<int> CountAt(const std::vector<VisibilityLeaf>& leaves,
                          const std::vector<Eigen::Quaterniond>& orientations,
                          const VisibilityHemisphere& hemisphere,
                          const RayQuery::Options& query_options,
-                         long* segments) {
+                         long* segments,
+                         RayQuery* query_out = nullptr) {
   const LeafSoup soup = MakeSoup(leaves, orientations);
-  const RayQuery query(soup.vertices, soup.indices, soup.groups, query_options);
+  RayQuery query(soup.vertices, soup.indices, soup.groups, query_options);
   std::vector<int> counts(leaves.size());
   for (size_t i = 0; i < leaves.size(); ++i) {
     counts[i] = OwnVisibility(query, Centre(leaves[i], orientations[i]),
                               static_cast<int>(i), hemisphere, -1, segments);
   }
+  if (query_out) *query_out = std::move(query);
   return counts;
 }
 
@@ -341,8 +346,11 @@ LeafVisibilitySummary OptimizeLeafVisibility(
   RayQuery::Options query_options;
   query_options.engine = options.engine;
   query_options.build_threads = options.build_threads;
+  // The query of the current configuration (the one every leaf of a pass
+  // is evaluated against).
+  RayQuery query;
   std::vector<int> counts = CountAt(*leaves, current, hemisphere, query_options,
-                                    &summary.segments_tested);
+                                    &summary.segments_tested, &query);
   summary.before = counts;
   summary.total_before = Sum(counts);
   long total = summary.total_before;
@@ -357,9 +365,6 @@ LeafVisibilitySummary OptimizeLeafVisibility(
   for (int pass = 0; pass < options.max_passes && summary.leaves_optimized > 0;
        ++pass) {
     // Every leaf against the configuration at the start of the pass.
-    const LeafSoup soup = MakeSoup(*leaves, current);
-    const RayQuery query(soup.vertices, soup.indices, soup.groups,
-                         query_options);
     struct Move {
       int gain;
       int leaf;
@@ -407,10 +412,13 @@ LeafVisibilitySummary OptimizeLeafVisibility(
       for (size_t k = 0; k < keep; ++k) {
         trial[moves[k].leaf] = moves[k].orientation;
       }
-      std::vector<int> trial_counts = CountAt(
-          *leaves, trial, hemisphere, query_options, &summary.segments_tested);
+      RayQuery trial_query;
+      std::vector<int> trial_counts =
+          CountAt(*leaves, trial, hemisphere, query_options,
+                  &summary.segments_tested, &trial_query);
       const long trial_total = Sum(trial_counts);
       if (trial_total > total) {
+        query = std::move(trial_query);
         for (size_t i = 0; i < n; ++i) {
           examine[i] = trial_counts[i] != counts[i];
         }
