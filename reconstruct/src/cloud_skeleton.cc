@@ -507,27 +507,16 @@ CylinderFit FitCylinder(const std::vector<Eigen::Vector3d>& points,
   return fit;
 }
 
-// Pool-adjacent-violators: the closest non-increasing sequence (least
-// squares, equal weights).
+// Non-increasing from an axis's base: each value capped by the smallest
+// before it. Unlike an isotonic (pool-adjacent-violators) fit, a stretch of
+// wide fits above narrower ones does not lift the nodes below it: on a
+// scanned stem the lower fits are the trustworthy ones (nearest the scanner,
+// free of foliage), the wide ones above them cover fork zones of co-dominant
+// stems, junctions and leafy clusters. (Pooling moved DBH on aRchi's Tree_1
+// from its fits' 55 cm to 64 cm, on AdTree's tree33 from 36 cm to 57 cm.)
 void NonIncreasing(std::vector<double>* v) {
-  std::vector<double> value;
-  std::vector<int> count;
-  for (double x : *v) {
-    value.push_back(x);
-    count.push_back(1);
-    while (value.size() > 1 && value[value.size() - 2] < value.back()) {
-      const double merged = (value[value.size() - 2] * count[count.size() - 2] +
-                             value.back() * count.back()) /
-                            (count[count.size() - 2] + count.back());
-      count[count.size() - 2] += count.back();
-      value.pop_back();
-      count.pop_back();
-      value.back() = merged;
-    }
-  }
-  size_t k = 0;
-  for (size_t b = 0; b < value.size(); ++b) {
-    for (int c = 0; c < count[b]; ++c) (*v)[k++] = value[b];
+  for (size_t i = 1; i < v->size(); ++i) {
+    (*v)[i] = std::min((*v)[i], (*v)[i - 1]);
   }
 }
 
@@ -1057,8 +1046,9 @@ Status SkeletonFromCloud(const PointCloud& cloud,
     summary.radius_fits_reliable += use_fit;
   }
   // Non-increasing toward the tips: along each axis a running median of 5
-  // (an isolated bad fit must not lift a whole stem), then isotonic; a branch
-  // never thicker than its bearing node.
+  // (an isolated bad fit must not lift a whole stem), then capped by the
+  // narrowest node below (nor a run of wide fits at a fork the stem below
+  // it); a branch never thicker than its bearing node.
   std::vector<char> done(nn, 0);
   for (int i = 0; i < nn; ++i) {
     if (done[i]) continue;

@@ -100,7 +100,7 @@ TEST(CloudCommands, GymnocladusAgainstSimpleForestQsm) {
   EXPECT_NEAR(c["b"]["total_length_m"].get<double>(), 31.4, 0.1);
   EXPECT_EQ(c["b"]["tips"], 69);
   // Recorded on main (see docs/point_clouds.md): length 25.9 m (-17.6 %),
-  // DBH 7.21 cm (-8.3 %), volume 0.0218 m3 (-27 %), 36 tips (0.52x). The
+  // DBH 7.21 cm (-8.3 %), volume 0.0211 m3 (-29.5 %), 36 tips (0.52x). The
   // issue's targets: tips within 2x, length +-30 %, DBH +-10 %.
   const nlohmann::json& rel = c["a_relative_to_b"];
   EXPECT_LE(std::abs(rel["total_length"].get<double>()), 0.30);

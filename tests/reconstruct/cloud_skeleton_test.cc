@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "plantkit/reconstruct/skeleton_metrics.h"
 #include "synthetic_tree.h"
@@ -136,6 +137,52 @@ TEST(CloudSkeletonTest, GeoreferencedCloudIsRecentredAndOriginRecorded) {
     back.mutable_node(i).position += summary.origin - o.offset;
   }
   ExpectMatchesTruth(Score(back, SyntheticTreeSkeleton()), 1.0);
+}
+
+// A stem of radius 15 cm whose bark widens above breast height (2.0 m to
+// 3.2 m, to 25 cm, then down to 12 cm at 4 m: the fork zone of co-dominant
+// stems or a swelling), scanned all round with 3 mm noise. The fits along the
+// swelling are good cylinders, so only the non-increasing pass can let them
+// reach the DBH. On aRchi's Tree_1 TLS cloud (TreeQSM DBH 49.4 cm, a circle
+// through the points at 1.3 m 56 cm) such a fork zone lifted the lower 5.7 m
+// of the stem from its fits (27-29 cm radius) to 32 cm: DBH 63.9 cm.
+TEST(CloudSkeletonTest, SwellingAboveBreastHeightDoesNotLiftTheDbh) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> turn(0.0, 2 * M_PI);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  const auto radius_at = [](double z) {
+    if (z < 2.0) return 0.15;
+    if (z < 3.2) return 0.15 + 0.10 * (z - 2.0) / 1.2;
+    if (z < 4.0) return 0.25 - 0.13 * (z - 3.2) / 0.8;
+    return 0.12;
+  };
+  PointCloud cloud;
+  for (int ring = 0; ring < 600; ++ring) {  // 1 cm apart, 6 m
+    const double z = 0.01 * ring, r = radius_at(z);
+    const int count = static_cast<int>(2 * M_PI * r * 60);  // 6000 per m^2
+    for (int c = 0; c < count; ++c) {
+      const double t = turn(rng);
+      cloud.positions.push_back(Eigen::Vector3d(r * std::cos(t) + noise(rng),
+                                                r * std::sin(t) + noise(rng),
+                                                z + noise(rng)));
+    }
+  }
+  PlantGraph g;
+  CloudSkeletonSummary summary;
+  ASSERT_TRUE(
+      SkeletonFromCloud(cloud, CloudSkeletonOptions(), &g, &summary).ok());
+  ExpectInvariants(g);
+  const SkeletonMetrics m = ComputeSkeletonMetrics(g);
+  ASSERT_TRUE(m.has_dbh);
+  EXPECT_NEAR(m.dbh, 0.30, 0.015) << summary.BriefReport();
+  // The stem above the swelling keeps its own radius.
+  for (int i = 0; i < g.size(); ++i) {
+    const PlantNode& n = g.node(i);
+    if (n.branch_type == BranchType::kTrunk && n.position.z() > 4.3 &&
+        n.position.z() < 5.5) {
+      EXPECT_NEAR(n.radius, 0.12, 0.015) << "node " << i;
+    }
+  }
 }
 
 TEST(CloudSkeletonTest, GivenBaseAndDeterministic) {
