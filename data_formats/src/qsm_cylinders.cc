@@ -74,10 +74,23 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+// TreeQSM 2.3 text (aRchi's Tree_1_TreeQSM.txt; read_QSM's "old format"):
+// 15 columns radius, length, start, axis, parent, extension, added (0 or 1),
+// UnmodRadius [m], branch, BranchOrder, PositionInBranch. TreeQSM 2.4 puts
+// branch, order and position right after the extension. A 15-column row is
+// 2.3 when its 11th number is 0 or 1 and its 12th (UnmodRadius) is not an
+// integer; the first data row decides for the file.
+bool IsTreeQsm23Row(const double* v, size_t n) {
+  return n == 15 && (v[10] == 0 || v[10] == 1) && v[11] != std::floor(v[11]) &&
+         v[12] == std::floor(v[12]) && v[13] == std::floor(v[13]) &&
+         v[14] == std::floor(v[14]);
+}
+
 Status ParseTreeQsm(const std::vector<std::string>& lines,
                     const std::string& src,
                     std::vector<QsmCylinder>* out) {
   std::vector<QsmCylinder> cyl;
+  bool v23 = false;  // the TreeQSM 2.3 column order
   for (size_t ln = 0; ln < lines.size(); ++ln) {
     const std::string line = Trim(lines[ln]);
     if (line.empty() || line[0] == '#' || line[0] == '%') continue;
@@ -104,20 +117,30 @@ Status ParseTreeQsm(const std::vector<std::string>& lines,
                                 "' is not a finite number"));
       }
     }
+    if (cyl.empty()) v23 = IsTreeQsm23Row(v, f.size());
+    if (v23 && f.size() != 15) {
+      return Status::InvalidInput(FileLineMessage(
+          src, static_cast<int>(ln + 1),
+          "expected 15 numbers like the first row (TreeQSM 2.3 columns), "
+          "got " + std::to_string(f.size())));
+    }
     QsmCylinder c;
     c.radius = v[0];
     c.length = v[1];
     c.start = Eigen::Vector3d(v[2], v[3], v[4]);
     c.axis = Eigen::Vector3d(v[5], v[6], v[7]);
     int parent, ext, branch, order, pos;
+    const int at = v23 ? 12 : 10;  // branch, order, position_in_branch
     if (!ToIndex(v[8], &parent) || !ToIndex(v[9], &ext) ||
-        !ToIndex(v[10], &branch) || !ToIndex(v[11], &order) ||
-        !ToIndex(v[12], &pos) || parent < 0 || ext < 0 || branch < 0 ||
+        !ToIndex(v[at], &branch) || !ToIndex(v[at + 1], &order) ||
+        !ToIndex(v[at + 2], &pos) || parent < 0 || ext < 0 || branch < 0 ||
         order < 0 || pos < 0) {
       return Status::InvalidInput(FileLineMessage(
           src, static_cast<int>(ln + 1),
-          "parent, extension, branch, branch_order and position_in_branch "
-          "must be non-negative integers"));
+          std::string("parent, extension, branch, branch_order and "
+                      "position_in_branch (columns 9, 10, ") +
+              (v23 ? "13, 14, 15 in TreeQSM 2.3 order" : "11, 12, 13") +
+              ") must be non-negative integers"));
     }
     if (!(c.radius >= 0) || !(c.length >= 0) || !(c.axis.norm() > 0)) {
       return Status::InvalidInput(FileLineMessage(

@@ -70,6 +70,43 @@ TEST(QsmCylindersTest, SimpleForestCsvFixture) {
   EXPECT_EQ(g.size(), 1150);
 }
 
+// TreeQSM 2.3 text, as aRchi ships it (Tree_1_TreeQSM.txt, no header):
+// radius, length, start, axis, parent, extension, added, UnmodRadius, branch,
+// BranchOrder, PositionInBranch. Read with the 2.4 column order its
+// UnmodRadius was taken for a branch order and the table refused.
+TEST(QsmCylindersTest, TreeQsm23ColumnOrderIsRead) {
+  const std::string text =
+      "0.2469613\t1.0\t0\t0\t0\t0\t0\t1\t0\t2\t0\t0.2469613\t1\t0\t1\n"
+      "0.2\t1.0\t0\t0\t1\t0\t0\t1\t1\t0\t0\t0.2\t1\t0\t2\n"
+      "0.05\t1.0\t0\t0\t1\t1\t0\t0\t1\t0\t1\t0.0512\t2\t1\t1\n";
+  std::vector<QsmCylinder> c;
+  Status s = ParseQsmCylinders(text, "Tree_1_TreeQSM.txt", &c);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0].parent, -1);
+  EXPECT_EQ(c[0].extension, 1);
+  EXPECT_EQ(c[1].parent, 0);
+  EXPECT_EQ(c[2].parent, 0);
+  EXPECT_EQ(c[0].branch, 0);
+  EXPECT_EQ(c[2].branch, 1);
+  EXPECT_EQ(c[1].order, 0);
+  EXPECT_EQ(c[2].order, 1);
+  EXPECT_EQ(c[1].position_in_branch, 1);
+  EXPECT_DOUBLE_EQ(c[2].radius, 0.05);  // the radius, not UnmodRadius
+  const QsmFigures f = ComputeQsmFigures(c);
+  ASSERT_TRUE(f.has_dbh);
+  EXPECT_DOUBLE_EQ(f.dbh, 0.4);  // the second stem cylinder spans 1.3 m
+  PlantGraph g;
+  ASSERT_TRUE(PlantGraphFromCylinders(c, &g).ok());
+  EXPECT_EQ(g.size(), 4);
+  // A later row in another layout names its line.
+  s = ParseQsmCylinders(text + "0.1 1 0 0 0 0 0 1 1 0 1 0 1 0\n",
+                        "Tree_1_TreeQSM.txt", &c);
+  EXPECT_NE(s.message().find("Tree_1_TreeQSM.txt:4: expected 15 numbers"),
+            std::string::npos)
+      << s.message();
+}
+
 TEST(QsmCylindersTest, BadTablesNameFileAndLine) {
   std::vector<QsmCylinder> c;
   Status s =

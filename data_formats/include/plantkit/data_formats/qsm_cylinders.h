@@ -15,6 +15,10 @@
 ///   branch_order (0 = stem), position_in_branch (1-based),
 ///   then optionally mad [m], SurfCov, added, UnmodRadius [m] (ignored).
 /// Older files without the header and with 14 columns read the same.
+/// TreeQSM 2.3 text (15 columns, e.g. aRchi's Tree_1_TreeQSM.txt): radius,
+/// length, start, axis, parent, extension, added, UnmodRadius [m], branch,
+/// BranchOrder, PositionInBranch; recognised when the first row's 11th number
+/// is 0 or 1 and its 12th is not an integer.
 ///
 /// SimpleForest CSV (rTwig's QSM.csv): a header naming at least ID, parentID,
 /// startX..Z, endX..Z, radius; optional branchOrder, branchID. IDs are 0-based
