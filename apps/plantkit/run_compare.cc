@@ -2,10 +2,13 @@
 // and a QSM cylinder table (TreeQSM text, SimpleForest CSV): total length,
 // DBH, volume, tips and branches of each, and node-to-skeleton distances both
 // ways (mean, RMSD, 95th percentile).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "cli_util.h"
@@ -28,8 +31,30 @@ struct Side {
   SkeletonMetrics metrics;
 };
 
-// A cylinder table when the file is .csv or its first line names "radius" or
-// it parses as TreeQSM rows; else any plant file.
+// Whether the first line holding anything is 14 to 17 numbers, the width of
+// a TreeQSM cylinder row (a digitizer line has 3 or 6).
+bool LooksLikeCylinderRows(const std::string& text) {
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const size_t end = std::min(text.find('\n', pos), text.size());
+    std::istringstream line(text.substr(pos, end - pos));
+    int count = 0;
+    std::string field;
+    while (line >> field) {
+      char* stop = nullptr;
+      std::strtod(field.c_str(), &stop);
+      if (stop == field.c_str() || *stop != '\0') return false;
+      ++count;
+    }
+    if (count > 0) return count >= 14 && count <= 17;
+    pos = end + 1;
+  }
+  return false;
+}
+
+// A cylinder table when the file is .csv, its first line names "radius", it
+// parses as TreeQSM rows or its rows are as wide as TreeQSM's (then the
+// table's own error is reported); else any plant file.
 Status Load(const std::string& path, Side* side) {
   side->path = path;
   const std::string ext = FileExtension(path);
@@ -42,7 +67,7 @@ Status Load(const std::string& path, Side* side) {
     const std::string head = text.substr(0, text.find('\n'));
     const bool named = head.find("radius") != std::string::npos;
     status = ParseQsmCylinders(text, path, &cylinders);
-    if (status.ok() || named || ext == "csv") {
+    if (status.ok() || named || ext == "csv" || LooksLikeCylinderRows(text)) {
       if (!status.ok()) return status;
       status = PlantGraphFromCylinders(cylinders, &side->graph);
       if (!status.ok())

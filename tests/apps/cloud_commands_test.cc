@@ -121,6 +121,20 @@ TEST(CloudCommands, GymnocladusAgainstSimpleForestQsm) {
   EXPECT_EQ(self["a"]["format"], "qsm_cylinders");
   EXPECT_LT(self["a_to_b"]["max_m"].get<double>(), 1e-4);
   EXPECT_EQ(self["a"]["tips"], self["b"]["tips"]);
+
+  // A headerless table as wide as TreeQSM's that does not parse says why as
+  // a cylinder table (it used to fall through to the digitizer reader:
+  // "expected 3 or 6 numbers, got 15").
+  {
+    std::ofstream bad(dir + "/bad_qsm.txt");
+    bad << "0.1 1 0 0 0 0 0 1 0 0 1 0.5 1 0.5 1\n";
+  }
+  r = RunCommand(Plantkit() + " compare " + dir + "/gymnocladus.json " + dir +
+                 "/bad_qsm.txt 2>&1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad_qsm.txt:1: parent, extension, branch"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(CloudCommands, UnitsAndBadClouds) {
