@@ -25,10 +25,12 @@ void AddCloudOptions(CLI::App& app, CloudCliOptions* o) {
                "treat INPUT as a point cloud (needed for a .txt cloud; .xyz "
                ".pts .asc .pcd .las and a .ply without edges are clouds)");
   app.add_option("--bin-width", o->skeleton.bin_width,
-                 "cloud: [m] geodesic level-set width; 0 = 5 x point spacing")
+                 "cloud: [m] geodesic level-set width; 0 = max(5 x point "
+                 "spacing, extent / 125)")
       ->capture_default_str();
   app.add_option("--max-gap", o->skeleton.max_gap,
-                 "cloud: [m] longest occlusion gap bridged; 0 = 3 x bin width")
+                 "cloud: [m] longest occlusion gap bridged; 0 = max(3 x bin "
+                 "width, extent / 40)")
       ->capture_default_str();
   app.add_option("--min-branch-length", o->skeleton.min_branch_length,
                  "cloud: [m] shorter side branches are pruned; 0 = 4 x bin "

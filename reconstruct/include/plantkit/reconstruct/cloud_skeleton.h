@@ -45,13 +45,13 @@ struct CloudSkeletonOptions {
   /// Neighbours per point in the graph.
   int neighbours = 10;
   /// [m] width of a geodesic level set; 0: max(5 x point spacing,
-  /// plant extent / 250).
+  /// plant extent / 125).
   double bin_width = 0.0;
   /// [m] longest link bridging two parts of the cloud; 0: max(3 x bin_width,
   /// plant extent / 40).
   double max_gap = 0.0;
   /// [m] side branches shorter than this beyond their junction are pruned;
-  /// 0: 2 x bin_width.
+  /// 0: 4 x bin_width.
   double min_branch_length = 0.0;
   /// Parts of the cloud that cannot be bridged are dropped when they hold at
   /// most this fraction of the points, else the cloud is refused.
