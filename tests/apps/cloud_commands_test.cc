@@ -100,7 +100,7 @@ TEST(CloudCommands, GymnocladusAgainstSimpleForestQsm) {
   EXPECT_NEAR(c["b"]["total_length_m"].get<double>(), 31.4, 0.1);
   EXPECT_EQ(c["b"]["tips"], 69);
   // Recorded on main (see docs/point_clouds.md): length 25.9 m (-17.6 %),
-  // DBH 7.21 cm (-8.3 %), volume 0.0218 m3 (-27 %), 36 tips (0.52x). The
+  // DBH 7.21 cm (-8.3 %), volume 0.0211 m3 (-29.5 %), 36 tips (0.52x). The
   // issue's targets: tips within 2x, length +-30 %, DBH +-10 %.
   const nlohmann::json& rel = c["a_relative_to_b"];
   EXPECT_LE(std::abs(rel["total_length"].get<double>()), 0.30);
@@ -121,6 +121,20 @@ TEST(CloudCommands, GymnocladusAgainstSimpleForestQsm) {
   EXPECT_EQ(self["a"]["format"], "qsm_cylinders");
   EXPECT_LT(self["a_to_b"]["max_m"].get<double>(), 1e-4);
   EXPECT_EQ(self["a"]["tips"], self["b"]["tips"]);
+
+  // A headerless table as wide as TreeQSM's that does not parse says why as
+  // a cylinder table (it used to fall through to the digitizer reader:
+  // "expected 3 or 6 numbers, got 15").
+  {
+    std::ofstream bad(dir + "/bad_qsm.txt");
+    bad << "0.1 1 0 0 0 0 0 1 0 0 1 0.5 1 0.5 1\n";
+  }
+  r = RunCommand(Plantkit() + " compare " + dir + "/gymnocladus.json " + dir +
+                 "/bad_qsm.txt 2>&1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad_qsm.txt:1: parent, extension, branch"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(CloudCommands, UnitsAndBadClouds) {
