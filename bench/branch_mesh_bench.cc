@@ -82,9 +82,10 @@ PlantGraph SyntheticTree(int num_axes, unsigned seed) {
       prev = node;
     }
   }
-  AssignPipeModelRadii(PipeModelOptions::FromSpecies(DefaultAppleSpecies()),
-                       &g);
-  return g;
+  // An empty tree on a refusal: the benchmarks then skip with the mesh error.
+  const Status radii = AssignPipeModelRadii(
+      g, PipeModelOptions::FromSpecies(DefaultAppleSpecies()), &g, nullptr);
+  return radii.ok() ? g : PlantGraph();
 }
 
 const PlantGraph& Tree() {

@@ -189,7 +189,8 @@ int RunReconstruct(int argc, char** argv) {
     ro.species_name = species.name;
     const auto sp = graph.node(0).features.find("species");
     if (sp != graph.node(0).features.end()) ro.plant_species = sp->second;
-    radii_summary = AssignPlantRadii(ro, &graph);
+    status = AssignPlantRadii(graph, ro, &graph, &radii_summary);
+    if (!status.ok()) return Fail(kCommand, status);
   }
 
   status = WritePlantFile(output, graph, ply_binary);

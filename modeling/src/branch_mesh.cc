@@ -411,12 +411,14 @@ Status BuildBranchMesh(const PlantGraph& input,
                                       "off)");
       }
     }
-    filled = input;
     PipeModelOptions pipe = PipeModelOptions::FromSpecies(species);
     pipe.keep_measured_radii = true;
     if (!pipe.IsValid(&error))
       return Status::InvalidInput("species '" + species.name + "': " + error);
-    sum.num_radii_filled = AssignPipeModelRadii(pipe, &filled).num_assigned;
+    PipeModelSummary pipe_summary;
+    const Status s = AssignPipeModelRadii(input, pipe, &filled, &pipe_summary);
+    if (!s.ok()) return s;
+    sum.num_radii_filled = pipe_summary.num_assigned;
     plant = &filled;
   }
 

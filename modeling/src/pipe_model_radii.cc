@@ -4,12 +4,9 @@
 #include <sstream>
 #include <vector>
 
-#include "plantkit/data_formats/check.h"
-
 namespace plantkit {
 
-PipeModelOptions PipeModelOptions::FromSpecies(
-    const Species& species) {
+PipeModelOptions PipeModelOptions::FromSpecies(const Species& species) {
   PipeModelOptions options;
   for (const BranchTypeProperties& p : species.branch_types) {
     options.tip_radius[p.type] = p.tip_radius;
@@ -51,17 +48,27 @@ std::string PipeModelSummary::BriefReport() const {
   return out.str();
 }
 
-PipeModelSummary AssignPipeModelRadii(const PipeModelOptions& options,
-                                      PlantGraph* plant) {
-  PLANTKIT_CHECK(plant != nullptr) << "plant is null";
+Status AssignPipeModelRadii(const PlantGraph& input,
+                            const PipeModelOptions& options,
+                            PlantGraph* output,
+                            PipeModelSummary* summary_out) {
+  const std::string where = "ERROR (AssignPipeModelRadii): ";
+  if (output == nullptr) return Status::InvalidInput(where + "output is null");
   std::string error;
-  PLANTKIT_CHECK(options.IsValid(&error))
-      << "invalid PipeModelOptions: " << error;
-  PLANTKIT_CHECK(plant->IsValid(&error)) << "invalid plant: " << error;
-  PipeModelSummary summary;
+  if (!options.IsValid(&error)) {
+    return Status::InvalidInput(where + "invalid PipeModelOptions: " + error);
+  }
+  if (!input.IsValid(&error)) {
+    return Status::InvalidInput(where + "invalid plant: " + error);
+  }
+  if (output != &input) *output = input;
+  PlantGraph* plant = output;
+  PipeModelSummary local;
+  PipeModelSummary& summary = summary_out ? *summary_out : local;
+  summary = PipeModelSummary();
   const int n = plant->size();
   summary.num_nodes = n;
-  if (n == 0) return summary;
+  if (n == 0) return Status::Ok();
 
   // Sum of the squared radii of each node's children, filled as children are
   // visited (children have larger indices than their parent).
@@ -97,7 +104,7 @@ PipeModelSummary AssignPipeModelRadii(const PipeModelOptions& options,
     if (node.parent >= 0) sum_sq[node.parent] += r * r;
   }
   summary.root_radius = plant->node(0).radius;
-  return summary;
+  return Status::Ok();
 }
 
 }  // namespace plantkit

@@ -130,18 +130,28 @@ std::string PlantRadiiSummary::BriefReport() const {
   return out.str();
 }
 
-PlantRadiiSummary AssignPlantRadii(const PlantRadiiOptions& options,
-                                   PlantGraph* plant) {
-  PLANTKIT_CHECK(plant != nullptr) << "plant is null";
+Status AssignPlantRadii(const PlantGraph& input,
+                        const PlantRadiiOptions& options,
+                        PlantGraph* output,
+                        PlantRadiiSummary* summary_out) {
+  const std::string where = "ERROR (AssignPlantRadii): ";
+  if (output == nullptr) return Status::InvalidInput(where + "output is null");
+  std::string error;
+  if (!options.pipe.IsValid(&error)) {
+    return Status::InvalidInput(where + "invalid PipeModelOptions: " + error);
+  }
+  if (!input.IsValid(&error)) {
+    return Status::InvalidInput(where + "invalid plant: " + error);
+  }
   PlantRadiiSummary summary;
   PipeModelOptions pipe = options.pipe;
-  const std::vector<char> measured = MeasuredNodes(*plant);
+  const std::vector<char> measured = MeasuredNodes(input);
   summary.measured =
       static_cast<int>(std::count(measured.begin(), measured.end(), 1));
   std::map<BranchType, double> estimate;
-  if (options.tip_radii_from_plant) EstimateTipRadii(*plant, &estimate);
+  if (options.tip_radii_from_plant) EstimateTipRadii(input, &estimate);
   std::vector<BranchType> defaulted;
-  for (const PlantNode& node : plant->nodes()) {
+  for (const PlantNode& node : input.nodes()) {
     const BranchType t = node.branch_type;
     if (summary.tip_radius.count(t)) continue;
     const auto it = estimate.find(t);
@@ -154,7 +164,15 @@ PlantRadiiSummary AssignPlantRadii(const PlantRadiiOptions& options,
     }
     summary.tip_radius[t] = pipe.TipRadius(t);
   }
-  summary.pipe = AssignPipeModelRadii(pipe, plant);
+  // Checked before *output changes (the plant's estimates are in it now).
+  if (!pipe.IsValid(&error)) {
+    return Status::InvalidInput(where + "tip radii from the plant: " + error);
+  }
+  if (output != &input) *output = input;
+  PlantGraph* plant = output;
+  const Status status =
+      AssignPipeModelRadii(*plant, pipe, plant, &summary.pipe);
+  if (!status.ok()) return status;
   if (!pipe.keep_measured_radii) {
     // Every radius was recomputed: none is a measurement any more.
     for (int i = 0; i < plant->size(); ++i) {
@@ -176,7 +194,8 @@ PlantRadiiSummary AssignPlantRadii(const PlantRadiiOptions& options,
           options.plant_species + "; give --species or measured diameters");
     }
   }
-  return summary;
+  if (summary_out) *summary_out = std::move(summary);
+  return Status::Ok();
 }
 
 }  // namespace plantkit

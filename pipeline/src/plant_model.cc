@@ -165,12 +165,12 @@ Status SegmentStage(const PlantGraph& input,
 
 // Pipe-model radii where the plant has none (or everywhere with kPipe). With
 // fill_missing_radii off and kKeep the mesh reports a node without radius.
-void RadiiStage(const PlantModelOptions& options,
-                const std::string& species_name,
-                PlantGraph* plant,
-                PlantModelSummary* summary) {
+Status RadiiStage(const PlantModelOptions& options,
+                  const std::string& species_name,
+                  PlantGraph* plant,
+                  PlantModelSummary* summary) {
   if (options.radii == RadiiMode::kKeep && !options.mesh.fill_missing_radii)
-    return;
+    return Status::Ok();
   // The plant's own measured radii first: tip radii estimated from them,
   // laterals never thicker than their bearer (modeling/plant_radii.h).
   PlantRadiiOptions radii;
@@ -179,8 +179,11 @@ void RadiiStage(const PlantModelOptions& options,
   radii.species_name = species_name;
   const auto sp = plant->node(0).features.find("species");
   if (sp != plant->node(0).features.end()) radii.plant_species = sp->second;
-  summary->plant_radii = AssignPlantRadii(radii, plant);
+  const Status s =
+      AssignPlantRadii(*plant, radii, plant, &summary->plant_radii);
+  if (!s.ok()) return s;
   summary->radii = summary->plant_radii.pipe;
+  return Status::Ok();
 }
 
 Status MeshStage(const PlantGraph& plant,
@@ -228,7 +231,8 @@ Status BuildPlantModel(const PlantGraph& input,
   Status s = SegmentStage(input, options, &out.plant, &sum);
   if (!s.ok()) return s;
   if (!progress.Report(PlantModelStage::kRadii, 0.0)) return Cancelled();
-  RadiiStage(options, species.name, &out.plant, &sum);
+  s = RadiiStage(options, species.name, &out.plant, &sum);
+  if (!s.ok()) return s;
   s = MeshStage(out.plant, species, options, progress, &out.scene, &sum);
   if (!s.ok()) return s;
   if (options.textures) {

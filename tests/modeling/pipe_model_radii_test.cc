@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
 
 namespace plantkit {
 namespace {
@@ -40,7 +39,8 @@ TEST(PipeModelRadiiTest, TwoTipsMeetInTheIdentity) {
   PipeModelOptions o;
   o.tip_radius[BranchType::kTrunk] = 0.001;
   o.tip_radius[BranchType::kShoot] = 0.002;
-  const PipeModelSummary s = AssignPipeModelRadii(o, &g);
+  PipeModelSummary s;
+  ASSERT_TRUE(AssignPipeModelRadii(g, o, &g, &s).ok());
   EXPECT_DOUBLE_EQ(g.node(1).radius, 0.001);
   EXPECT_DOUBLE_EQ(g.node(2).radius, 0.002);
   EXPECT_DOUBLE_EQ(g.node(0).radius, std::sqrt(0.001 * 0.001 + 0.002 * 0.002));
@@ -53,7 +53,7 @@ TEST(PipeModelRadiiTest, InvariantsOnARandomTree) {
   PlantGraph g = RandomTree(2000, 7);
   const PipeModelOptions o =
       PipeModelOptions::FromSpecies(DefaultAppleSpecies());
-  AssignPipeModelRadii(o, &g);
+  ASSERT_TRUE(AssignPipeModelRadii(g, o, &g, nullptr).ok());
   int branchings = 0;
   for (int i = 0; i < g.size(); ++i) {
     const std::vector<int> children = g.Children(i);
@@ -95,13 +95,14 @@ TEST(PipeModelRadiiTest, KeepsMeasuredRadii) {
   PipeModelOptions o;
   o.default_tip_radius = 0.001;
   PlantGraph kept = g;
-  const PipeModelSummary s = AssignPipeModelRadii(o, &kept);
+  PipeModelSummary s;
+  ASSERT_TRUE(AssignPipeModelRadii(kept, o, &kept, &s).ok());
   EXPECT_EQ(s.num_measured_kept, 1);
   EXPECT_EQ(kept.node(2).radius, 0.005);
   EXPECT_DOUBLE_EQ(kept.node(1).radius, std::sqrt(0.005 * 0.005 + 1e-6));
   EXPECT_DOUBLE_EQ(kept.node(0).radius, kept.node(1).radius);
   o.keep_measured_radii = false;
-  AssignPipeModelRadii(o, &g);
+  ASSERT_TRUE(AssignPipeModelRadii(g, o, &g, nullptr).ok());
   EXPECT_EQ(g.node(2).radius, 0.001);
   EXPECT_DOUBLE_EQ(g.node(1).radius, std::sqrt(2e-6));
 }
@@ -114,7 +115,7 @@ TEST(PipeModelRadiiTest, TaperGrowsTheRadiusTowardTheBase) {
   PipeModelOptions o;
   o.default_tip_radius = 0.002;
   o.taper = 0.01;  // 1 cm per metre
-  AssignPipeModelRadii(o, &g);
+  ASSERT_TRUE(AssignPipeModelRadii(g, o, &g, nullptr).ok());
   EXPECT_DOUBLE_EQ(g.node(2).radius, 0.002);
   EXPECT_DOUBLE_EQ(g.node(1).radius, 0.002 + 0.01 * 1.0);
   EXPECT_DOUBLE_EQ(g.node(0).radius, 0.002 + 0.01 * 1.5);
@@ -136,9 +137,63 @@ TEST(PipeModelRadiiTest, OptionsValidation) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("taper"), std::string::npos) << error;
   PlantGraph g = RandomTree(5, 1);
-  EXPECT_THROW(AssignPipeModelRadii(o, &g), std::invalid_argument);
-  EXPECT_THROW(AssignPipeModelRadii(PipeModelOptions(), nullptr),
-               std::invalid_argument);
+  const PlantGraph before = g;
+  PipeModelSummary s;
+  s.num_nodes = -7;
+  Status status = AssignPipeModelRadii(g, o, &g, &s);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find(
+                "ERROR (AssignPipeModelRadii): invalid PipeModelOptions: "
+                "taper = -0.1"),
+            std::string::npos)
+      << status.message();
+  // A refusal leaves the output and the summary as they were.
+  for (int i = 0; i < g.size(); ++i) EXPECT_EQ(g.node(i).radius, 0.0);
+  EXPECT_EQ(s.num_nodes, -7);
+  status = AssignPipeModelRadii(g, PipeModelOptions(), nullptr, nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("output is null"), std::string::npos)
+      << status.message();
+  PlantGraph broken = g;
+  broken.mutable_node(2).radius = -1.0;
+  PlantGraph out;
+  status = AssignPipeModelRadii(broken, PipeModelOptions(), &out, nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("invalid plant: node 2 has radius -1"),
+            std::string::npos)
+      << status.message();
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(PipeModelRadiiTest, InPlaceAndOutOfPlaceAgree) {
+  const PlantGraph input = RandomTree(300, 3);
+  PipeModelOptions o = PipeModelOptions::FromSpecies(DefaultAppleSpecies());
+  o.taper = 0.004;
+  PlantGraph out = RandomTree(10, 9);  // replaced, whatever it held
+  PipeModelSummary out_summary;
+  ASSERT_TRUE(AssignPipeModelRadii(input, o, &out, &out_summary).ok());
+  for (int i = 0; i < input.size(); ++i)
+    EXPECT_EQ(input.node(i).radius, 0.0);  // the input is untouched
+  PlantGraph in_place = input;
+  PipeModelSummary in_place_summary;
+  ASSERT_TRUE(
+      AssignPipeModelRadii(in_place, o, &in_place, &in_place_summary).ok());
+  PlantGraph no_summary = input;
+  ASSERT_TRUE(AssignPipeModelRadii(no_summary, o, &no_summary, nullptr).ok());
+  ASSERT_EQ(out.size(), input.size());
+  ASSERT_EQ(in_place.size(), input.size());
+  ASSERT_EQ(no_summary.size(), input.size());
+  for (int i = 0; i < input.size(); ++i) {
+    EXPECT_GT(out.node(i).radius, 0.0) << i;
+    EXPECT_EQ(in_place.node(i).radius, out.node(i).radius) << i;
+    EXPECT_EQ(no_summary.node(i).radius, out.node(i).radius) << i;
+    EXPECT_EQ(in_place.node(i).radius_source, out.node(i).radius_source) << i;
+    EXPECT_EQ(in_place.node(i).parent, out.node(i).parent) << i;
+    EXPECT_EQ(in_place.node(i).position, out.node(i).position) << i;
+  }
+  EXPECT_EQ(in_place_summary.BriefReport(), out_summary.BriefReport());
+  EXPECT_EQ(out_summary.num_nodes, 300);
+  EXPECT_EQ(out_summary.num_assigned, 300);
 }
 
 }  // namespace

@@ -63,7 +63,8 @@ TEST(PlantRadiiTest, NoLateralThickerThanItsBearer) {
       o.pipe = PipeModelOptions::FromSpecies(apple);
       o.pipe.keep_measured_radii = keep;
       o.tip_radii_from_plant = from_plant;
-      const PlantRadiiSummary s = AssignPlantRadii(o, &g);
+      PlantRadiiSummary s;
+      ASSERT_TRUE(AssignPlantRadii(g, o, &g, &s).ok());
       EXPECT_EQ(LateralsThickerThanBearer(g), 0)
           << "from_plant " << from_plant << " keep " << keep;
       for (const PlantNode& n : g.nodes()) EXPECT_GT(n.radius, 0.0);
@@ -81,7 +82,7 @@ TEST(PlantRadiiTest, NoLateralThickerThanItsBearer) {
   o.pipe = PipeModelOptions::FromSpecies(apple);
   o.tip_radii_from_plant = false;
   o.limit_laterals = false;
-  AssignPlantRadii(o, &g);
+  ASSERT_TRUE(AssignPlantRadii(g, o, &g, nullptr).ok());
   EXPECT_GT(LateralsThickerThanBearer(g), 0);
 }
 
@@ -92,8 +93,9 @@ TEST(PlantRadiiTest, TipRadiusFromMeasuredNodesFollowsThePipeModel) {
   PipeModelOptions exact;
   exact.default_tip_radius = 0.0005;
   exact.keep_measured_radii = false;
-  AssignPipeModelRadii(exact, &g);
-  for (int i = 0; i < g.size(); ++i) g.mutable_node(i).radius_source = ValueSource::kMeasured;
+  ASSERT_TRUE(AssignPipeModelRadii(g, exact, &g, nullptr).ok());
+  for (int i = 0; i < g.size(); ++i)
+    g.mutable_node(i).radius_source = ValueSource::kMeasured;
   std::map<BranchType, double> tips;
   EXPECT_EQ(EstimateTipRadii(g, &tips), g.size());
   ASSERT_FALSE(tips.empty());
@@ -105,7 +107,8 @@ TEST(PlantRadiiTest, TipRadiusFromMeasuredNodesFollowsThePipeModel) {
   PlantGraph h = StemWithThinLaterals();
   PlantRadiiOptions o;
   o.pipe = PipeModelOptions::FromSpecies(DefaultAppleSpecies());
-  const PlantRadiiSummary s = AssignPlantRadii(o, &h);
+  PlantRadiiSummary s;
+  ASSERT_TRUE(AssignPlantRadii(h, o, &h, &s).ok());
   EXPECT_EQ(s.tip_radius_source.at(BranchType::kLateralBranch), "plant");
   EXPECT_LT(s.tip_radius.at(BranchType::kLateralBranch),
             o.pipe.TipRadius(BranchType::kLateralBranch));
@@ -126,11 +129,71 @@ TEST(PlantRadiiTest, BothMeasuredIsKeptAndOtherSpeciesWarns) {
   o.species_name = "apple";
   o.plant_species = "rose";
   o.tip_radii_from_plant = false;
-  const PlantRadiiSummary s = AssignPlantRadii(o, &g);
+  PlantRadiiSummary s;
+  ASSERT_TRUE(AssignPlantRadii(g, o, &g, &s).ok());
   EXPECT_NEAR(g.node(b).radius, 0.003, 1e-15);  // both measured: kept
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find("plant of rose"), std::string::npos)
       << s.warnings[0];
+}
+
+TEST(PlantRadiiTest, InPlaceAndOutOfPlaceAgree) {
+  const PlantGraph input = StemWithThinLaterals();
+  PlantRadiiOptions o;
+  o.pipe = PipeModelOptions::FromSpecies(DefaultAppleSpecies());
+  o.species_name = "apple";
+  o.plant_species = "rose";
+  PlantGraph out;
+  out.AddRoot({1, 2, 3});  // replaced, whatever it held
+  PlantRadiiSummary out_summary;
+  ASSERT_TRUE(AssignPlantRadii(input, o, &out, &out_summary).ok());
+  PlantGraph in_place = input;
+  PlantRadiiSummary in_place_summary;
+  ASSERT_TRUE(AssignPlantRadii(in_place, o, &in_place, &in_place_summary).ok());
+  PlantGraph no_summary = input;
+  ASSERT_TRUE(AssignPlantRadii(no_summary, o, &no_summary, nullptr).ok());
+  ASSERT_EQ(out.size(), input.size());
+  ASSERT_EQ(in_place.size(), input.size());
+  ASSERT_EQ(no_summary.size(), input.size());
+  int changed = 0;
+  for (int i = 0; i < input.size(); ++i) {
+    EXPECT_GT(out.node(i).radius, 0.0) << i;
+    changed += out.node(i).radius != input.node(i).radius;
+    EXPECT_EQ(in_place.node(i).radius, out.node(i).radius) << i;
+    EXPECT_EQ(no_summary.node(i).radius, out.node(i).radius) << i;
+    EXPECT_EQ(in_place.node(i).radius_source, out.node(i).radius_source) << i;
+    EXPECT_EQ(in_place.node(i).position, out.node(i).position) << i;
+  }
+  EXPECT_GT(changed, 0);  // the input itself is untouched
+  EXPECT_EQ(input.node(2).radius, 0.0);
+  EXPECT_EQ(in_place_summary.BriefReport(), out_summary.BriefReport());
+  EXPECT_EQ(in_place_summary.warnings, out_summary.warnings);
+  EXPECT_EQ(out_summary.measured, 9);
+}
+
+TEST(PlantRadiiTest, BadInputIsInvalidInputNamingTheField) {
+  PlantGraph g = StemWithThinLaterals();
+  PlantRadiiOptions o;
+  o.pipe.default_tip_radius = -0.001;
+  PlantRadiiSummary s;
+  s.measured = -3;
+  Status status = AssignPlantRadii(g, o, &g, &s);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("ERROR (AssignPlantRadii): invalid "
+                                  "PipeModelOptions: default_tip_radius"),
+            std::string::npos)
+      << status.message();
+  EXPECT_EQ(s.measured, -3);  // a refusal leaves the summary as it was
+  EXPECT_EQ(g.node(2).radius, 0.0);
+  status = AssignPlantRadii(g, PlantRadiiOptions(), nullptr, nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("output is null"), std::string::npos)
+      << status.message();
+  g.mutable_node(3).position.x() = std::nan("");
+  status = AssignPlantRadii(g, PlantRadiiOptions(), &g, nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("invalid plant: node 3"), std::string::npos)
+      << status.message();
 }
 
 }  // namespace

@@ -132,9 +132,10 @@ TEST(PlantModel, WithoutSegmentationTheNodesAreMeshedAsRead) {
   ASSERT_TRUE(BuildPlantModel(plant, species, o, &model, &summary).ok());
   EXPECT_EQ(model.plant.size(), plant.size());
 
-  PlantGraph by_hand = plant;
+  PlantGraph by_hand;
   PipeModelOptions pipe = PipeModelOptions::FromSpecies(species);
-  const PipeModelSummary radii = AssignPipeModelRadii(pipe, &by_hand);
+  PipeModelSummary radii;
+  ASSERT_TRUE(AssignPipeModelRadii(plant, pipe, &by_hand, &radii).ok());
   Scene scene;
   ASSERT_TRUE(
       BuildBranchMesh(by_hand, species, BranchMeshOptions(), &scene, nullptr)

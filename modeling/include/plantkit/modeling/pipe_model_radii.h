@@ -7,6 +7,7 @@
 #include "plantkit/data_formats/branch_type.h"
 #include "plantkit/data_formats/plant_graph.h"
 #include "plantkit/data_formats/species.h"
+#include "plantkit/data_formats/status.h"
 
 namespace plantkit {
 
@@ -54,14 +55,19 @@ struct PipeModelSummary {
   std::string BriefReport() const;
 };
 
-/// Assigns pipe-model radii to every node of `plant` (in place): tips from
+/// Assigns pipe-model radii to every node of `input` into *output: tips from
 /// their branch type, then r = sqrt(sum of children's r^2) at every node with
 /// two or more children, and r = r_child (+ taper * internode length) along
 /// unbranched stretches. Nodes are processed from the last to the first (they
-/// are topologically ordered), so it is one linear pass. Throws
-/// std::invalid_argument on invalid options, a null or invalid graph.
-PipeModelSummary AssignPipeModelRadii(const PipeModelOptions& options,
-                                      PlantGraph* plant);
+/// are topologically ordered), so it is one linear pass. *output may be
+/// &input (in place, the common use); otherwise it becomes a copy of input
+/// with the radii. summary may be null. InvalidInput (`ERROR
+/// (AssignPipeModelRadii): ...`, naming the bad field) on invalid options, a
+/// null output or an invalid graph, and then *output is left as it was.
+Status AssignPipeModelRadii(const PlantGraph& input,
+                            const PipeModelOptions& options,
+                            PlantGraph* output,
+                            PipeModelSummary* summary);
 
 }  // namespace plantkit
 

@@ -4,8 +4,9 @@
 /// \file
 /// Radii from the plant itself before the species defaults: when a file
 /// carries measured radii or diameters (MTG TopDia, PlantNode::
-/// radius_source kMeasured), the pipe-model tip radius is estimated from them, and a
-/// lateral never starts thicker than its bearer unless both were measured.
+/// radius_source kMeasured), the pipe-model tip radius is estimated from them,
+/// and a lateral never starts thicker than its bearer unless both were
+/// measured.
 ///
 /// Tip radius estimate. Under the pipe model with n equal tips of radius t,
 /// a node whose subtree holds N tips has r^2 = N t^2, so every measured node
@@ -24,6 +25,7 @@
 
 #include "plantkit/data_formats/branch_type.h"
 #include "plantkit/data_formats/plant_graph.h"
+#include "plantkit/data_formats/status.h"
 #include "plantkit/modeling/pipe_model_radii.h"
 
 namespace plantkit {
@@ -70,10 +72,16 @@ int EstimateTipRadii(const PlantGraph& plant,
 /// number of laterals changed.
 int LimitLateralRadii(PlantGraph* plant);
 
-/// Tip radii from the plant, the pipe model, then the lateral limit. Throws
-/// std::invalid_argument on invalid options or a null/invalid plant.
-PlantRadiiSummary AssignPlantRadii(const PlantRadiiOptions& options,
-                                   PlantGraph* plant);
+/// Tip radii from the plant, the pipe model, then the lateral limit, from
+/// `input` into *output. *output may be &input (in place, the common use);
+/// otherwise it becomes a copy of input with the radii. summary may be null.
+/// InvalidInput (`ERROR (AssignPlantRadii): ...`, naming the bad field) on
+/// invalid options, a null output or an invalid plant, and then *output is
+/// left as it was.
+Status AssignPlantRadii(const PlantGraph& input,
+                        const PlantRadiiOptions& options,
+                        PlantGraph* output,
+                        PlantRadiiSummary* summary);
 
 }  // namespace plantkit
 
