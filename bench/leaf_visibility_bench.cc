@@ -183,8 +183,15 @@ void BM_LightFigures(benchmark::State& state) {
   options.cells_across_smallest_leaf = static_cast<int>(state.range(2));
   LightFigures figures;
   for (auto _ : state) {
-    figures = ComputeLightFigures(apple.leaves, options);
-    benchmark::DoNotOptimize(figures.mean_star);
+    const Status s = ComputeLightFigures(apple.leaves, options, &figures);
+    if (!s.ok()) {
+      state.SkipWithError(s.ToString().c_str());
+      break;
+    }
+    // Through a const reference: GCC with Google Benchmark 1.7's "+m,r"
+    // DoNotOptimize(T&) left figures.mean_star uninitialised in this loop.
+    const LightFigures& result = figures;
+    benchmark::DoNotOptimize(result.mean_star);
   }
   state.counters["leaves"] = static_cast<double>(apple.leaves.size());
   state.counters["star"] = figures.mean_star;

@@ -158,16 +158,20 @@ Status AnalyzeLight(std::vector<SceneLeaf> leaves,
     vis[i].optimize = options.optimize && leaves[i].optimize;
   }
   LightAnalysis out;
+  Status status = ComputeLightFigures(vis, options.figures, &out.before);
+  if (!status.ok()) return status;
   try {
-    out.before = ComputeLightFigures(vis, options.figures);
     LeafVisibilityOptions visibility = options.visibility;
     if (!options.optimize) visibility.max_passes = 0;
     out.visibility = OptimizeLeafVisibility(skeleton_points, &vis, visibility);
-    out.after = options.optimize && out.visibility.leaves_moved > 0
-                    ? ComputeLightFigures(vis, options.figures)
-                    : out.before;
   } catch (const std::invalid_argument& e) {
     return Status::InvalidInput(e.what());
+  }
+  if (options.optimize && out.visibility.leaves_moved > 0) {
+    status = ComputeLightFigures(vis, options.figures, &out.after);
+    if (!status.ok()) return status;
+  } else {
+    out.after = out.before;
   }
   for (size_t i = 0; i < leaves.size(); ++i) {
     leaves[i].orientation = vis[i].orientation;

@@ -67,7 +67,9 @@ TEST_P(LightFiguresEngine, SingleHorizontalSquareLeafIsTheSineOfElevation) {
   LightFiguresOptions options;
   options.engine = GetParam();
   options.cells_across_smallest_leaf = 200;
-  const LightFigures f = ComputeLightFigures(leaves, options);
+  LightFigures f;
+  const Status status = ComputeLightFigures(leaves, options, &f);
+  ASSERT_TRUE(status.ok()) << status.message();
   SCOPED_TRACE(f.BriefReport());
   EXPECT_NEAR(f.total_leaf_area, 0.01, 1e-8);  // float vertices
   ASSERT_EQ(f.directions.size(), 46u);
@@ -153,7 +155,9 @@ TEST_P(LightFiguresEngine, RandomLeafCloudMatchesMonteCarlo) {
   const std::vector<SkyDirection> turtle =
       TurtleSky46(SkyWeighting::kSolidAngle);
   for (int k : {0, 7, 12, 18, 25, 33, 41, 45}) options.sky.push_back(turtle[k]);
-  const LightFigures f = ComputeLightFigures(leaves, options);
+  LightFigures f;
+  const Status status = ComputeLightFigures(leaves, options, &f);
+  ASSERT_TRUE(status.ok()) << status.message();
   SCOPED_TRACE(f.BriefReport());
   std::mt19937 mc_rng(9);
   for (size_t k = 0; k < f.directions.size(); ++k) {
@@ -195,7 +199,9 @@ TEST(LightFigures, VisibilityLeavesAtTheirPoses) {
   side.direction = Eigen::Vector3d::UnitX();
   options.sky = {zenith, side};
   options.cells_across_smallest_leaf = 100;
-  const LightFigures f = ComputeLightFigures({leaf}, options);
+  LightFigures f;
+  const Status status = ComputeLightFigures({leaf}, options, &f);
+  ASSERT_TRUE(status.ok()) << status.message();
   ASSERT_EQ(f.directions.size(), 2u);
   EXPECT_NEAR(f.directions[0].star, 0.0, 1e-9);
   EXPECT_NEAR(f.directions[1].star, 1.0, 0.01);
@@ -205,23 +211,75 @@ TEST(LightFigures, VisibilityLeavesAtTheirPoses) {
 TEST(LightFigures, BadInputNamesTheField) {
   LightFiguresOptions options;
   options.cells_across_smallest_leaf = 0;
-  try {
-    ComputeLightFigures(std::vector<TriangleMesh>{}, options);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cells_across_smallest_leaf"),
-              std::string::npos);
-  }
+  LightFigures f;
+  f.total_leaf_area = 42.0;  // a refusal leaves the output as it was
+  Status status = ComputeLightFigures(std::vector<TriangleMesh>{}, options, &f);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("ERROR (ComputeLightFigures): "),
+            std::string::npos)
+      << status.message();
+  EXPECT_NE(status.message().find("cells_across_smallest_leaf"),
+            std::string::npos)
+      << status.message();
+  EXPECT_EQ(f.total_leaf_area, 42.0);
   TriangleMesh broken;
   broken.positions = {{0, 0, 0}};
   broken.indices = {0, 1, 2};
-  try {
-    ComputeLightFigures(std::vector<TriangleMesh>{TriangleMesh(), broken},
-                        LightFiguresOptions());
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("leaf 1"), std::string::npos);
+  status =
+      ComputeLightFigures(std::vector<TriangleMesh>{TriangleMesh(), broken},
+                          LightFiguresOptions(), &f);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("leaf 1"), std::string::npos)
+      << status.message();
+  EXPECT_EQ(f.total_leaf_area, 42.0);
+  VisibilityLeaf no_shape;
+  status = ComputeLightFigures(std::vector<VisibilityLeaf>{no_shape},
+                               LightFiguresOptions(), &f);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("leaf 0: shape is null"), std::string::npos)
+      << status.message();
+  status = ComputeLightFigures(std::vector<TriangleMesh>{},
+                               LightFiguresOptions(), nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("figures is null"), std::string::npos)
+      << status.message();
+}
+
+// One stage, two inputs: visibility leaves give the figures of the same
+// leaves as world-space meshes, and the output replaces what *figures held.
+TEST(LightFigures, BothInputsGiveTheSameFigures) {
+  TriangleMesh blade;
+  blade.positions = {
+      {0, -0.02f, 0}, {0.08f, -0.02f, 0}, {0.08f, 0.02f, 0}, {0, 0.02f, 0}};
+  blade.indices = {0, 1, 2, 0, 2, 3};
+  std::vector<VisibilityLeaf> leaves(2);
+  std::vector<TriangleMesh> meshes(2);
+  for (int i = 0; i < 2; ++i) {
+    leaves[i].shape = &blade;
+    leaves[i].insertion = {0.03 * i, 0.0, 1.0 + 0.05 * i};
+    leaves[i].orientation = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.4 * (i + 1), Eigen::Vector3d::UnitY()));
+    const Eigen::Matrix3d r =
+        leaves[i].orientation.normalized().toRotationMatrix();
+    meshes[i].indices = blade.indices;
+    for (const Eigen::Vector3f& p : blade.positions) {
+      meshes[i].positions.push_back(
+          (leaves[i].insertion + r * p.cast<double>()).cast<float>());
+    }
   }
+  LightFiguresOptions options;
+  options.cells_across_smallest_leaf = 20;
+  LightFigures from_leaves, from_meshes;
+  from_meshes.directions.resize(99);  // stale content is replaced
+  ASSERT_TRUE(ComputeLightFigures(leaves, options, &from_leaves).ok());
+  ASSERT_TRUE(ComputeLightFigures(meshes, options, &from_meshes).ok());
+  ASSERT_EQ(from_leaves.directions.size(), 46u);
+  ASSERT_EQ(from_meshes.directions.size(), 46u);
+  EXPECT_EQ(from_leaves.total_leaf_area, from_meshes.total_leaf_area);
+  EXPECT_EQ(from_leaves.mean_star, from_meshes.mean_star);
+  EXPECT_EQ(from_leaves.leaf_star, from_meshes.leaf_star);
+  EXPECT_EQ(from_leaves.rays_cast, from_meshes.rays_cast);
+  EXPECT_GT(from_leaves.mean_star, 0.0);
 }
 
 }  // namespace

@@ -46,8 +46,8 @@ constexpr double kBand923Azimuths[] = {12.23,  59.77,  84.23,  131.77, 156.23,
 constexpr double kBand3108Azimuths[] = {23.27,  48.73,  95.27,  120.73, 167.27,
                                         192.73, 239.27, 264.73, 311.27, 336.73};
 
-[[noreturn]] void Fail(const std::string& what) {
-  throw std::invalid_argument("ERROR (ComputeLightFigures): " + what);
+Status Invalid(const std::string& what) {
+  return Status::InvalidInput("ERROR (ComputeLightFigures): " + what);
 }
 
 Eigen::Vector3d DirectionOf(double elevation_deg, double azimuth_deg) {
@@ -148,11 +148,13 @@ std::string LightFigures::BriefReport() const {
   return line;
 }
 
-LightFigures ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
-                                 const LightFiguresOptions& options) {
+Status ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
+                           const LightFiguresOptions& options,
+                           LightFigures* figures) {
   const auto start = std::chrono::steady_clock::now();
   std::string error;
-  if (!options.IsValid(&error)) Fail(error);
+  if (!options.IsValid(&error)) return Invalid(error);
+  if (figures == nullptr) return Invalid("figures is null");
   LightFigures out;
   out.engine = options.engine;
   const std::vector<SkyDirection> sky = NormalisedSky(options);
@@ -167,18 +169,18 @@ LightFigures ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
     const TriangleMesh& mesh = leaves[i];
     const std::string name = "leaf " + std::to_string(i);
     if (mesh.indices.size() % 3 != 0) {
-      Fail(name + ": indices are not a multiple of 3");
+      return Invalid(name + ": indices are not a multiple of 3");
     }
     const std::uint32_t base = static_cast<std::uint32_t>(vertices.size());
     for (const Eigen::Vector3f& p : mesh.positions) {
-      if (!p.allFinite()) Fail(name + ": a vertex is not finite");
+      if (!p.allFinite()) return Invalid(name + ": a vertex is not finite");
       vertices.push_back(p);
     }
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       for (int k = 0; k < 3; ++k) {
         if (mesh.indices[t + k] >= mesh.positions.size()) {
-          Fail(name + ": index " + std::to_string(mesh.indices[t + k]) +
-               " out of range");
+          return Invalid(name + ": index " +
+                         std::to_string(mesh.indices[t + k]) + " out of range");
         }
         indices.push_back(base + mesh.indices[t + k]);
       }
@@ -199,7 +201,8 @@ LightFigures ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
     out.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
-    return out;
+    *figures = std::move(out);
+    return Status::Ok();
   }
 
   // The cell: fine against the smallest leaf, bounded by the grid size the
@@ -226,7 +229,14 @@ LightFigures ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
   RayQuery::Options query_options;
   query_options.engine = options.engine;
   query_options.build_threads = options.build_threads;
-  const RayQuery query(vertices, indices, groups, query_options);
+  // The input is checked above: a refusal here is the ray engine's (Embree
+  // without a device), returned rather than thrown.
+  RayQuery query;
+  try {
+    query = RayQuery(vertices, indices, groups, query_options);
+  } catch (const std::invalid_argument& e) {
+    return Status::Internal(e.what());
+  }
   std::vector<double> displayed(leaves.size());
   for (const SkyDirection& s : sky) {
     const Eigen::Vector3d w = s.direction;
@@ -282,15 +292,17 @@ LightFigures ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
   out.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
-  return out;
+  *figures = std::move(out);
+  return Status::Ok();
 }
 
-LightFigures ComputeLightFigures(const std::vector<VisibilityLeaf>& leaves,
-                                 const LightFiguresOptions& options) {
+Status ComputeLightFigures(const std::vector<VisibilityLeaf>& leaves,
+                           const LightFiguresOptions& options,
+                           LightFigures* figures) {
   std::vector<TriangleMesh> world(leaves.size());
   for (size_t i = 0; i < leaves.size(); ++i) {
     if (leaves[i].shape == nullptr) {
-      Fail("leaf " + std::to_string(i) + ": shape is null");
+      return Invalid("leaf " + std::to_string(i) + ": shape is null");
     }
     const Eigen::Matrix3d r =
         leaves[i].orientation.normalized().toRotationMatrix();
@@ -300,7 +312,7 @@ LightFigures ComputeLightFigures(const std::vector<VisibilityLeaf>& leaves,
           (leaves[i].insertion + r * p.cast<double>()).cast<float>());
     }
   }
-  return ComputeLightFigures(world, options);
+  return ComputeLightFigures(world, options, figures);
 }
 
 }  // namespace plantkit

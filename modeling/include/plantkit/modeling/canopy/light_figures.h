@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "plantkit/data_formats/status.h"
 #include "plantkit/data_formats/triangle_mesh.h"
 #include "plantkit/geometry/ray_query.h"
 #include "plantkit/modeling/canopy/leaf_visibility.h"
@@ -93,15 +94,19 @@ struct LightFigures {
   std::string BriefReport() const;
 };
 
-/// Light figures of leaves given as world-space meshes [m], one per leaf.
-/// Throws std::invalid_argument (`ERROR (ComputeLightFigures): ...`) on bad
-/// options, a non-finite vertex or an index out of range (naming the leaf).
-LightFigures ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
-                                 const LightFiguresOptions& options);
+/// Light figures of leaves given as world-space meshes [m], one per leaf, into
+/// *figures. InvalidInput (`ERROR (ComputeLightFigures): ...`) on bad options
+/// (naming the field), a null figures, a non-finite vertex or an index out of
+/// range (naming the leaf); *figures is then left as it was.
+Status ComputeLightFigures(const std::vector<TriangleMesh>& leaves,
+                           const LightFiguresOptions& options,
+                           LightFigures* figures);
 
-/// The same for visibility leaves at their current poses.
-LightFigures ComputeLightFigures(const std::vector<VisibilityLeaf>& leaves,
-                                 const LightFiguresOptions& options);
+/// The same for visibility leaves at their current poses (a null shape is
+/// InvalidInput naming the leaf).
+Status ComputeLightFigures(const std::vector<VisibilityLeaf>& leaves,
+                           const LightFiguresOptions& options,
+                           LightFigures* figures);
 
 }  // namespace plantkit
 
