@@ -141,7 +141,11 @@ void BM_OptimizeVisibility(benchmark::State& state) {
   LeafVisibilitySummary summary;
   for (auto _ : state) {
     std::vector<VisibilityLeaf> leaves = apple.leaves;
-    summary = OptimizeLeafVisibility(apple.skeleton, &leaves, options);
+    if (!OptimizeLeafVisibility(apple.skeleton, options, &leaves, &summary)
+             .ok()) {
+      state.SkipWithError("OptimizeLeafVisibility refused the shoot system");
+      return;
+    }
     benchmark::DoNotOptimize(summary.total_after);
   }
   state.counters["leaves"] = static_cast<double>(apple.leaves.size());

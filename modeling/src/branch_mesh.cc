@@ -386,7 +386,8 @@ Status BuildBranchMesh(const PlantGraph& input,
                        Scene* scene,
                        BranchMeshSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  PLANTKIT_CHECK(scene != nullptr) << "scene is null";
+  if (scene == nullptr)
+    return Status::InvalidInput("ERROR (BuildBranchMesh): scene is null");
   BranchMeshSummary local_summary;
   BranchMeshSummary& sum = summary ? *summary : local_summary;
   sum = BranchMeshSummary();

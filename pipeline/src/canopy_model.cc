@@ -156,12 +156,11 @@ void OrientForVisibility(const CanopySpec& spec,
   if (!options.visibility_engine.empty())
     FromString(options.visibility_engine, &vo.engine);  // checked by IsValid
   LeafVisibilitySummary vs;
-  try {
-    vs = OptimizeLeafVisibility(skeleton, &leaves, vo);
-  } catch (const std::invalid_argument& e) {
+  const Status refused = OptimizeLeafVisibility(skeleton, vo, &leaves, &vs);
+  if (!refused.ok()) {
     // Poses and shapes come from the placement; a refusal is a defect here,
-    // reported rather than thrown through the command.
-    r->visibility_note = std::string("refused: ") + e.what();
+    // reported rather than failing the command.
+    r->visibility_note = "refused: " + refused.message();
     return;
   }
   r->visibility_run = true;

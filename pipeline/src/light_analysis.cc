@@ -160,13 +160,11 @@ Status AnalyzeLight(std::vector<SceneLeaf> leaves,
   LightAnalysis out;
   Status status = ComputeLightFigures(vis, options.figures, &out.before);
   if (!status.ok()) return status;
-  try {
-    LeafVisibilityOptions visibility = options.visibility;
-    if (!options.optimize) visibility.max_passes = 0;
-    out.visibility = OptimizeLeafVisibility(skeleton_points, &vis, visibility);
-  } catch (const std::invalid_argument& e) {
-    return Status::InvalidInput(e.what());
-  }
+  LeafVisibilityOptions visibility = options.visibility;
+  if (!options.optimize) visibility.max_passes = 0;
+  status = OptimizeLeafVisibility(skeleton_points, visibility, &vis,
+                                  &out.visibility);
+  if (!status.ok()) return status;
   if (options.optimize && out.visibility.leaves_moved > 0) {
     status = ComputeLightFigures(vis, options.figures, &out.after);
     if (!status.ok()) return status;

@@ -173,6 +173,11 @@ TEST(BranchMeshTest, EmptyPlantIsBadInput) {
                             BranchMeshOptions(), &scene, &summary)
                 .code(),
             StatusCode::kInvalidInput);
+  // A null scene is refused the same way, not thrown.
+  const Status status = BuildBranchMesh(PlantGraph(), DefaultAppleSpecies(),
+                                        BranchMeshOptions(), nullptr, nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("scene is null"), std::string::npos);
 }
 
 TEST(BranchMeshTest, TriangleCountsFollowTheDivisions) {

@@ -8,6 +8,17 @@
 namespace plantkit {
 namespace {
 
+// The stage, for tests whose inputs are valid.
+LeafVisibilitySummary Optimize(const std::vector<Eigen::Vector3d>& skeleton,
+                               std::vector<VisibilityLeaf>* leaves,
+                               const LeafVisibilityOptions& options) {
+  LeafVisibilitySummary summary;
+  const Status status =
+      OptimizeLeafVisibility(skeleton, options, leaves, &summary);
+  EXPECT_TRUE(status.ok()) << status.message();
+  return summary;
+}
+
 constexpr double kPi = 3.14159265358979323846;
 
 // A rectangular blade from its insertion along local +X, in the local XY
@@ -212,8 +223,7 @@ TEST_P(LeafVisibilityEngine, GreedyPassRaisesTotalOnACrowdedHorizontalShoot) {
   options.engine = GetParam();
   const VisibilityHemisphere h =
       MakeVisibilityHemisphere(skeleton, input, options);
-  const LeafVisibilitySummary s =
-      OptimizeLeafVisibility(skeleton, &leaves, options);
+  const LeafVisibilitySummary s = Optimize(skeleton, &leaves, options);
   SCOPED_TRACE(s.BriefReport());
   EXPECT_EQ(s.hemisphere_triangles, 64);
   EXPECT_EQ(s.leaves_optimized, 20);
@@ -257,8 +267,7 @@ TEST_P(LeafVisibilityEngine, GreedyPassNeverLowersTotal) {
     LeafVisibilityOptions options;
     options.engine = GetParam();
     options.hemisphere_subdivisions = 1 + seed % 2;
-    const LeafVisibilitySummary s =
-        OptimizeLeafVisibility({}, &leaves, options);
+    const LeafVisibilitySummary s = Optimize({}, &leaves, options);
     EXPECT_GE(s.total_after, s.total_before) << "seed " << seed;
   }
 }
@@ -269,8 +278,8 @@ TEST_P(LeafVisibilityEngine, ASingleLeafSeesTheWholeSky) {
       LeafAt(&blade, 0.1, {0, 0, 1}, Eigen::Quaterniond::Identity())};
   LeafVisibilityOptions options;
   options.engine = GetParam();
-  const LeafVisibilitySummary s = OptimizeLeafVisibility(
-      {{0, 0, 0}, {0, 0, 1}, {0.3, 0, 1}}, &leaves, options);
+  const LeafVisibilitySummary s =
+      Optimize({{0, 0, 0}, {0, 0, 1}, {0.3, 0, 1}}, &leaves, options);
   EXPECT_EQ(s.total_before, 64);
   EXPECT_EQ(s.total_after, 64);
   EXPECT_EQ(s.leaves_moved, 0);
@@ -290,10 +299,8 @@ TEST(LeafVisibility, SameInputSameResult) {
   const TriangleMesh blade = Blade(length, 0.04);
   std::vector<VisibilityLeaf> a = CrowdedShoot(&blade, length, 16);
   std::vector<VisibilityLeaf> b = a;
-  const LeafVisibilitySummary sa =
-      OptimizeLeafVisibility({}, &a, LeafVisibilityOptions());
-  const LeafVisibilitySummary sb =
-      OptimizeLeafVisibility({}, &b, LeafVisibilityOptions());
+  const LeafVisibilitySummary sa = Optimize({}, &a, LeafVisibilityOptions());
+  const LeafVisibilitySummary sb = Optimize({}, &b, LeafVisibilityOptions());
   EXPECT_EQ(sa.after, sb.after);
   for (size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].orientation.coeffs(), b[i].orientation.coeffs());
@@ -305,32 +312,38 @@ TEST(LeafVisibility, BadInputNamesTheFieldOrLeaf) {
   std::vector<VisibilityLeaf> leaves = {
       LeafAt(&blade, 0.1, {0, 0, 1}, Eigen::Quaterniond::Identity()),
       LeafAt(nullptr, 0.1, {0, 0, 1}, Eigen::Quaterniond::Identity())};
-  try {
-    OptimizeLeafVisibility({}, &leaves, LeafVisibilityOptions());
-    FAIL() << "null shape accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("leaf 1"), std::string::npos)
-        << e.what();
-  }
+  const std::vector<VisibilityLeaf> input = leaves;
+  LeafVisibilitySummary summary;
+  summary.passes = -7;  // left as it was on a refusal
+  Status status =
+      OptimizeLeafVisibility({}, LeafVisibilityOptions(), &leaves, &summary);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("leaf 1"), std::string::npos)
+      << status.message();
+  EXPECT_EQ(summary.passes, -7);
   leaves.pop_back();
   LeafVisibilityOptions options;
   options.hemisphere_subdivisions = 9;
-  try {
-    OptimizeLeafVisibility({}, &leaves, options);
-    FAIL() << "subdivisions 9 accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("hemisphere_subdivisions"),
-              std::string::npos)
-        << e.what();
-  }
+  status = OptimizeLeafVisibility({}, options, &leaves, nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("hemisphere_subdivisions"), std::string::npos)
+      << status.message();
+  EXPECT_FALSE(
+      OptimizeLeafVisibility({}, LeafVisibilityOptions(), nullptr, nullptr)
+          .ok());
   options = LeafVisibilityOptions();
   options.candidate_angles_deg = {0.0};
   std::string error;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("candidate_angles_deg"), std::string::npos);
   leaves[0].insertion.x() = std::nan("");
-  EXPECT_THROW(OptimizeLeafVisibility({}, &leaves, LeafVisibilityOptions()),
-               std::invalid_argument);
+  status =
+      OptimizeLeafVisibility({}, LeafVisibilityOptions(), &leaves, nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("leaf 0"), std::string::npos)
+      << status.message();
+  // The leaves are left as they were.
+  EXPECT_TRUE(leaves[0].orientation.coeffs() == input[0].orientation.coeffs());
 }
 
 }  // namespace

@@ -321,12 +321,15 @@ std::vector<int> CountLeafVisibility(const std::vector<VisibilityLeaf>& leaves,
   return CountAt(leaves, orientations, hemisphere, query_options, &segments);
 }
 
-LeafVisibilitySummary OptimizeLeafVisibility(
+namespace {
+
+// OptimizeLeafVisibility's work; throws std::invalid_argument (before any
+// leaf is written) on bad options or leaves.
+LeafVisibilitySummary GreedyVisibilityPasses(
     const std::vector<Eigen::Vector3d>& skeleton_points,
-    std::vector<VisibilityLeaf>* leaves,
-    const LeafVisibilityOptions& options) {
+    const LeafVisibilityOptions& options,
+    std::vector<VisibilityLeaf>* leaves) {
   const auto start = std::chrono::steady_clock::now();
-  if (leaves == nullptr) Fail("leaves is null");
   const VisibilityHemisphere hemisphere =
       MakeVisibilityHemisphere(skeleton_points, *leaves, options);
   LeafVisibilitySummary summary;
@@ -446,6 +449,27 @@ LeafVisibilitySummary OptimizeLeafVisibility(
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
   return summary;
+}
+
+}  // namespace
+
+Status OptimizeLeafVisibility(
+    const std::vector<Eigen::Vector3d>& skeleton_points,
+    const LeafVisibilityOptions& options,
+    std::vector<VisibilityLeaf>* leaves,
+    LeafVisibilitySummary* summary) {
+  if (leaves == nullptr) {
+    return Status::InvalidInput(
+        "ERROR (OptimizeLeafVisibility): leaves is null");
+  }
+  try {
+    LeafVisibilitySummary result =
+        GreedyVisibilityPasses(skeleton_points, options, leaves);
+    if (summary) *summary = std::move(result);
+  } catch (const std::invalid_argument& e) {
+    return Status::InvalidInput(e.what());
+  }
+  return Status::Ok();
 }
 
 }  // namespace plantkit

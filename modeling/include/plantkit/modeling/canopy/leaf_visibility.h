@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "plantkit/data_formats/status.h"
 #include "plantkit/data_formats/triangle_mesh.h"
 #include "plantkit/geometry/ray_query.h"
 
@@ -126,15 +127,17 @@ std::vector<int> CountLeafVisibility(const std::vector<VisibilityLeaf>& leaves,
                                      const VisibilityHemisphere& hemisphere,
                                      RayEngine engine);
 
-/// Counts, runs the greedy passes on the leaves with optimize = true (their
-/// orientation is rewritten), counts again. Throws std::invalid_argument
-/// with `ERROR (OptimizeLeafVisibility): ...` naming the option field or the
-/// leaf index on bad options, a null shape, a non-finite pose or an index
-/// out of range in a shape.
-LeafVisibilitySummary OptimizeLeafVisibility(
+/// The stage: counts, runs the greedy passes on the leaves with optimize =
+/// true (their orientation is rewritten in place), counts again, into
+/// *summary (may be null). InvalidInput (`ERROR (OptimizeLeafVisibility):
+/// ...`) naming the option field or the leaf index on bad options, a null
+/// leaves or shape, a non-finite pose or an index out of range in a shape;
+/// the leaves are then left as they were.
+Status OptimizeLeafVisibility(
     const std::vector<Eigen::Vector3d>& skeleton_points,
+    const LeafVisibilityOptions& options,
     std::vector<VisibilityLeaf>* leaves,
-    const LeafVisibilityOptions& options);
+    LeafVisibilitySummary* summary);
 
 }  // namespace plantkit
 
