@@ -12,8 +12,8 @@
 // (as in a real orchard row; a denser-than-real plant raises the constant,
 // not the exponent).
 #include <sys/resource.h>
+#include <time.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -81,14 +81,22 @@ struct Row {
   double seconds = 0.0;
 };
 
+// Thread CPU time [s]: on a shared machine wall time charges other jobs'
+// preemption to the largest sessions.
+double ThreadSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 Row Run(int target, bool split_heavy) {
   const std::string text = Session(target, split_heavy, 20263);
-  const auto start = std::chrono::steady_clock::now();
+  const double start = ThreadSeconds();
   DigitizerRecording recording;
   Status s = ParseDigitizerText(text, "scale.txt", &recording);
   PlantGraph graph;
   if (s.ok()) s = PlantGraphFromDigitizer(recording, {}, &graph);
-  const auto end = std::chrono::steady_clock::now();
+  const double end = ThreadSeconds();
   if (!s.ok()) {
     std::fprintf(stderr, "digitizer_scale_bench: %s\n", s.message().c_str());
     std::exit(1);
@@ -97,7 +105,7 @@ Row Run(int target, bool split_heavy) {
   row.nodes = graph.size();
   for (const PlantNode& n : graph.nodes())
     row.splits += n.features.count("digitizer_split");
-  row.seconds = std::chrono::duration<double>(end - start).count();
+  row.seconds = end - start;
   return row;
 }
 
@@ -108,7 +116,7 @@ int main(int argc, char** argv) {
   const int max_nodes = argc > 1 ? std::atoi(argv[1]) : 1000000;
   std::printf(
       "digitizer reconstruction scale run (read text + regulation), 1 "
-      "thread\n");
+      "thread, thread CPU time\n");
   std::printf("%-12s %10s %9s %10s %12s %9s\n", "session", "nodes", "splits",
               "seconds", "us/node", "exponent");
   for (bool split_heavy : {false, true}) {
