@@ -1,6 +1,7 @@
 #include "plantkit/modeling/branch_mesh.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -246,16 +247,25 @@ bool TipCutCrosses(const TubeSection& before,
       (tip.tangent - tan_cut * tip.normal).normalized();
   const Eigen::Vector3d tip_binormal = tip.tangent.cross(tip.normal);
   const Eigen::Vector3d before_binormal = before.tangent.cross(before.normal);
-  for (int j = 0; j < 64; ++j) {
-    const double a = 2.0 * kPi * j / 64;
+  // The 64 angles' cosines and sines, computed once: this check runs on every
+  // axis, and the trigonometry was a tenth of the meshing time.
+  static const std::array<Eigen::Vector2d, 64> circle = [] {
+    std::array<Eigen::Vector2d, 64> c;
+    for (int j = 0; j < 64; ++j) {
+      const double a = 2.0 * kPi * j / 64;
+      c[j] = Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+    return c;
+  }();
+  for (const Eigen::Vector2d& cs : circle) {
     const Eigen::Vector3d p =
         tip.center +
-        tip.radius * (std::cos(a) * tip.normal + std::sin(a) * tip_binormal) +
-        tip.radius * tan_cut * std::cos(a) * tip.tangent;
+        tip.radius * (cs.x() * tip.normal + cs.y() * tip_binormal) +
+        tip.radius * tan_cut * cs.x() * tip.tangent;
     if ((p - before.center).dot(before.tangent) <= 0.0) return true;
     const Eigen::Vector3d q =
-        before.center + before.radius * (std::cos(a) * before.normal +
-                                         std::sin(a) * before_binormal);
+        before.center +
+        before.radius * (cs.x() * before.normal + cs.y() * before_binormal);
     if ((q - tip.center).dot(tip_plane) >= 0.0) return true;
   }
   return false;
