@@ -637,6 +637,33 @@ void AppendU32(std::uint32_t v, std::string* out) {
   out->append(reinterpret_cast<const char*>(&v), 4);
 }
 
+// Standard base64 with padding (RFC 4648), as tinygltf encodes buffers.
+std::string Base64(const std::vector<unsigned char>& data) {
+  static const char kTable[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < data.size(); i += 3) {
+    const std::uint32_t v = (std::uint32_t{data[i]} << 16) |
+                            (std::uint32_t{data[i + 1]} << 8) | data[i + 2];
+    out.push_back(kTable[(v >> 18) & 63]);
+    out.push_back(kTable[(v >> 12) & 63]);
+    out.push_back(kTable[(v >> 6) & 63]);
+    out.push_back(kTable[v & 63]);
+  }
+  if (i < data.size()) {
+    const bool two = i + 1 < data.size();
+    const std::uint32_t v = (std::uint32_t{data[i]} << 16) |
+                            (two ? std::uint32_t{data[i + 1]} << 8 : 0);
+    out.push_back(kTable[(v >> 18) & 63]);
+    out.push_back(kTable[(v >> 12) & 63]);
+    out.push_back(two ? kTable[(v >> 6) & 63] : '=');
+    out.push_back('=');
+  }
+  return out;
+}
+
 // The value of `key` replaced by `text` in the dumped JSON `json`. The
 // placeholder is a string no tinygltf output contains.
 bool Splice(const std::string& placeholder,
@@ -650,15 +677,23 @@ bool Splice(const std::string& placeholder,
 
 // tinygltf's serialization of the node-less model with the streamed node
 // array put in: the JSON text (for .gltf) or a GLB with the same BIN chunk.
+// With `bin` (a GLB whose buffer was taken out of the model before tinygltf
+// wrote it as JSON), *document is the GLB up to the BIN chunk's data, which
+// the caller writes after it from `bin` itself: the buffer is then never
+// copied (each copy of a 40 MB buffer into fresh memory cost more than the
+// rest of the write).
 Status AssembleDocument(const std::string& path,
                         const std::string& tinygltf_output,
                         const NodesJson& nodes,
                         const SceneWriteOptions& options,
                         bool binary,
+                        const std::vector<unsigned char>* bin,
                         std::string* document) {
   std::string json_text;
   std::string bin_chunk;  // length, type and data of the BIN chunk
-  if (binary) {
+  if (bin != nullptr) {
+    json_text = tinygltf_output;
+  } else if (binary) {
     if (tinygltf_output.size() < 20 ||
         ReadU32(tinygltf_output, 12) + 20 > tinygltf_output.size()) {
       return Status::IoError(path + ": tinygltf wrote a malformed GLB");
@@ -681,6 +716,17 @@ Status AssembleDocument(const std::string& path,
   const bool has_roots = nodes.roots != "[]";
   if (has_nodes) j["nodes"] = kNodes;
   if (has_roots) j["scenes"][0]["nodes"] = kRoots;
+  static const std::string kUri = "\x01plantkit buffer\x01";
+  if (bin != nullptr) {
+    // As tinygltf writes the buffer: of a GLB its length only, of a .gltf
+    // also the data URI (spliced in below).
+    if (!j.contains("buffers") || !j["buffers"].is_array() ||
+        j["buffers"].size() != 1) {
+      return Status::IoError(path + ": tinygltf wrote no buffer");
+    }
+    j["buffers"][0] = nlohmann::json::object({{"byteLength", bin->size()}});
+    if (!binary) j["buffers"][0]["uri"] = kUri;
+  }
   std::string text = j.dump();
   if ((has_nodes &&
        !Splice(nlohmann::json(kNodes).dump(), nodes.nodes, &text)) ||
@@ -688,18 +734,33 @@ Status AssembleDocument(const std::string& path,
        !Splice(nlohmann::json(kRoots).dump(), nodes.roots, &text))) {
     return Status::IoError(path + ": could not place the glTF nodes");
   }
+  if (bin != nullptr && !binary &&
+      !Splice(nlohmann::json(kUri).dump(),
+              "\"data:application/octet-stream;base64," + Base64(*bin) + "\"",
+              &text)) {
+    return Status::IoError(path + ": could not place the glTF buffer");
+  }
   if (!binary) {
     *document = options.pretty_json ? nlohmann::json::parse(text).dump(2)
                                     : std::move(text);
     return Status::Ok();
   }
   while (text.size() % 4 != 0) text.push_back(' ');  // JSON chunk padding
+  if (bin != nullptr) {
+    AppendU32(static_cast<std::uint32_t>(bin->size()), &bin_chunk);
+    bin_chunk.append("BIN\0", 4);
+  }
+  const size_t total =
+      20 + text.size() + bin_chunk.size() + (bin ? bin->size() : 0);
+  if (total > 0xffffffffu) {
+    return Status::InvalidInput(path + ": " + std::to_string(total) +
+                                " bytes, more than a GLB can hold (4 GiB)");
+  }
   document->clear();
   document->reserve(20 + text.size() + bin_chunk.size());
   document->append("glTF", 4);
   AppendU32(2, document);
-  AppendU32(static_cast<std::uint32_t>(20 + text.size() + bin_chunk.size()),
-            document);
+  AppendU32(static_cast<std::uint32_t>(total), document);
   AppendU32(static_cast<std::uint32_t>(text.size()), document);
   document->append("JSON", 4);
   document->append(text);
@@ -717,21 +778,32 @@ Status WriteGltf(const std::string& path,
   NodesJson nodes;
   Status status = BuildModel(scene, options, &model, &nodes);
   if (!status.ok()) return status;
+  // A GLB's buffer leaves the model before tinygltf sees it (tinygltf then
+  // writes only the JSON) and goes to the file as it is.
+  // A .gltf's buffer is base64-encoded here and spliced into the JSON text,
+  // so that no JSON parser sees a string of tens of megabytes.
+  std::vector<unsigned char> bin;
+  const bool direct_bin =
+      model.buffers.size() == 1 && !model.buffers[0].data.empty();
+  if (direct_bin) bin.swap(model.buffers[0].data);
   std::ostringstream serialized;
   tinygltf::TinyGLTF gltf;
   if (!gltf.WriteGltfSceneToStream(&model, serialized, /*prettyPrint=*/false,
-                                   binary)) {
+                                   binary && !direct_bin)) {
     return Status::IoError(path + ": tinygltf could not serialize");
   }
   std::string document;
   status = AssembleDocument(path, serialized.str(), nodes, options, binary,
-                            &document);
+                            direct_bin ? &bin : nullptr, &document);
+  if (!binary) bin.clear();  // it is in the document
   if (!status.ok()) return status;
   return WriteFileAtomically(
       path,
       [&](std::ostream& out) {
         out.write(document.data(),
                   static_cast<std::streamsize>(document.size()));
+        out.write(reinterpret_cast<const char*>(bin.data()),
+                  static_cast<std::streamsize>(bin.size()));
         return Status::Ok();
       },
       /*binary=*/true);
