@@ -30,14 +30,20 @@ if(PLANTKIT_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The sanitizers a downstream build must link too (tests/find_package_consumer
+# builds one against the installed, instrumented libraries).
+set(PLANTKIT_SANITIZER_FLAGS "")
 if(PLANTKIT_ENABLE_ASAN)
   add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address)
+  string(APPEND PLANTKIT_SANITIZER_FLAGS " -fsanitize=address")
 endif()
 if(PLANTKIT_ENABLE_UBSAN)
   add_compile_options(-fsanitize=undefined -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=undefined)
+  string(APPEND PLANTKIT_SANITIZER_FLAGS " -fsanitize=undefined")
 endif()
+string(STRIP "${PLANTKIT_SANITIZER_FLAGS}" PLANTKIT_SANITIZER_FLAGS)
 
 # A compiler cache, when the machine has one, makes rebuilds across work trees cheap.
 find_program(PLANTKIT_CCACHE ccache)

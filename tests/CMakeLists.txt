@@ -80,6 +80,7 @@ endif()
 
 # The installed package config works for a downstream project (find_package(plantkit)).
 add_test(NAME find_package_consumer
-  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_find_package.sh ${PROJECT_BINARY_DIR})
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_find_package.sh ${PROJECT_BINARY_DIR}
+          "${PLANTKIT_SANITIZER_FLAGS}")
 set_tests_properties(find_package_consumer PROPERTIES
   PASS_REGULAR_EXPRESSION "[0-9]+ nodes, [0-9]+ axes, [0-9]+ triangles" TIMEOUT 600)
