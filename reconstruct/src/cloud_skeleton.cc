@@ -22,6 +22,14 @@ namespace {
 
 constexpr int kMinPoints = 20;
 constexpr int kMinClusterPoints = 3;
+// Splitting a level-set component by the shortest-path tree, in bins: seed
+// sets closer than kStemGap (geodesic, inside the component) are one part,
+// unless that part reaches further than kBandRadius from its centroid (wider
+// than any stem section); such a band is cut wherever its seed sets are
+// kSplitGap apart.
+constexpr double kStemGap = 2.0;
+constexpr double kBandRadius = 4.0;
+constexpr double kSplitGap = 0.5;
 constexpr int kMinFitPoints = 12;
 constexpr int kMaxFitPoints = 160;
 constexpr double kGeoreferencedBeyond = 1000.0;  // [m]
@@ -805,12 +813,205 @@ Status SkeletonFromCloud(const PointCloud& cloud,
     members[c].push_back(i);
     if (geo[i] < geo[cluster_entry[c]]) cluster_entry[c] = i;
   }
+  // A level-set component may span a whole leafy crown (the geodesic level
+  // set of a dense foliage shell is one connected band), and its centroid
+  // then lies in the air: every child joined it by a long straight chord.
+  // Split it by the shortest-path tree: the points of a bin that feed the
+  // next bin directly are seeds, labelled by the node they feed, and a
+  // geodesic Voronoi partition inside the component grows from them. Labels
+  // whose seed sets come within kStemGap bins (single linkage) form one
+  // part: a stem section is never split when it feeds one child, however
+  // thick, and below a fork or a side branch the seed sets meet within a
+  // bin or two. Only a part reaching beyond kBandRadius bins from its
+  // centroid, wider than a stem section, is a band: it is cut where its
+  // seed sets are more than kSplitGap apart, and each piece becomes a node
+  // at the centroid of its cells. (Linkage at 2 bins alone chained AdTree
+  // Lille_2's crown back into parts of 1,163 points across 16 bins;
+  // linkage at 0.5-1 bin alone split bark junctions of the synthetic tree
+  // into 3-5 extra branches.) Bins are done from the top, so a band's split
+  // carries down through the bins below it.
+  {
+    const int nc = static_cast<int>(members.size());
+    std::vector<int> group_of(cluster_of);
+    std::vector<std::vector<std::pair<int, int>>> feeds(nc);  // (p, q)
+    for (int q = 0; q < n; ++q) {
+      const int p = pred[q];
+      if (p >= 0 && bin[q] >= 0 && bin[p] == bin[q] - 1) {
+        feeds[cluster_of[p]].push_back({p, q});
+      }
+    }
+    std::vector<int> by_bin(nc);
+    std::iota(by_bin.begin(), by_bin.end(), 0);
+    std::stable_sort(by_bin.begin(), by_bin.end(), [&](int a, int b) {
+      return cluster_bin[a] > cluster_bin[b];
+    });
+    const float join = static_cast<float>(kSplitGap * w);
+    const float join_coarse = static_cast<float>(kStemGap * w);
+    const double band2 = kBandRadius * kBandRadius * w * w;
+    std::vector<float> dist(n, std::numeric_limits<float>::infinity());
+    std::vector<int> lab(n, -1);
+    int next_id = nc;
+    using Item = std::pair<float, int>;
+    for (int c : by_bin) {
+      if (feeds[c].size() < 2) continue;
+      std::vector<int> labels;
+      for (const auto& [p, q] : feeds[c]) labels.push_back(group_of[q]);
+      std::sort(labels.begin(), labels.end());
+      labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+      if (labels.size() < 2) continue;
+      const auto index = [&](int l) {
+        return static_cast<int>(
+            std::lower_bound(labels.begin(), labels.end(), l) - labels.begin());
+      };
+      UnionFind joined(static_cast<int>(labels.size()));
+      UnionFind coarse(static_cast<int>(labels.size()));
+      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+      for (const auto& [p, q] : feeds[c]) {
+        const int l = index(group_of[q]);
+        if (lab[p] >= 0) {
+          joined.Unite(lab[p], l);
+          coarse.Unite(lab[p], l);
+        } else {
+          lab[p] = l;
+          dist[p] = 0.f;
+          heap.push({0.f, p});
+        }
+      }
+      while (!heap.empty()) {
+        const auto [d, i] = heap.top();
+        heap.pop();
+        if (d > dist[i]) continue;
+        for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+          const int j = g.targets[e];
+          if (cluster_of[j] != c) continue;
+          const float nd = d + g.lengths[e];
+          if (nd < dist[j]) {
+            dist[j] = nd;
+            lab[j] = lab[i];
+            heap.push({nd, j});
+          }
+        }
+      }
+      // Single linkage on the geodesic distance between seed sets: the
+      // closest pair of seeds of two labels meets across the border of
+      // their cells or of a cell between them, which is then closer still.
+      for (int i : members[c]) {
+        if (lab[i] < 0) continue;
+        for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+          const int j = g.targets[e];
+          if (j < i || cluster_of[j] != c || lab[j] < 0 || lab[j] == lab[i]) {
+            continue;
+          }
+          const float d = dist[i] + g.lengths[e] + dist[j];
+          if (d <= join) joined.Unite(lab[i], lab[j]);
+          if (d <= join_coarse) coarse.Unite(lab[i], lab[j]);
+        }
+      }
+      // A stem-gap part that stays within kBandRadius of its centroid is a
+      // stem section (or a small leafy lobe) and stays whole.
+      {
+        const int nl = static_cast<int>(labels.size());
+        std::vector<Eigen::Vector3d> mid(nl, Eigen::Vector3d::Zero());
+        std::vector<int> count(nl, 0);
+        for (int i : members[c]) {
+          if (lab[i] < 0) continue;
+          const int r = coarse.Find(lab[i]);
+          mid[r] += pts[i].cast<double>();
+          ++count[r];
+        }
+        for (int l = 0; l < nl; ++l) {
+          if (count[l] > 0) mid[l] /= count[l];
+        }
+        std::vector<double> reach2(nl, 0.0);
+        for (int i : members[c]) {
+          if (lab[i] < 0) continue;
+          const int r = coarse.Find(lab[i]);
+          reach2[r] = std::max(reach2[r],
+                               (pts[i].cast<double>() - mid[r]).squaredNorm());
+        }
+        for (int l = 0; l < nl; ++l) {
+          const int r = coarse.Find(l);
+          if (reach2[r] <= band2) joined.Unite(l, r);
+        }
+      }
+      // A part too small for a cylinder fit joins the neighbouring part it
+      // meets across the shortest border path (sparse leaves at a band's
+      // rim would otherwise each become a node).
+      for (int round = 0; round < 4; ++round) {
+        const int nl = static_cast<int>(labels.size());
+        std::vector<int> count(nl, 0);
+        for (int i : members[c]) {
+          if (lab[i] >= 0) ++count[joined.Find(lab[i])];
+        }
+        std::vector<float> best(nl, std::numeric_limits<float>::infinity());
+        std::vector<int> to(nl, -1);
+        for (int i : members[c]) {
+          if (lab[i] < 0) continue;
+          const int a = joined.Find(lab[i]);
+          if (count[a] >= kMinFitPoints) continue;
+          for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+            const int j = g.targets[e];
+            if (cluster_of[j] != c || lab[j] < 0) continue;
+            const int b = joined.Find(lab[j]);
+            const float d = dist[i] + g.lengths[e] + dist[j];
+            if (b != a && d < best[a]) {
+              best[a] = d;
+              to[a] = b;
+            }
+          }
+        }
+        bool merged = false;
+        for (int l = 0; l < nl; ++l) {
+          if (to[l] >= 0 && joined.Find(l) != joined.Find(to[l])) {
+            joined.Unite(l, to[l]);
+            merged = true;
+          }
+        }
+        if (!merged) break;
+      }
+      // The part holding the component's entry keeps its id.
+      const int entry_label = lab[cluster_entry[c]];
+      if (entry_label < 0) continue;  // not reached; cannot happen
+      std::vector<int> id_of(labels.size(), -1);
+      int parts = 0;
+      for (size_t l = 0; l < labels.size(); ++l) {
+        const int r = joined.Find(static_cast<int>(l));
+        if (id_of[r] >= 0) continue;
+        ++parts;
+        id_of[r] = r == joined.Find(entry_label) ? c : next_id++;
+      }
+      if (parts < 2) continue;
+      for (int i : members[c]) {
+        group_of[i] = lab[i] < 0 ? c : id_of[joined.Find(lab[i])];
+      }
+    }
+    if (next_id > nc) {
+      cluster_of.swap(group_of);
+      std::vector<std::vector<int>> parts(next_id);
+      for (int c = 0; c < nc; ++c) {
+        for (int i : members[c]) parts[cluster_of[i]].push_back(i);
+      }
+      cluster_bin.resize(next_id);
+      cluster_entry.assign(next_id, -1);
+      for (int c = 0; c < next_id; ++c) {
+        for (int i : parts[c]) {
+          cluster_bin[c] = bin[i];
+          if (cluster_entry[c] < 0 || geo[i] < geo[cluster_entry[c]]) {
+            cluster_entry[c] = i;
+          }
+        }
+      }
+      members.swap(parts);
+    }
+  }
   const int nc = static_cast<int>(members.size());
   summary.clusters = nc;
   const int root_cluster = cluster_of[sources.front()];
   std::vector<int> cparent(nc, -1);
   for (int c = 0; c < nc; ++c) {
     if (c == root_cluster) continue;
+    // A part of a split component hangs from the bin below, like any
+    // cluster: its own entry's shortest path says where.
     int q = pred[cluster_entry[c]];
     while (q >= 0 && bin[q] == cluster_bin[c]) q = pred[q];
     cparent[c] = q >= 0 ? cluster_of[q] : root_cluster;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -183,6 +184,98 @@ TEST(CloudSkeletonTest, SwellingAboveBreastHeightDoesNotLiftTheDbh) {
       EXPECT_NEAR(n.radius, 0.12, 0.015) << "node " << i;
     }
   }
+}
+
+// Leaves around the branch ends of the synthetic tree, dense enough to touch:
+// 2.5 cm discs of 6 points, 1,200 per metre of twig, their centres within
+// 20 cm of every main branch beyond 0.56 m from the trunk axis and of every
+// lateral (85k leaf points beside 15k bark points). A
+// geodesic level set of this crown is one band across a main branch and its
+// laterals; its centroid lies in the air between them.
+PointCloud WithFoliage(PointCloud cloud,
+                       const PlantGraph& truth,
+                       unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const auto in_ball = [&](double r) {
+    for (;;) {
+      const Eigen::Vector3d v(uni(rng), uni(rng), uni(rng));
+      if (v.squaredNorm() <= 1.0) return Eigen::Vector3d(r * v);
+    }
+  };
+  for (int i = 1; i < truth.size(); ++i) {
+    const PlantNode& n = truth.node(i);
+    const PlantNode& p = truth.node(n.parent);
+    if (n.branch_type == BranchType::kTrunk) continue;
+    if (n.branch_type == BranchType::kMainBranch &&
+        std::hypot(n.position.x(), n.position.y()) < 0.56) {
+      continue;  // inner part of a main branch: bare
+    }
+    const double len = (n.position - p.position).norm();
+    const int leaves = static_cast<int>(std::round(1200 * len));
+    for (int l = 0; l < leaves; ++l) {
+      const double t = 0.5 * (uni(rng) + 1.0);
+      const Eigen::Vector3d centre =
+          p.position + t * (n.position - p.position) + in_ball(0.20);
+      const Eigen::Vector3d normal = in_ball(1.0).normalized();
+      const Eigen::Vector3d e1 =
+          normal.cross(Eigen::Vector3d::UnitX()).normalized();
+      const Eigen::Vector3d e2 = normal.cross(e1);
+      for (int k = 0; k < 6; ++k) {
+        double a, b;
+        do {
+          a = uni(rng);
+          b = uni(rng);
+        } while (a * a + b * b > 1.0);
+        cloud.positions.push_back(centre + 0.025 * (a * e1 + b * e2));
+      }
+    }
+  }
+  return cloud;
+}
+
+TEST(CloudSkeletonTest, DenseFoliageGivesNoLongChords) {
+  const PlantGraph truth = SyntheticTreeSkeleton();
+  const PointCloud cloud =
+      WithFoliage(SyntheticTreeScan(SyntheticScanOptions()), truth, 3);
+  PlantGraph g;
+  CloudSkeletonSummary summary;
+  CloudSkeletonOptions options;
+  // Twigs into the leaves are not branches: prune below 0.4 m (the true
+  // laterals are 0.6 m long).
+  options.min_branch_length = 0.4;
+  ASSERT_TRUE(SkeletonFromCloud(cloud, options, &g, &summary).ok());
+  ExpectInvariants(g);
+  std::vector<double> edges;
+  for (int i = 1; i < g.size(); ++i) {
+    edges.push_back(
+        (g.node(i).position - g.node(g.node(i).parent).position).norm());
+  }
+  std::sort(edges.begin(), edges.end());
+  const double w = summary.bin_width;
+  int over4 = 0;
+  for (double e : edges) over4 += e > 4 * w;
+  const SkeletonMetrics m = ComputeSkeletonMetrics(g);
+  const SkeletonMetrics t = ComputeSkeletonMetrics(truth);
+  const NodeDistances from_truth = NodeToSkeletonDistances(truth, g);
+  std::cerr << summary.BriefReport() << "\nlongest edge " << edges.back()
+            << " m = " << edges.back() / w << " bins, median "
+            << edges[edges.size() / 2] << " m, " << over4
+            << " edges > 4 bins; branches " << m.branches << " (true "
+            << t.branches << "), length " << m.total_length << " m (true "
+            << t.total_length << "), true nodes to skeleton RMSD "
+            << from_truth.rmsd << " m\n";
+  // Seeds 3-7, before the split by the shortest-path tree: longest edge
+  // 9.7-10.7 bins, 13-30 edges over 4 bins (seed 3: 10.5 and 28); after:
+  // 5.6-6.7 bins, 6-15 edges (seed 3: 6.7 and 11).
+  EXPECT_LE(edges.back(), 8 * w);
+  EXPECT_LE(over4, 16);
+  // The leaves add twigs (55-62 branches before, 68-80 after, on seeds
+  // 3-7; 18 true), and the true axes stay on the skeleton (true nodes to
+  // it: RMSD 4.5-4.9 cm after, 4.8-5.4 cm before).
+  EXPECT_GE(m.branches, t.branches);
+  EXPECT_LE(m.branches, 5 * t.branches);
+  EXPECT_LE(from_truth.rmsd, 0.06);
 }
 
 TEST(CloudSkeletonTest, GivenBaseAndDeterministic) {

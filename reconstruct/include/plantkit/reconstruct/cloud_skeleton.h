@@ -14,8 +14,11 @@
 ///  2. Base: the largest connected cluster of the lowest `bin_width` slab
 ///     (or the points near `base` when given). Dijkstra shortest paths from it.
 ///  3. Level sets: geodesic distance binned by `bin_width`, each bin split
-///     into connected clusters; a cluster's centroid is a skeleton node, its
-///     parent the cluster its shortest path enters from.
+///     into connected clusters; a cluster spanning a leafy crown (wider than
+///     a stem section, feeding children far apart) is split by the
+///     shortest-path tree into the cells of the nodes it feeds. A cluster's
+///     centroid is a skeleton node, its parent the cluster its shortest path
+///     enters from.
 ///  4. Pruning: a side branch reaching less than `min_branch_length` beyond
 ///     its junction is removed (a scale in metres derived from the point
 ///     spacing, not AdTree's fixed subtree ratio).
