@@ -28,7 +28,7 @@ constexpr int kMinClusterPoints = 3;
 // than any stem section); such a band is cut wherever its seed sets are
 // kSplitGap apart.
 constexpr double kStemGap = 2.0;
-constexpr double kBandRadius = 4.0;
+constexpr double kBandRadius = 5.0;
 constexpr double kSplitGap = 0.5;
 constexpr int kMinFitPoints = 12;
 constexpr int kMaxFitPoints = 160;

@@ -267,10 +267,10 @@ TEST(CloudSkeletonTest, DenseFoliageGivesNoLongChords) {
             << from_truth.rmsd << " m\n";
   // Seeds 3-7, before the split by the shortest-path tree: longest edge
   // 9.7-10.7 bins, 13-30 edges over 4 bins (seed 3: 10.5 and 28); after:
-  // 5.6-6.7 bins, 6-15 edges (seed 3: 6.7 and 11).
+  // 5.6-6.4 bins, 5-14 edges (seed 3: 6.0 and 12).
   EXPECT_LE(edges.back(), 8 * w);
   EXPECT_LE(over4, 16);
-  // The leaves add twigs (55-62 branches before, 68-80 after, on seeds
+  // The leaves add twigs (55-62 branches before, 62-73 after, on seeds
   // 3-7; 18 true), and the true axes stay on the skeleton (true nodes to
   // it: RMSD 4.5-4.9 cm after, 4.8-5.4 cm before).
   EXPECT_GE(m.branches, t.branches);
