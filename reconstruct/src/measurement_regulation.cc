@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "plantkit/data_formats/branch_type.h"
 #include "plantkit/data_formats/check.h"
@@ -334,8 +335,15 @@ void MeasurementRegulation::Reset() {
   grid_ = std::make_unique<SegmentGrid>(options_.insertion_tolerance);
 }
 
-PlantGraph MeasurementRegulation::FinishedGraph() const {
+PlantGraph MeasurementRegulation::FinishedGraph() const& {
   PlantGraph out = graph_;
+  out.ResetIds();
+  return out;
+}
+
+PlantGraph MeasurementRegulation::FinishedGraph() && {
+  PlantGraph out = std::move(graph_);
+  Reset();
   out.ResetIds();
   return out;
 }
@@ -831,7 +839,7 @@ Status PlantGraphFromDigitizer(const DigitizerRecording& recording,
       if (!status.ok()) return status;
     }
   }
-  *graph = regulation.FinishedGraph();
+  *graph = std::move(regulation).FinishedGraph();
   return Status::Ok();
 }
 

@@ -113,5 +113,25 @@ TEST(MeasurementRegulationIncremental, UndoAndSplitsEqualAFreshReplay) {
   }
 }
 
+// Moving the finished graph out of a done regulation gives the graph a copy
+// gives, and leaves the regulation reset.
+TEST(MeasurementRegulationIncremental, MovedFinishedGraphEqualsTheCopy) {
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::mt19937 rng(seed);
+    MeasurementRegulation r;
+    for (const Eigen::Vector3d& p : RandomSession(rng, 200)) {
+      ASSERT_TRUE(r.AddPoint(p, 0, nullptr).ok());
+    }
+    const PlantGraph copy = r.FinishedGraph();
+    const PlantGraph moved = std::move(r).FinishedGraph();
+    std::string difference;
+    EXPECT_TRUE(moved.SameAs(copy, &difference)) << difference;
+    EXPECT_EQ(r.num_presses(), 0);
+    EXPECT_EQ(r.graph().size(), 0);
+    EXPECT_EQ(r.state(), MeasurementRegulation::State::kExpectFirstPoint);
+  }
+}
+
 }  // namespace
 }  // namespace plantkit

@@ -198,7 +198,11 @@ class MeasurementRegulation {
   const PlantGraph& graph() const { return graph_; }
   /// The skeleton as a finished plant: graph() with ids equal to the indices
   /// (what a reader of the recording gives).
-  PlantGraph FinishedGraph() const;
+  PlantGraph FinishedGraph() const&;
+  /// Same, for a regulation that is done (std::move(regulation)
+  /// .FinishedGraph()): the graph is moved out instead of copied, and the
+  /// regulation is left reset (no press).
+  PlantGraph FinishedGraph() &&;
   State state() const { return state_; }
   /// Number of accepted presses (all kinds).
   int num_presses() const { return static_cast<int>(presses_.size()); }
