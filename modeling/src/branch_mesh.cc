@@ -390,6 +390,10 @@ bool GatherAxisPoints(const PlantGraph& plant,
 
 }  // namespace
 
+// [m] the farthest a node may lie from the local origin (float32 steps are
+// 1 mm at 10^4 m).
+constexpr double kMaxMeshExtent = 1e4;
+
 Status BuildBranchMesh(const PlantGraph& input,
                        const Species& species,
                        const BranchMeshOptions& options,
@@ -456,6 +460,21 @@ Status BuildBranchMesh(const PlantGraph& input,
     for (int i = 0; i < local.size(); ++i)
       local.mutable_node(i).position -= origin;
     plant = &local;
+  }
+  // float32 vertices keep millimetres only within about 16 km of the local
+  // origin; a plant reaching further is a unit or file error, not a plant.
+  for (int i = 0; i < plant->size(); ++i) {
+    const Eigen::Vector3d& p = plant->node(i).position;
+    if (p.cwiseAbs().maxCoeff() > kMaxMeshExtent) {
+      std::ostringstream message;
+      message << "node " << plant->id_of(i).value << " lies "
+              << static_cast<long long>(p.norm())
+              << " m from the mesh origin (the root, for a georeferenced "
+                 "plant): float32 vertices keep millimetres only within "
+              << static_cast<long long>(kMaxMeshExtent)
+              << " m (is the unit right?)";
+      return Status::InvalidInput(message.str());
+    }
   }
 
   const std::vector<Axis> axes = plant->Axes();

@@ -180,6 +180,28 @@ TEST(BranchMeshTest, EmptyPlantIsBadInput) {
   EXPECT_NE(status.message().find("scene is null"), std::string::npos);
 }
 
+// A plant reaching 20 km from its root cannot keep millimetres in float32
+// vertices: refused with the node named, nothing added to the scene.
+TEST(BranchMeshTest, PlantBeyondFloatPrecisionIsRefused) {
+  PlantGraph g;
+  const int r = g.AddRoot({0, 0, 0}, 0.01);
+  const int a = g.AddNode(r, EdgeType::kSuccessor, {0, 0, 1}, 0.01);
+  g.AddNode(a, EdgeType::kSuccessor, {2e4, 0, 1}, 0.01);
+  Scene scene;
+  const Status status = BuildBranchMesh(g, DefaultAppleSpecies(),
+                                        BranchMeshOptions(), &scene, nullptr);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(status.message().find("20000 m"), std::string::npos)
+      << status.message();
+  EXPECT_NE(status.message().find("unit"), std::string::npos);
+  EXPECT_TRUE(scene.nodes.empty());
+  // 9 km is a (long) plant, meshed.
+  g.mutable_node(2).position.x() = 9e3;
+  EXPECT_TRUE(BuildBranchMesh(g, DefaultAppleSpecies(), BranchMeshOptions(),
+                              &scene, nullptr)
+                  .ok());
+}
+
 TEST(BranchMeshTest, TriangleCountsFollowTheDivisions) {
   // Trunk of 3 internodes, v = 2, h = 6: R = 3 * 2 + 1 = 7 rings, 6 bands of
   // 2 * 6 triangles, an oblique cap of 6 and a base cap of 6.
