@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 
 #include "plantkit/modeling/canopy/leaf_inclination.h"
 #include "plantkit/pipeline/law_function.h"
