@@ -1,7 +1,9 @@
 #include "plantkit/data_formats/coordinate_bounds.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 namespace plantkit {
 namespace {
@@ -18,6 +20,44 @@ std::string Why(const Eigen::Vector3d& p) {
   return Format(p) + " m is " +
          (p.allFinite() ? "beyond the accepted range |x| <= 1e8 m"
                         : "not finite");
+}
+
+// The bound is exact in float, so a float test equals the double one.
+static_assert(static_cast<double>(static_cast<float>(kMaxAbsCoordinate)) ==
+                  kMaxAbsCoordinate,
+              "kMaxAbsCoordinate must be a float");
+
+// True when every position is accepted; then *box holds them all. One pass in
+// float without an early exit (it vectorizes: a scene's vertices are checked on
+// every read); NaN fails the comparison.
+bool AllPositionsAccepted(const std::vector<Eigen::Vector3f>& positions,
+                          Eigen::AlignedBox3d* box) {
+  constexpr float kBound = static_cast<float>(kMaxAbsCoordinate);
+  int accepted = 1;
+  Eigen::Array3f lo = Eigen::Array3f::Constant(kBound);
+  Eigen::Array3f hi = Eigen::Array3f::Constant(-kBound);
+  for (const Eigen::Vector3f& p : positions) {
+    accepted &= (std::fabs(p.x()) <= kBound) & (std::fabs(p.y()) <= kBound) &
+                (std::fabs(p.z()) <= kBound);
+    lo = lo.min(p.array());
+    hi = hi.max(p.array());
+  }
+  if (!accepted) return false;
+  if (!positions.empty()) {
+    box->extend(lo.cast<double>().matrix());
+    box->extend(hi.cast<double>().matrix());
+  }
+  return true;
+}
+
+bool AllFinite(const std::vector<Eigen::Vector3f>& normals) {
+  constexpr float kMax = std::numeric_limits<float>::max();
+  int finite = 1;
+  for (const Eigen::Vector3f& n : normals) {
+    finite &= (std::fabs(n.x()) <= kMax) & (std::fabs(n.y()) <= kMax) &
+              (std::fabs(n.z()) <= kMax);
+  }
+  return finite != 0;
 }
 
 }  // namespace
@@ -45,6 +85,12 @@ Status CheckSceneCoordinates(const Scene& scene, const std::string& source) {
   std::vector<Eigen::AlignedBox3d> boxes(scene.meshes.size());
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const TriangleMesh& mesh = scene.meshes[m].geometry;
+    if (AllPositionsAccepted(mesh.positions, &boxes[m]) &&
+        AllFinite(mesh.normals)) {
+      continue;
+    }
+    // A bad vertex: find the first, for the message.
+    boxes[m].setEmpty();
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       const Eigen::Vector3d p = mesh.positions[v].cast<double>();
       if (!IsAcceptedCoordinate(p)) {

@@ -4,6 +4,9 @@
 #include <tiny_gltf.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -327,16 +330,19 @@ class ModelConverter {
     if (!attributes.IsObject()) {
       return Status::InvalidInput("EXT_mesh_gpu_instancing has no attributes");
     }
-    std::vector<float> t, r, s;
+    std::vector<std::array<float, 4>> t, r, s;
     size_t count = 0;
     bool have_count = false;
     const auto read = [&](const char* name, int components,
-                          std::vector<float>* values) -> Status {
+                          std::vector<std::array<float, 4>>* values) -> Status {
       const tinygltf::Value& a = attributes.Get(name);
       if (!a.IsNumber()) return Status::Ok();
-      size_t n = 0;
-      Status status = ReadFloats(a.GetNumberAsInt(), components, values, &n);
+      Status status = ReadFloats(
+          a.GetNumberAsInt(), components, values, [](const float* v) {
+            return std::array<float, 4>{v[0], v[1], v[2], v[3]};
+          });
       if (!status.ok()) return status;
+      const size_t n = values->size();
       if (have_count && n != count) {
         return Status::InvalidInput(std::string("EXT_mesh_gpu_instancing ") +
                                     name +
@@ -355,14 +361,10 @@ class ModelConverter {
       Eigen::Vector3d tv = Eigen::Vector3d::Zero();
       Eigen::Quaterniond qv = Eigen::Quaterniond::Identity();
       Eigen::Vector3d sv = Eigen::Vector3d::Ones();
-      if (!t.empty())
-        tv = Eigen::Vector3d(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
-      if (!r.empty()) {
-        qv = Eigen::Quaterniond(r[4 * i + 3], r[4 * i], r[4 * i + 1],
-                                r[4 * i + 2]);
-      }
-      if (!s.empty())
-        sv = Eigen::Vector3d(s[3 * i], s[3 * i + 1], s[3 * i + 2]);
+      if (!t.empty()) tv = Eigen::Vector3d(t[i][0], t[i][1], t[i][2]);
+      if (!r.empty())
+        qv = Eigen::Quaterniond(r[i][3], r[i][0], r[i][1], r[i][2]);
+      if (!s.empty()) sv = Eigen::Vector3d(s[i][0], s[i][1], s[i][2]);
       if (!tv.allFinite() || !qv.coeffs().allFinite() || !(qv.norm() > 0.0) ||
           !sv.allFinite() || sv.cwiseAbs().minCoeff() == 0.0) {
         return Status::InvalidInput("instance " + std::to_string(i) +
@@ -374,12 +376,16 @@ class ModelConverter {
     return Status::Ok();
   }
 
-  // Reads `count` elements of `components` floats each; float or normalized
-  // unsigned byte/short components. Message has no path prefix.
+  // Reads the elements of `components` floats each (float, or normalized
+  // unsigned byte/short components) into *out, each through convert(const
+  // float*) straight into its slot: no temporary array (a mesh's attributes
+  // were a tenth of the read time in copies and zero-fills). Message has no
+  // path prefix.
+  template <typename T, typename Convert>
   Status ReadFloats(int accessor_index,
                     int components,
-                    std::vector<float>* out,
-                    size_t* count) const {
+                    std::vector<T>* out,
+                    Convert convert) const {
     const tinygltf::Accessor* accessor;
     const unsigned char* data;
     size_t stride;
@@ -387,34 +393,49 @@ class ModelConverter {
     if (!status.ok()) return status;
     const int type_components =
         tinygltf::GetNumComponentsInType(static_cast<uint32_t>(accessor->type));
-    if (type_components != components) {
+    if (type_components != components || components > 4) {
       return Status::InvalidInput("accessor " + std::to_string(accessor_index) +
                                   " has " + std::to_string(type_components) +
                                   " components, expected " +
                                   std::to_string(components));
     }
-    *count = accessor->count;
-    out->resize(accessor->count * components);
     const int ct = accessor->componentType;
-    for (size_t i = 0; i < accessor->count; ++i) {
-      const unsigned char* e = data + i * stride;
-      for (int c = 0; c < components; ++c) {
-        float v;
-        if (ct == TINYGLTF_COMPONENT_TYPE_FLOAT) {
-          std::memcpy(&v, e + 4 * c, 4);
-        } else if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) {
-          v = e[c] / 255.0f;
-        } else if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+    if (accessor->count > 0 && ct != TINYGLTF_COMPONENT_TYPE_FLOAT &&
+        ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+        ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+      return Status::InvalidInput("accessor " + std::to_string(accessor_index) +
+                                  ": unsupported component type " +
+                                  std::to_string(ct));
+    }
+    // resize does not zero Eigen vectors (their default constructor leaves
+    // them uninitialised), and the component type is resolved once.
+    out->resize(accessor->count);
+    T* slot = out->data();
+    const size_t count = accessor->count;
+    const auto fill = [&](auto load) {
+      float v[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+      for (size_t i = 0; i < count; ++i) {
+        load(data + i * stride, v);
+        slot[i] = convert(v);
+      }
+    };
+    if (ct == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      const size_t bytes = 4 * static_cast<size_t>(components);
+      fill([bytes](const unsigned char* e, float* v) {
+        std::memcpy(v, e, bytes);
+      });
+    } else if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) {
+      fill([components](const unsigned char* e, float* v) {
+        for (int c = 0; c < components; ++c) v[c] = e[c] / 255.0f;
+      });
+    } else {
+      fill([components](const unsigned char* e, float* v) {
+        for (int c = 0; c < components; ++c) {
           std::uint16_t s;
           std::memcpy(&s, e + 2 * c, 2);
-          v = s / 65535.0f;
-        } else {
-          return Status::InvalidInput(
-              "accessor " + std::to_string(accessor_index) +
-              ": unsupported component type " + std::to_string(ct));
+          v[c] = s / 65535.0f;
         }
-        (*out)[i * components + c] = v;
-      }
+      });
     }
     return Status::Ok();
   }
@@ -431,22 +452,47 @@ class ModelConverter {
                                   std::to_string(accessor_index) +
                                   " is not SCALAR");
     }
-    out->resize(accessor->count);
+    out->clear();
+    // Tightly packed aligned indices (what writers emit): one converting copy
+    // each, which vectorizes and does not zero-fill first.
+    const int ct = accessor->componentType;
+    const auto aligned = [&](size_t size) {
+      return stride == size &&
+             reinterpret_cast<std::uintptr_t>(data) % size == 0;
+    };
+    if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && aligned(4)) {
+      const auto* first = reinterpret_cast<const std::uint32_t*>(data);
+      out->assign(first, first + accessor->count);
+      return Status::Ok();
+    }
+    if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && aligned(2)) {
+      const auto* first = reinterpret_cast<const std::uint16_t*>(data);
+      out->assign(first, first + accessor->count);
+      return Status::Ok();
+    }
+    if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && stride == 1) {
+      out->assign(data, data + accessor->count);
+      return Status::Ok();
+    }
+    out->reserve(accessor->count);
     for (size_t i = 0; i < accessor->count; ++i) {
       const unsigned char* e = data + i * stride;
       switch (accessor->componentType) {
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-          (*out)[i] = e[0];
+          out->push_back(e[0]);
           break;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
           std::uint16_t s;
           std::memcpy(&s, e, 2);
-          (*out)[i] = s;
+          out->push_back(s);
           break;
         }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-          std::memcpy(&(*out)[i], e, 4);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+          std::uint32_t u;
+          std::memcpy(&u, e, 4);
+          out->push_back(u);
           break;
+        }
         default:
           return Status::InvalidInput(
               "index accessor " + std::to_string(accessor_index) +
@@ -531,40 +577,30 @@ class ModelConverter {
     if (position == primitive.attributes.end()) {
       return Status::InvalidInput("no POSITION attribute");
     }
-    std::vector<float> values;
-    size_t n = 0;
-    Status status = ReadFloats(position->second, 3, &values, &n);
-    if (!status.ok()) return status;
     TriangleMesh& mesh = *out;
-    mesh.positions.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      mesh.positions[i] =
-          Eigen::Vector3f(values[3 * i], -values[3 * i + 2], values[3 * i + 1]);
-    }
+    // glTF is Y up; plantkit is Z up.
+    Status status = ReadFloats(
+        position->second, 3, &mesh.positions,
+        [](const float* v) { return Eigen::Vector3f(v[0], -v[2], v[1]); });
+    if (!status.ok()) return status;
+    const size_t n = mesh.positions.size();
     const auto normal = primitive.attributes.find("NORMAL");
     if (normal != primitive.attributes.end()) {
-      size_t count = 0;
-      status = ReadFloats(normal->second, 3, &values, &count);
+      status = ReadFloats(normal->second, 3, &mesh.normals, [](const float* v) {
+        return UnitNormal(Eigen::Vector3f(v[0], -v[2], v[1]));
+      });
       if (!status.ok()) return status;
-      if (count != n)
+      if (mesh.normals.size() != n)
         return Status::InvalidInput("NORMAL count differs from POSITION");
-      mesh.normals.resize(n);
-      for (size_t i = 0; i < n; ++i) {
-        mesh.normals[i] = UnitNormal(Eigen::Vector3f(
-            values[3 * i], -values[3 * i + 2], values[3 * i + 1]));
-      }
     }
     const auto uv = primitive.attributes.find("TEXCOORD_0");
     if (uv != primitive.attributes.end()) {
-      size_t count = 0;
-      status = ReadFloats(uv->second, 2, &values, &count);
+      status = ReadFloats(uv->second, 2, &mesh.uvs, [](const float* v) {
+        return Eigen::Vector2f(v[0], 1.0f - v[1]);
+      });
       if (!status.ok()) return status;
-      if (count != n) {
+      if (mesh.uvs.size() != n) {
         return Status::InvalidInput("TEXCOORD_0 count differs from POSITION");
-      }
-      mesh.uvs.resize(n);
-      for (size_t i = 0; i < n; ++i) {
-        mesh.uvs[i] = Eigen::Vector2f(values[2 * i], 1.0f - values[2 * i + 1]);
       }
     }
     std::vector<std::uint32_t> indices;
@@ -575,11 +611,17 @@ class ModelConverter {
       indices.resize(n);
       for (size_t i = 0; i < n; ++i) indices[i] = static_cast<std::uint32_t>(i);
     }
-    for (std::uint32_t i : indices) {
-      if (i >= n) {
-        return Status::InvalidInput("index " + std::to_string(i) +
-                                    " out of range (" + std::to_string(n) +
-                                    " vertices)");
+    // The largest index first (a loop without an exit vectorizes), the
+    // offending one only when it is out of range.
+    std::uint32_t largest = 0;
+    for (std::uint32_t i : indices) largest = std::max(largest, i);
+    if (!indices.empty() && largest >= n) {
+      for (std::uint32_t i : indices) {
+        if (i >= n) {
+          return Status::InvalidInput("index " + std::to_string(i) +
+                                      " out of range (" + std::to_string(n) +
+                                      " vertices)");
+        }
       }
     }
     if (mode == TINYGLTF_MODE_TRIANGLES) {

@@ -222,12 +222,6 @@ Status CheckSceneForWriting(const std::string& path, const Scene& scene) {
   return Status::Ok();
 }
 
-Eigen::Vector3f UnitNormal(const Eigen::Vector3f& n) {
-  const float norm = n.norm();
-  if (!std::isfinite(norm) || norm < 1e-20f) return Eigen::Vector3f::UnitZ();
-  return n / norm;
-}
-
 void AppendFloat(float value, std::string* out) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);

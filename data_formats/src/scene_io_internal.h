@@ -4,6 +4,7 @@
 // Shared between the per-format writers and readers of scene_io.h; not
 // installed.
 
+#include <cmath>
 #include <string>
 
 #include "plantkit/data_formats/scene.h"
@@ -19,8 +20,13 @@ namespace internal {
 Status CheckSceneForWriting(const std::string& path, const Scene& scene);
 
 /// `n` normalized; +Z when it is zero or not finite (why: glTF requires unit
-/// normals and a degenerate triangle must not make the export fail).
-Eigen::Vector3f UnitNormal(const Eigen::Vector3f& n);
+/// normals and a degenerate triangle must not make the export fail). Inline:
+/// readers and writers call it once per vertex.
+inline Eigen::Vector3f UnitNormal(const Eigen::Vector3f& n) {
+  const float norm = n.norm();
+  if (!std::isfinite(norm) || norm < 1e-20f) return Eigen::Vector3f::UnitZ();
+  return n / norm;
+}
 
 /// Shortest text that reads back to the same float ("0.1", "1e-07"), never
 /// locale dependent.

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -457,6 +458,152 @@ TEST(SceneIoGltf, ReadsExternalBinAndNodeTransforms) {
                Eigen::Vector3f(1, -3, 2))
                   .norm(),
               1e-5f);
+  }
+}
+
+}  // namespace
+}  // namespace plantkit
+
+namespace plantkit {
+namespace {
+
+// Appends the bytes of `value` to a little-endian buffer.
+template <typename T>
+void Put(std::string* bin, T value) {
+  bin->append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+// One triangle as other tools lay it out, not as plantkit writes it: POSITION
+// and NORMAL interleaved in one view (byteStride 24), TEXCOORD_0 as
+// normalized unsigned shorts, indices as unsigned bytes. Written by hand, so
+// the expected values are the file's, converted to Z up.
+struct HandMadeGltf {
+  nlohmann::json json;
+  std::string bin;
+};
+
+HandMadeGltf InterleavedTriangle() {
+  HandMadeGltf g;
+  const float positions[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}};
+  const float normals[3][3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  for (int v = 0; v < 3; ++v) {
+    for (float x : positions[v]) Put(&g.bin, x);
+    for (float x : normals[v]) Put(&g.bin, x);
+  }
+  const std::uint16_t uvs[3][2] = {{0, 0}, {65535, 0}, {0, 32768}};
+  for (const auto& uv : uvs) {
+    Put(&g.bin, uv[0]);
+    Put(&g.bin, uv[1]);
+  }
+  for (std::uint8_t i : {0, 1, 2, 0}) Put(&g.bin, i);  // 3 + 1 padding
+  g.json = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"name", "leaf"}, {"mesh", 0}}}},
+      {"meshes",
+       {{{"primitives",
+          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}},
+            {"indices", 3}}}}}}},
+      {"buffers", {{{"byteLength", g.bin.size()}}}},
+      {"bufferViews",
+       {{{"buffer", 0},
+         {"byteOffset", 0},
+         {"byteLength", 72},
+         {"byteStride", 24}},
+        {{"buffer", 0}, {"byteOffset", 72}, {"byteLength", 12}},
+        {{"buffer", 0}, {"byteOffset", 84}, {"byteLength", 3}}}},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"byteOffset", 0},
+         {"componentType", 5126},
+         {"count", 3},
+         {"type", "VEC3"},
+         {"min", {0, 0, 0}},
+         {"max", {1, 2, 0}}},
+        {{"bufferView", 0},
+         {"byteOffset", 12},
+         {"componentType", 5126},
+         {"count", 3},
+         {"type", "VEC3"}},
+        {{"bufferView", 1},
+         {"componentType", 5123},
+         {"normalized", true},
+         {"count", 3},
+         {"type", "VEC2"}},
+        {{"bufferView", 2},
+         {"componentType", 5121},
+         {"count", 3},
+         {"type", "SCALAR"}}}}};
+  return g;
+}
+
+// A .gltf file with the buffer beside it.
+std::string WriteHandMade(const std::string& dir, const HandMadeGltf& g) {
+  {
+    std::ofstream(dir + "/tri.bin", std::ios::binary) << g.bin;
+    nlohmann::json json = g.json;
+    json["buffers"][0]["uri"] = "tri.bin";
+    std::ofstream(dir + "/tri.gltf") << json.dump();
+  }
+  return dir + "/tri.gltf";
+}
+
+TEST(SceneIoGltf, ReadsInterleavedNormalizedAndByteIndexAccessors) {
+  const std::string dir = TempDir("scene_io_gltf_interleaved");
+  const std::string path = WriteHandMade(dir, InterleavedTriangle());
+  ExpectValid(path);
+  Scene scene;
+  const Status status = ReadScene(path, &scene);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  const TriangleMesh& mesh = scene.MeshOf(0);
+  ASSERT_EQ(mesh.num_vertices(), 3);
+  // glTF (x, y, z) is plantkit (x, -z, y).
+  EXPECT_EQ(mesh.positions[1], Eigen::Vector3f(1, 0, 0));
+  EXPECT_EQ(mesh.positions[2], Eigen::Vector3f(0, 0, 2));
+  for (const Eigen::Vector3f& n : mesh.normals) {
+    EXPECT_LE((n - Eigen::Vector3f(0, -1, 0)).norm(), 1e-6f);
+  }
+  // uv (u, v) is read as (u, 1 - v); 32768 / 65535 normalized.
+  ASSERT_EQ(mesh.uvs.size(), 3u);
+  EXPECT_FLOAT_EQ(mesh.uvs[1].x(), 1.0f);
+  EXPECT_FLOAT_EQ(mesh.uvs[2].y(), 1.0f - 32768.0f / 65535.0f);
+  EXPECT_EQ(mesh.indices, (std::vector<std::uint32_t>{0, 1, 2}));
+}
+
+TEST(SceneIoGltf, BadVertexOrIndexIsNamed) {
+  const std::string dir = TempDir("scene_io_gltf_bad_vertex");
+  {
+    HandMadeGltf g = InterleavedTriangle();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(&g.bin[24 * 2 + 4], &nan, 4);  // vertex 2, y
+    Scene scene;
+    const Status status = ReadScene(WriteHandMade(dir, g), &scene);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+    EXPECT_NE(status.message().find("vertex 2: position"), std::string::npos)
+        << status.message();
+    EXPECT_NE(status.message().find("not finite"), std::string::npos);
+  }
+  {
+    HandMadeGltf g = InterleavedTriangle();
+    const float inf = std::numeric_limits<float>::infinity();
+    std::memcpy(&g.bin[24 * 1 + 12], &inf, 4);  // normal of vertex 1
+    Scene scene;
+    const Status status = ReadScene(WriteHandMade(dir, g), &scene);
+    // A normal that cannot be normalized reads as +Z (as the writers write
+    // it), not as a refusal.
+    ASSERT_TRUE(status.ok()) << status.ToString();
+    EXPECT_EQ(scene.MeshOf(0).normals[1], Eigen::Vector3f::UnitZ());
+  }
+  {
+    HandMadeGltf g = InterleavedTriangle();
+    g.bin[84 + 1] = 7;  // index 7 of 3 vertices
+    Scene scene;
+    const Status status = ReadScene(WriteHandMade(dir, g), &scene);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+    EXPECT_NE(status.message().find("index 7 out of range (3 vertices)"),
+              std::string::npos)
+        << status.message();
   }
 }
 
