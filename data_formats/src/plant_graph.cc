@@ -536,6 +536,12 @@ std::vector<Axis> PlantGraph::Axes() const {
   std::vector<Axis> axes;
   if (empty()) return axes;
   std::vector<int> axis_of(nodes_.size(), -1);
+  // Exact sizes first (each axis's chain is walked twice): growing the node
+  // lists one push at a time was 4 allocations per short axis.
+  int num_axes = 0;
+  for (const PlantNode& n : nodes_)
+    num_axes += n.parent < 0 || n.edge != EdgeType::kSuccessor;
+  axes.reserve(num_axes);
   // Nodes are topologically ordered, so an axis start is met before anything it
   // bears.
   for (int i = 0; i < size(); ++i) {
@@ -546,6 +552,9 @@ std::vector<Axis> PlantGraph::Axes() const {
     axis.parent_axis = n.parent >= 0 ? axis_of[n.parent] : -1;
     axis.order = axis.parent_axis >= 0 ? axes[axis.parent_axis].order + 1 : 0;
     axis.branch_type = n.branch_type;
+    size_t length = 0;
+    for (int k = id_of_pos_[i]; k >= 0; k = successor_id_[k]) ++length;
+    axis.nodes.reserve(length);
     for (int k = id_of_pos_[i]; k >= 0; k = successor_id_[k]) {
       const int index = pos_of_id_[k];
       axis.nodes.push_back(index);

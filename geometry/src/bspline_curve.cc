@@ -233,6 +233,46 @@ typename BSplineCurveN<Dim>::Point BSplineCurveN<Dim>::Evaluate(
 }
 
 template <int Dim>
+void BSplineCurveN<Dim>::EvaluateSorted(const double* u,
+                                        int count,
+                                        Point* points,
+                                        Point* derivatives) const {
+  PLANTKIT_CHECK(!control_points_.empty()) << "the curve has not been fitted";
+  const int last = static_cast<int>(control_points_.size()) - 1;
+  const int p = degree_;
+  int span = p;
+  double previous = 0.0;
+  double n[kMaxDegree + 1];
+  double dn[kMaxDegree + 1];
+  for (int i = 0; i < count; ++i) {
+    const double ui = std::min(1.0, std::max(0.0, u[i]));
+    PLANTKIT_CHECK(i == 0 || ui >= previous)
+        << "EvaluateSorted: parameter " << i << " decreases";
+    previous = ui;
+    // The span FindKnotSpan gives: the largest s in [p, last] with
+    // knots[s] <= u (p at or below the first knot, last at the end).
+    if (ui <= knots_[p]) {
+      span = p;
+    } else if (ui >= knots_[last + 1]) {
+      span = last;
+    } else {
+      while (span < last && ui >= knots_[span + 1]) ++span;
+    }
+    internal::BasisFunctions(knots_, span, ui, p, n,
+                             derivatives ? dn : nullptr);
+    Point c = Point::Zero();
+    Point d = Point::Zero();
+    for (int j = 0; j <= p; ++j) {
+      const Point& cp = control_points_[span - p + j];
+      c += n[j] * cp;
+      if (derivatives) d += dn[j] * cp;
+    }
+    points[i] = c;
+    if (derivatives) derivatives[i] = d;
+  }
+}
+
+template <int Dim>
 void BSplineCurveN<Dim>::Evaluate(double u,
                                   Point* point,
                                   Point* derivative) const {

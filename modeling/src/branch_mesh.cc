@@ -1,7 +1,6 @@
 #include "plantkit/modeling/branch_mesh.h"
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -157,6 +156,9 @@ struct Workspace {
   std::vector<double> radii;
   std::vector<TubeSection> rings;
   BSplineCurve curve;
+  std::vector<double> ring_parameters;
+  std::vector<Eigen::Vector3d> ring_centers;
+  std::vector<Eigen::Vector3d> ring_derivatives;
 };
 
 // Asks the kernel to back a large, not yet touched buffer with huge pages: the
@@ -239,7 +241,9 @@ void UnfoldRings(std::vector<TubeSection>* rings) {
 
 // True when the tip ring cut obliquely by tan_cut (its points moved along
 // the tangent by r tan_cut cos(a), as TubeSweeper writes them) crosses the
-// ring before it. Checked on 64 points of each circle.
+// ring before it. Exact over the whole circles: along a ring a plane's signed
+// distance is A + B cos(a) + C sin(a), whose extremes are A -+ sqrt(B^2 + C^2)
+// (this runs on every axis; 64 sampled points were a tenth of the meshing).
 bool TipCutCrosses(const TubeSection& before,
                    const TubeSection& tip,
                    double tan_cut) {
@@ -247,28 +251,18 @@ bool TipCutCrosses(const TubeSection& before,
       (tip.tangent - tan_cut * tip.normal).normalized();
   const Eigen::Vector3d tip_binormal = tip.tangent.cross(tip.normal);
   const Eigen::Vector3d before_binormal = before.tangent.cross(before.normal);
-  // The 64 angles' cosines and sines, computed once: this check runs on every
-  // axis, and the trigonometry was a tenth of the meshing time.
-  static const std::array<Eigen::Vector2d, 64> circle = [] {
-    std::array<Eigen::Vector2d, 64> c;
-    for (int j = 0; j < 64; ++j) {
-      const double a = 2.0 * kPi * j / 64;
-      c[j] = Eigen::Vector2d(std::cos(a), std::sin(a));
-    }
-    return c;
-  }();
-  for (const Eigen::Vector2d& cs : circle) {
-    const Eigen::Vector3d p =
-        tip.center +
-        tip.radius * (cs.x() * tip.normal + cs.y() * tip_binormal) +
-        tip.radius * tan_cut * cs.x() * tip.tangent;
-    if ((p - before.center).dot(before.tangent) <= 0.0) return true;
-    const Eigen::Vector3d q =
-        before.center +
-        before.radius * (cs.x() * before.normal + cs.y() * before_binormal);
-    if ((q - tip.center).dot(tip_plane) >= 0.0) return true;
-  }
-  return false;
+  // Tip circle against the plane of the ring before: some point behind it?
+  const Eigen::Vector3d& t = before.tangent;
+  const double a1 = (tip.center - before.center).dot(t);
+  const double b1 =
+      tip.radius * (tip.normal.dot(t) + tan_cut * tip.tangent.dot(t));
+  const double c1 = tip.radius * tip_binormal.dot(t);
+  if (a1 - std::sqrt(b1 * b1 + c1 * c1) <= 0.0) return true;
+  // Circle before against the cut plane: some point in front of it?
+  const double a2 = (before.center - tip.center).dot(tip_plane);
+  const double b2 = before.radius * before.normal.dot(tip_plane);
+  const double c2 = before.radius * before_binormal.dot(tip_plane);
+  return a2 + std::sqrt(b2 * b2 + c2 * c2) >= 0.0;
 }
 
 // Samples the curve of one axis into ws->rings. ws->points and ws->radii hold
@@ -285,6 +279,22 @@ AxisTube SampleAxis(const BranchMeshOptions& options,
   const double c = options.convex_ratio;
   const int num_rings = (m - 1) * vd + 1;
   ws->rings.resize(num_rings);
+  // The curve at every ring in one sweep (parameters increase along the axis).
+  ws->ring_parameters.resize(num_rings);
+  ws->ring_centers.resize(num_rings);
+  ws->ring_derivatives.resize(num_rings);
+  {
+    int ring = 0;
+    for (int k = 0; k < m - 1; ++k) {
+      const double t0 = curve.parameter(k);
+      const double dt = curve.parameter(k + 1) - t0;
+      const int j_end = k == m - 2 ? vd : vd - 1;
+      for (int j = 0; j <= j_end; ++j)
+        ws->ring_parameters[ring++] = t0 + dt * (static_cast<double>(j) / vd);
+    }
+    curve.EvaluateSorted(ws->ring_parameters.data(), num_rings,
+                         ws->ring_centers.data(), ws->ring_derivatives.data());
+  }
   int ring = 0;
   for (int k = 0; k < m - 1; ++k) {
     const double t0 = curve.parameter(k);
@@ -299,15 +309,16 @@ AxisTube SampleAxis(const BranchMeshOptions& options,
     const int j_end = last_internode ? vd : vd - 1;
     for (int j = 0; j <= j_end; ++j) {
       const double s = static_cast<double>(j) / vd;
-      TubeSection& g = ws->rings[ring++];
-      Eigen::Vector3d d;
-      curve.Evaluate(t0 + dt * s, &g.center, &d);
+      TubeSection& g = ws->rings[ring];
+      const Eigen::Vector3d& d = ws->ring_derivatives[ring];
+      g.center = ws->ring_centers[ring];
       const double speed = d.norm();
       if (speed > 1e-12) {
         g.tangent = d / speed;
       } else {
-        g.tangent = curve.Tangent(t0 + dt * s);
+        g.tangent = curve.Tangent(ws->ring_parameters[ring]);
       }
+      ++ring;
       // Linear radius between the nodes times the bulge factor, and its
       // derivative with respect to the internode fraction s.
       const double r_lin = r0 + (r1 - r0) * s;
@@ -506,6 +517,10 @@ Status BuildBranchMesh(const PlantGraph& input,
   // Materials and texture mapping per branch type.
   Scene out;
   out.materials = scene->materials;
+  if (!options.merged) {
+    out.nodes.reserve(axes.size());
+    out.meshes.reserve(axes.size());
+  }
   auto properties = [&](BranchType type) {
     const BranchTypeProperties* p = species.FindBranchType(type);
     if (p) return *p;
@@ -615,9 +630,12 @@ Status BuildBranchMesh(const PlantGraph& input,
       SceneNode node;
       node.name = "axis_" + std::to_string(a);
       node.organ = OrganType::kBranch;
-      node.string_metadata["branch_type"] = ToString(axis.branch_type);
-      node.number_metadata["order"] = axis.order;
-      node.number_metadata["axis_id"] = a;
+      node.string_metadata.emplace("branch_type", ToString(axis.branch_type));
+      // In key order, each at the end: no search.
+      node.number_metadata.emplace_hint(node.number_metadata.end(), "axis_id",
+                                        a);
+      node.number_metadata.emplace_hint(node.number_metadata.end(), "order",
+                                        axis.order);
       node.mesh = out.AddMesh(TriangleMesh(), axis_material(axis), node.name);
       TriangleMesh& m = out.meshes[node.mesh].geometry;
       m.positions.resize(tube.num_vertices);
@@ -650,11 +668,21 @@ Status BuildBranchMesh(const PlantGraph& input,
   sum.num_scene_nodes = static_cast<int>(out.nodes.size());
   // New roots and their meshes, indices shifted past what the scene has.
   const int mesh_base = static_cast<int>(scene->meshes.size());
-  for (SceneMesh& m : out.meshes) scene->meshes.push_back(std::move(m));
-  scene->nodes.reserve(scene->nodes.size() + out.nodes.size());
+  // Moved whole into an empty scene (the usual case), appended otherwise.
+  if (scene->meshes.empty()) {
+    scene->meshes = std::move(out.meshes);
+  } else {
+    scene->meshes.reserve(scene->meshes.size() + out.meshes.size());
+    for (SceneMesh& m : out.meshes) scene->meshes.push_back(std::move(m));
+  }
   for (SceneNode& n : out.nodes) {
     if (n.mesh >= 0) n.mesh += mesh_base;
-    scene->nodes.push_back(std::move(n));
+  }
+  if (scene->nodes.empty()) {
+    scene->nodes = std::move(out.nodes);
+  } else {
+    scene->nodes.reserve(scene->nodes.size() + out.nodes.size());
+    for (SceneNode& n : out.nodes) scene->nodes.push_back(std::move(n));
   }
   sum.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)

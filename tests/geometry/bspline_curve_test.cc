@@ -274,3 +274,54 @@ TEST(BSplineApproximationTest, RejectsBadInput) {
 
 }  // namespace
 }  // namespace plantkit
+
+namespace plantkit {
+namespace {
+
+// The batch evaluation walks spans forward; it must give exactly what
+// Evaluate gives at each parameter: knots themselves, repeated parameters,
+// both ends and parameters outside [0, 1] (clamped), and a curve with a
+// double interior knot.
+TEST(BSplineCurveTest, EvaluateSortedEqualsEvaluate) {
+  std::vector<BSplineCurve> curves;
+  for (int degree : {1, 2, 3}) {
+    curves.push_back(BSplineCurve::Through(WigglyPoints(9), degree));
+  }
+  curves.emplace_back(
+      3, std::vector<double>{0, 0, 0, 0, 0.4, 0.4, 1, 1, 1, 1},
+      std::vector<Eigen::Vector3d>{
+          {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 1}, {0, 2, 1}, {2, 2, 2}});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const BSplineCurve& c : curves) {
+    std::vector<double> u = {-0.5, 0.0, 0.0};
+    for (double k : c.knots()) u.push_back(k);
+    for (int i = 0; i < 200; ++i) u.push_back(unit(rng));
+    u.push_back(1.0);
+    u.push_back(1.5);
+    std::sort(u.begin(), u.end());
+    std::vector<Eigen::Vector3d> points(u.size()), derivatives(u.size());
+    c.EvaluateSorted(u.data(), static_cast<int>(u.size()), points.data(),
+                     derivatives.data());
+    std::vector<Eigen::Vector3d> only_points(u.size());
+    c.EvaluateSorted(u.data(), static_cast<int>(u.size()), only_points.data(),
+                     nullptr);
+    for (size_t i = 0; i < u.size(); ++i) {
+      Eigen::Vector3d p, d;
+      c.Evaluate(u[i], &p, &d);
+      EXPECT_EQ(points[i], p) << "u = " << u[i];
+      EXPECT_EQ(derivatives[i], d) << "u = " << u[i];
+      EXPECT_EQ(only_points[i], p) << "u = " << u[i];
+    }
+  }
+}
+
+TEST(BSplineCurveTest, EvaluateSortedRefusesDecreasingParameters) {
+  const BSplineCurve c = BSplineCurve::Through(WigglyPoints(5), 3);
+  const double u[] = {0.2, 0.6, 0.5};
+  Eigen::Vector3d points[3];
+  EXPECT_THROW(c.EvaluateSorted(u, 3, points, nullptr), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace plantkit

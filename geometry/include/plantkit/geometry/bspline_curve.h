@@ -75,6 +75,14 @@ class BSplineCurveN {
   /// Point and first derivative dC/du [m per unit parameter] at u. Either
   /// output may be nullptr.
   void Evaluate(double u, Point* point, Point* derivative) const;
+  /// Evaluate(u[i], &points[i], &derivatives[i]) for `count` non-decreasing
+  /// parameters, with the same results: the knot span is walked forward
+  /// instead of searched for each (sampling a whole axis at once).
+  /// `derivatives` may be null.
+  void EvaluateSorted(const double* u,
+                      int count,
+                      Point* points,
+                      Point* derivatives) const;
   /// Unit tangent at u (direction of dC/du); for a degenerate derivative the
   /// chord direction of the surrounding span.
   Point Tangent(double u) const;
