@@ -33,8 +33,9 @@ void AddCloudOptions(CLI::App& app, CloudCliOptions* o) {
                  "width, extent / 40)")
       ->capture_default_str();
   app.add_option("--min-branch-length", o->skeleton.min_branch_length,
-                 "cloud: [m] shorter side branches are pruned; 0 = 4 x bin "
-                 "width")
+                 "cloud: [m] side branches reaching less than this beyond "
+                 "their stem's bark plus one stem radius are pruned; 0 = 1.5 "
+                 "x bin width")
       ->capture_default_str();
   app.add_option("--neighbours", o->skeleton.neighbours,
                  "cloud: neighbours per point in the graph")

@@ -30,6 +30,15 @@ constexpr int kMinClusterPoints = 3;
 constexpr double kStemGap = 2.0;
 constexpr double kBandRadius = 5.0;
 constexpr double kSplitGap = 0.5;
+// Default pruning reach, in bins, beyond the bark of the bearing stem plus
+// one more stem radius (a half ring or a bump of a thick stem reaches about a
+// stem diameter from its axis). On the synthetic trees of
+// tests/reconstruct (5 m, 3 cm and 25 m) every noise spur pruned reaches at
+// most 1.0 bin beyond bark + radius, every true branch 2.06 bins or more.
+// (Was 4 bins from the junction's centroid: a twig of 0.8-1.0 m on a scan
+// subsampled to 5 cm, bin 26 cm, reaches 0.40-0.67 m from there and was
+// pruned.)
+constexpr double kMinBranchBins = 1.5;
 constexpr int kMinFitPoints = 12;
 constexpr int kMaxFitPoints = 160;
 constexpr double kGeoreferencedBeyond = 1000.0;  // [m]
@@ -686,8 +695,9 @@ Status SkeletonFromCloud(const PointCloud& cloud,
   // spacing).
   const double gap =
       options.max_gap > 0 ? options.max_gap : std::max(3.0 * w, extent / 40);
-  const double min_branch =
-      options.min_branch_length > 0 ? options.min_branch_length : 4.0 * w;
+  const double min_branch = options.min_branch_length > 0
+                                ? options.min_branch_length
+                                : kMinBranchBins * w;
   summary.bin_width = w;
   summary.max_gap = gap;
   summary.min_branch_length = min_branch;
@@ -1054,10 +1064,31 @@ Status SkeletonFromCloud(const PointCloud& cloud,
     reach[p] =
         std::max(reach[p], reach[c] + (centroid[c] - centroid[p]).norm());
   }
+  // A side branch is measured from the bark of its bearing cluster plus one
+  // more radius, not from its centroid by a fixed length: a bump or a half
+  // ring on a thick stem reaches about the stem's diameter from its axis
+  // without being a branch, a twig on a thin branch is a branch well before
+  // that. The radius is the median distance of the cluster's points to the
+  // axis through its centroid, directed from its parent's centroid
+  // (vertical at the root).
+  const auto bark_radius = [&](int c) {
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    if (c != root_cluster) {
+      const Eigen::Vector3d v = centroid[c] - centroid[kparent[c]];
+      if (v.norm() > 0) axis = v.normalized();
+    }
+    std::vector<double> d;
+    d.reserve(members[c].size());
+    for (int i : members[c]) {
+      d.push_back((pts[i].cast<double>() - centroid[c]).cross(axis).norm());
+    }
+    return Median(d);
+  };
   std::vector<char> alive(nc, 0);
   alive[root_cluster] = 1;
   for (int c : order) {
     if (!alive[c]) continue;
+    const double bark = kchildren[c].size() > 1 ? bark_radius(c) : 0.0;
     int main_child = -1;
     double main_reach = -1;
     for (int ch : kchildren[c]) {
@@ -1069,7 +1100,7 @@ Status SkeletonFromCloud(const PointCloud& cloud,
     }
     for (int ch : kchildren[c]) {
       const double r = reach[ch] + (centroid[ch] - centroid[c]).norm();
-      if (ch == main_child || r >= min_branch) {
+      if (ch == main_child || r - 2.0 * bark >= min_branch) {
         alive[ch] = 1;
       } else {
         ++summary.pruned_branches;

@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
+#include <unordered_map>
 
 #include "plantkit/reconstruct/skeleton_metrics.h"
 #include "synthetic_tree.h"
@@ -86,9 +89,8 @@ TEST(CloudSkeletonTest, DenseScanStillBridgesTheTrunkOcclusionGap) {
   o.target_points = 100000;
   PlantGraph g;
   CloudSkeletonSummary summary;
-  const Status st =
-      SkeletonFromCloud(SyntheticTreeScan(o), CloudSkeletonOptions(), &g,
-                        &summary);
+  const Status st = SkeletonFromCloud(SyntheticTreeScan(o),
+                                      CloudSkeletonOptions(), &g, &summary);
   ASSERT_TRUE(st.ok()) << st.message();
   ExpectInvariants(g);
   EXPECT_GE(summary.bridged_parts, 1);
@@ -276,6 +278,151 @@ TEST(CloudSkeletonTest, DenseFoliageGivesNoLongChords) {
   EXPECT_GE(m.branches, t.branches);
   EXPECT_LE(m.branches, 5 * t.branches);
   EXPECT_LE(from_truth.rmsd, 0.06);
+}
+
+// A 10 m tree whose six 3 m side branches carry four twigs each (0.8-1.0 m,
+// radius 1.2 cm), scanned densely and then space-subsampled to one point per
+// 5 cm, as aRchi's TLS trees are (Tree_1: nearest-neighbour distances q25
+// 5.04 cm, median 5.2 cm): a twig is a string of points 5 cm apart, the bin
+// 26 cm.
+PlantGraph TwigTreeSkeleton() {
+  PlantGraph g;
+  std::vector<int> trunk{g.AddRoot(Eigen::Vector3d::Zero(), 0.25)};
+  for (int i = 1; i <= 20; ++i) {
+    const double z = 0.5 * i;
+    trunk.push_back(g.AddNode(trunk.back(), EdgeType::kSuccessor,
+                              Eigen::Vector3d(0.02 * std::sin(z), 0, z),
+                              0.25 - 0.017 * z));
+  }
+  const double golden = 137.5 * M_PI / 180.0;
+  for (int b = 0; b < 6; ++b) {
+    const int at = trunk[8 + 2 * b];  // 4 m to 9 m
+    const double az = b * golden, incl = 60.0 * M_PI / 180.0;
+    const Eigen::Vector3d dir(std::sin(incl) * std::cos(az),
+                              std::sin(incl) * std::sin(az), std::cos(incl));
+    const Eigen::Vector3d across =
+        dir.cross(Eigen::Vector3d::UnitZ()).normalized();
+    std::vector<int> axis{at};
+    for (int s = 1; s <= 12; ++s) {
+      const double t = s / 12.0;
+      axis.push_back(g.AddNode(
+          axis.back(), s == 1 ? EdgeType::kBranch : EdgeType::kSuccessor,
+          g.node(at).position + 3.0 * t * dir, 0.06 - 0.035 * t,
+          BranchType::kMainBranch));
+    }
+    for (int l = 0; l < 4; ++l) {
+      const int on = axis[2 + 3 * l];  // 0.5, 1.25, 2.0, 2.75 m along
+      const double side = l % 2 == 0 ? 1.0 : -1.0;
+      const Eigen::Vector3d tdir =
+          (0.4 * dir + 0.8 * side * across + 0.45 * Eigen::Vector3d::UnitZ())
+              .normalized();
+      const double len = 0.8 + 0.05 * ((l + b) % 5);  // 0.8 - 1.0 m
+      int prev = on;
+      for (int s = 1; s <= 4; ++s) {
+        prev =
+            g.AddNode(prev, s == 1 ? EdgeType::kBranch : EdgeType::kSuccessor,
+                      g.node(on).position + len * s / 4.0 * tdir,
+                      0.012 - 0.0015 * s, BranchType::kLateralBranch);
+      }
+    }
+  }
+  return g;
+}
+
+PointCloud SubsampledBarkScan(const PlantGraph& g,
+                              double spacing,
+                              unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 0.004);
+  PointCloud dense;
+  for (int i = 1; i < g.size(); ++i) {
+    const PlantNode& n = g.node(i);
+    const PlantNode& p = g.node(n.parent);
+    const Eigen::Vector3d a = p.position, b = n.position;
+    const double len = (b - a).norm();
+    const Eigen::Vector3d d = (b - a) / len;
+    const Eigen::Vector3d e1 =
+        d.cross(std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ()
+                                      : Eigen::Vector3d::UnitX())
+            .normalized();
+    const Eigen::Vector3d e2 = d.cross(e1);
+    const double t0 =
+        n.edge == EdgeType::kBranch ? std::min(0.9, p.radius / len) : 0.0;
+    // ~40 points per spacing^2 of bark, at least 8 per spacing of axis.
+    const double r_mean = 0.5 * (n.radius + p.radius);
+    const int count =
+        static_cast<int>((1 - t0) * len / spacing *
+                         std::max(8.0, 40.0 * 2 * M_PI * r_mean / spacing));
+    for (int c = 0; c < count; ++c) {
+      const double t = t0 + (1 - t0) * uni(rng);
+      const double theta = 2 * M_PI * uni(rng);
+      const double r = p.radius + (n.radius - p.radius) * t;
+      dense.positions.push_back(
+          a + t * (b - a) + r * (std::cos(theta) * e1 + std::sin(theta) * e2) +
+          Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)));
+    }
+  }
+  std::shuffle(dense.positions.begin(), dense.positions.end(), rng);
+  // Space subsampling: a point is kept when no kept point is nearer than
+  // `spacing` (checked in the 27 cells of a spacing grid).
+  std::unordered_map<long long, std::vector<Eigen::Vector3d>> cells;
+  const auto key = [&](const Eigen::Vector3i& c) {
+    return ((static_cast<long long>(c.x()) + 4096) << 26) |
+           ((static_cast<long long>(c.y()) + 4096) << 13) |
+           (static_cast<long long>(c.z()) + 4096);
+  };
+  PointCloud out;
+  for (const Eigen::Vector3d& q : dense.positions) {
+    const Eigen::Vector3i c = (q / spacing).array().floor().cast<int>();
+    bool free = true;
+    for (int dx = -1; dx <= 1 && free; ++dx)
+      for (int dy = -1; dy <= 1 && free; ++dy)
+        for (int dz = -1; dz <= 1 && free; ++dz) {
+          const auto it = cells.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells.end()) continue;
+          for (const Eigen::Vector3d& o : it->second) {
+            if ((o - q).norm() < spacing) {
+              free = false;
+              break;
+            }
+          }
+        }
+    if (!free) continue;
+    cells[key(c)].push_back(q);
+    out.positions.push_back(q);
+  }
+  return out;
+}
+
+TEST(CloudSkeletonTest, ShortTwigsAtCoarseSpacingAreFound) {
+  const PlantGraph truth = TwigTreeSkeleton();
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE(seed);
+    const PointCloud cloud = SubsampledBarkScan(truth, 0.05, seed);
+    PlantGraph g;
+    CloudSkeletonSummary summary;
+    ASSERT_TRUE(
+        SkeletonFromCloud(cloud, CloudSkeletonOptions(), &g, &summary).ok());
+    ExpectInvariants(g);
+    const Scores s = Score(g, truth);
+    std::cerr << summary.BriefReport() << "\nbranches " << s.found.branches
+              << " (true " << s.truth.branches << "), length "
+              << s.found.total_length << " m (true " << s.truth.total_length
+              << "), RMSD " << s.to_truth.rmsd << " / " << s.from_truth.rmsd
+              << " m\n";
+    // Pruned at 4 bins from the junction's centroid: 5-6 of 30 branches,
+    // length 28.6-29.6 m (-42 %). Beyond bark + radius by 1.5 bins: 20-22,
+    // 38.3-39.8 m (seeds 1-3).
+    EXPECT_GE(s.found.branches, 0.6 * s.truth.branches);
+    EXPECT_LE(s.found.branches, s.truth.branches + 2);
+    EXPECT_GE(s.found.total_length, 0.7 * s.truth.total_length);
+    EXPECT_LE(s.found.total_length, 1.1 * s.truth.total_length);
+    // Whatever is found lies on the wood.
+    EXPECT_LE(s.to_truth.rmsd, 0.05);
+    ASSERT_TRUE(s.found.has_dbh);
+    EXPECT_NEAR(s.found.dbh / s.truth.dbh, 1.0, 0.05);
+  }
 }
 
 TEST(CloudSkeletonTest, GivenBaseAndDeterministic) {

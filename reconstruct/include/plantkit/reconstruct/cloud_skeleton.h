@@ -19,9 +19,11 @@
 ///     shortest-path tree into the cells of the nodes it feeds. A cluster's
 ///     centroid is a skeleton node, its parent the cluster its shortest path
 ///     enters from.
-///  4. Pruning: a side branch reaching less than `min_branch_length` beyond
-///     its junction is removed (a scale in metres derived from the point
-///     spacing, not AdTree's fixed subtree ratio).
+///  4. Pruning: a side branch is removed when it reaches less than
+///     `min_branch_length` beyond the bark of its bearing stem plus one more
+///     stem radius (the radius: median distance of the bearing cluster's
+///     points to its axis); a scale in metres derived from the point spacing,
+///     not AdTree's fixed subtree ratio.
 ///  5. Radii: a robust (Cauchy loss) cylinder fit with Ceres around every node;
 ///     where a fit is unreliable (few points, thinner than the point spacing,
 ///     poor angular coverage, large residuals, or far above the taper law) the
@@ -53,8 +55,8 @@ struct CloudSkeletonOptions {
   /// [m] longest link bridging two parts of the cloud; 0: max(3 x bin_width,
   /// plant extent / 40).
   double max_gap = 0.0;
-  /// [m] side branches shorter than this beyond their junction are pruned;
-  /// 0: 4 x bin_width.
+  /// [m] side branches reaching less than this beyond the bark of their
+  /// bearing stem plus one more stem radius are pruned; 0: 1.5 x bin_width.
   double min_branch_length = 0.0;
   /// Parts of the cloud that cannot be bridged are dropped when they hold at
   /// most this fraction of the points, else the cloud is refused.
