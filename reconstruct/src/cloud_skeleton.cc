@@ -1156,6 +1156,21 @@ Status SkeletonFromCloud(const PointCloud& cloud,
     tree.position.swap(next);
   }
 
+  // A tip ends where its points end: the last level set's centroid lies
+  // about half a bin inside the end of the twig, so every tip moves along
+  // its last edge to the furthest of its cluster's points.
+  for (int i = 1; i < nn; ++i) {
+    if (!tree.children[i].empty()) continue;
+    const Eigen::Vector3d d0 = tree.position[i] - tree.position[tree.parent[i]];
+    if (!(d0.norm() > 0)) continue;
+    const Eigen::Vector3d d = d0.normalized();
+    double ext = 0.0;
+    for (int q : tree.points[i]) {
+      ext = std::max(ext, (pts[q].cast<double>() - tree.position[i]).dot(d));
+    }
+    tree.position[i] += ext * d;
+  }
+
   // Radii.
   Report(options, 0.8, "radii");
   std::vector<double> carried(nn, 0.0);  // [m] skeleton length above a node

@@ -420,6 +420,16 @@ TEST(CloudSkeletonTest, ShortTwigsAtCoarseSpacingAreFound) {
     EXPECT_LE(s.found.total_length, 1.1 * s.truth.total_length);
     // Whatever is found lies on the wood.
     EXPECT_LE(s.to_truth.rmsd, 0.05);
+    // The stem ends where its points end (10 m), not at the centroid of its
+    // last level set half a bin (13 cm) below.
+    double top = 0.0;
+    for (int i = 0; i < g.size(); ++i) {
+      const Eigen::Vector3d& q = g.node(i).position;
+      if (std::hypot(q.x(), q.y()) < 0.3) {  // on the stem
+        top = std::max(top, q.z());
+      }
+    }
+    EXPECT_NEAR(top, 10.0, 0.05);
     ASSERT_TRUE(s.found.has_dbh);
     EXPECT_NEAR(s.found.dbh / s.truth.dbh, 1.0, 0.05);
   }
