@@ -31,10 +31,9 @@ nlohmann::json LastJsonLine(const std::string& output) {
 
 TEST(CloudCommands, AdtreeTreeToSkeletonMeshAndInfo) {
   const std::string dir = testing::TempDir("cloud_adtree");
-  CommandResult r =
-      RunCommand(Plantkit() + " reconstruct " + Fixture("adtree_tree1.xyz") +
-                 " -o " + dir + "/tree1.json --cylinders " + dir +
-                 "/cylinder_tree1.txt  --json");
+  CommandResult r = RunCommand(
+      Plantkit() + " reconstruct " + Fixture("adtree_tree1.xyz") + " -o " +
+      dir + "/tree1.json --cylinders " + dir + "/cylinder_tree1.txt  --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = LastJsonLine(r.output);
   EXPECT_EQ(j["points"], 11855);
@@ -99,9 +98,10 @@ TEST(CloudCommands, GymnocladusAgainstSimpleForestQsm) {
   EXPECT_NEAR(c["b"]["dbh_m"].get<double>(), 0.0786, 0.0005);
   EXPECT_NEAR(c["b"]["total_length_m"].get<double>(), 31.4, 0.1);
   EXPECT_EQ(c["b"]["tips"], 69);
-  // Recorded on main (see docs/point_clouds.md): length 25.9 m (-17.6 %),
-  // DBH 7.21 cm (-8.3 %), volume 0.0211 m3 (-29.5 %), 36 tips (0.52x). The
-  // issue's targets: tips within 2x, length +-30 %, DBH +-10 %.
+  // Recorded (see docs/point_clouds.md): length 27.7 m (-11.8 %), DBH
+  // 7.21 cm (-8.3 %), volume 0.0212 m3 (-29.4 %), 43 tips (0.62x); before
+  // the bark-relative pruning and the tip ends 25.9 m, 0.0208 m3, 35 tips.
+  // The targets: tips within 2x, length +-30 %, DBH +-10 %.
   const nlohmann::json& rel = c["a_relative_to_b"];
   EXPECT_LE(std::abs(rel["total_length"].get<double>()), 0.30);
   EXPECT_LE(std::abs(rel["dbh"].get<double>()), 0.10);
@@ -147,9 +147,9 @@ TEST(CloudCommands, UnitsAndBadClouds) {
     while (in >> x >> y >> z)
       out << x * 1000 << " " << y * 1000 << " " << z * 1000 << "\n";
   }
-  CommandResult a = RunCommand(Plantkit() + " reconstruct " + dir +
-                               "/tree1_mm.xyz --units mm -o " + dir +
-                               "/mm.json  --json");
+  CommandResult a =
+      RunCommand(Plantkit() + " reconstruct " + dir +
+                 "/tree1_mm.xyz --units mm -o " + dir + "/mm.json  --json");
   ASSERT_EQ(a.exit_code, 0) << a.output;
   CommandResult b =
       RunCommand(Plantkit() + " reconstruct " + Fixture("adtree_tree1.xyz") +
