@@ -726,6 +726,11 @@ Status ReadGltf(const std::string& path, Scene* scene) {
     return Status::InvalidInput(path + ": not a readable glTF file: " +
                                 OneLine(err.empty() ? warn : err));
   }
+  // tinygltf holds its own copy of the buffer: the file's bytes go before the
+  // scene is built, so its meshes reuse their memory (peak memory one buffer
+  // lower, and a process reading many files does not grow its heap past the
+  // allocator's trim threshold and re-fault every page on each read).
+  std::string().swap(bytes);
   return ModelConverter(model, path).Convert(scene);
 }
 
