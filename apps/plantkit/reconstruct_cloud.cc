@@ -25,8 +25,9 @@ void AddCloudOptions(CLI::App& app, CloudCliOptions* o) {
                "treat INPUT as a point cloud (needed for a .txt cloud; .xyz "
                ".pts .asc .pcd .las and a .ply without edges are clouds)");
   app.add_option("--bin-width", o->skeleton.bin_width,
-                 "cloud: [m] geodesic level-set width; 0 = max(5 x point "
-                 "spacing, extent / 125)")
+                 "cloud: [m] geodesic level-set width, the same everywhere; 0 "
+                 "= max(5 x point spacing, extent / 125), 0.6 x that on "
+                 "strings of evenly spaced points (leaf-free twigs)")
       ->capture_default_str();
   app.add_option("--max-gap", o->skeleton.max_gap,
                  "cloud: [m] longest occlusion gap bridged; 0 = max(3 x bin "
@@ -35,7 +36,7 @@ void AddCloudOptions(CLI::App& app, CloudCliOptions* o) {
   app.add_option("--min-branch-length", o->skeleton.min_branch_length,
                  "cloud: [m] side branches reaching less than this beyond "
                  "their stem's bark plus one stem radius are pruned; 0 = 1.5 "
-                 "x bin width")
+                 "x the branch's local bin width")
       ->capture_default_str();
   app.add_option("--neighbours", o->skeleton.neighbours,
                  "cloud: neighbours per point in the graph")
@@ -159,6 +160,7 @@ int ReconstructCloud(const std::string& command,
     j["gaps_bridged"] = summary.bridged_parts;
     j["point_spacing_m"] = summary.point_spacing;
     j["bin_width_m"] = summary.bin_width;
+    j["fine_bin_points"] = summary.fine_bin_points;
     j["max_gap_m"] = summary.max_gap;
     j["min_branch_length_m"] = summary.min_branch_length;
     j["nodes"] = graph.size();

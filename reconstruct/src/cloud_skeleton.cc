@@ -39,6 +39,22 @@ constexpr double kSplitGap = 0.5;
 // subsampled to 5 cm, bin 26 cm, reaches 0.40-0.67 m from there and was
 // pruned.)
 constexpr double kMinBranchBins = 1.5;
+// The bin follows the cloud. Where the points are strings at an even spacing
+// (a leaf-free twig of a space-subsampled scan: every point has a neighbour
+// within kIsolatedBeyond spacings, and its k-th neighbour lies beyond
+// kStringBeyond spacings, i.e. the points around it run in a line, not over a
+// surface or through a volume) the bin is kFineBin of the coarse one (3 s
+// instead of 5 s); elsewhere (bark surfaces, foliage, where scattered
+// isolated points show leaves or noise) it stays coarse. Both statistics are
+// averaged over kSmoothRounds rounds of neighbour-graph diffusion (a few
+// bins), so that a single point never gets its own scale. The level sets run
+// on the geodesic distance in local bins (each edge divided by the mean bin
+// of its two points).
+constexpr double kFineBin = 0.6;
+constexpr double kIsolatedBeyond = 1.5;
+constexpr double kStringBeyond = 3.0;
+constexpr double kMaxIsolatedFraction = 0.08;
+constexpr int kSmoothRounds = 3;
 constexpr int kMinFitPoints = 12;
 constexpr int kMaxFitPoints = 160;
 constexpr double kGeoreferencedBeyond = 1000.0;  // [m]
@@ -159,7 +175,7 @@ class FlannIndex {
 struct Graph {
   std::vector<int> offsets;  // n + 1
   std::vector<int> targets;
-  std::vector<float> lengths;
+  std::vector<float> lengths;  // [m]; in local bins once the bins are known
 };
 
 struct Edge {
@@ -584,7 +600,12 @@ std::string CloudSkeletonSummary::BriefReport() const {
   if (dropped_points > 0) s << " (" << dropped_points << " dropped)";
   if (bridged_parts > 0) s << ", " << bridged_parts << " gaps bridged";
   s << "; spacing " << Num(point_spacing) << " m, bin " << Num(bin_width)
-    << " m; " << nodes << " nodes, " << tips << " tips, " << pruned_branches
+    << " m";
+  if (fine_bin_points > 0) {
+    s << " (" << Num(kFineBin * bin_width) << " m on " << fine_bin_points
+      << " string points)";
+  }
+  s << "; " << nodes << " nodes, " << tips << " tips, " << pruned_branches
     << " side branches pruned; radii: " << radius_fits_reliable << " of "
     << radius_fits << " fits reliable, prior r = " << Num(taper_a) << " W^"
     << Num(taper_b) << "; " << Num(seconds) << " s";
@@ -720,6 +741,25 @@ Status SkeletonFromCloud(const PointCloud& cloud,
       uf.Unite(i, t);
     }
   }
+  // Per-point statistics for the local bin: isolated (no neighbour within
+  // kIsolatedBeyond s) and the k-th neighbour's distance in spacings.
+  std::vector<float> isolated(n, 0.f), kth(n, 0.f);
+  const bool adaptive = options.bin_width <= 0;
+  if (adaptive) {
+    const float iso2 =
+        static_cast<float>(kIsolatedBeyond * kIsolatedBeyond * s * s);
+    for (int i = 0; i < n; ++i) {
+      float d1 = std::numeric_limits<float>::infinity();
+      for (int j = 1; j < k; ++j) {
+        if (knn_d2[i * k + j] > 0) {
+          d1 = knn_d2[i * k + j];
+          break;
+        }
+      }
+      isolated[i] = d1 > iso2 ? 1.f : 0.f;
+      kth[i] = static_cast<float>(std::sqrt(knn_d2[i * k + k - 1]) / s);
+    }
+  }
   std::vector<int>().swap(knn);
   std::vector<float>().swap(knn_d2);
   Report(options, 0.35, "bridging gaps");
@@ -744,8 +784,43 @@ Status SkeletonFromCloud(const PointCloud& cloud,
         "max_gap)");
   }
   summary.dropped_points = dropped;
-  const Graph g = BuildGraph(n, edges);
+  Graph g = BuildGraph(n, edges);
   std::vector<Edge>().swap(edges);
+
+  // Local bin width of every point (see kFineBin); from here on the graph's
+  // edge lengths are in local bins (each edge divided by the mean bin of its
+  // two points).
+  std::vector<float> wloc(n, static_cast<float>(w));
+  if (adaptive) {
+    for (int round = 0; round < kSmoothRounds; ++round) {
+      std::vector<float> iso_next(n), kth_next(n);
+      for (int i = 0; i < n; ++i) {
+        float a = isolated[i], b = kth[i];
+        for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+          a += isolated[g.targets[e]];
+          b += kth[g.targets[e]];
+        }
+        const float m = 1.f + (g.offsets[i + 1] - g.offsets[i]);
+        iso_next[i] = a / m;
+        kth_next[i] = b / m;
+      }
+      isolated.swap(iso_next);
+      kth.swap(kth_next);
+    }
+    for (int i = 0; i < n; ++i) {
+      if (isolated[i] <= kMaxIsolatedFraction && kth[i] >= kStringBeyond) {
+        wloc[i] = static_cast<float>(kFineBin * w);
+        ++summary.fine_bin_points;
+      }
+    }
+  }
+  std::vector<float>().swap(isolated);
+  std::vector<float>().swap(kth);
+  for (int i = 0; i < n; ++i) {
+    for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+      g.lengths[e] *= 2.f / (wloc[i] + wloc[g.targets[e]]);
+    }
+  }
 
   // Base: the largest connected cluster of the lowest slab, or near `base`.
   std::vector<int> sources;
@@ -794,7 +869,7 @@ Status SkeletonFromCloud(const PointCloud& cloud,
   std::vector<int> bin(n, -1);
   for (int i = 0; i < n; ++i) {
     if (std::isfinite(geo[i])) {
-      bin[i] = static_cast<int>(geo[i] / w);
+      bin[i] = static_cast<int>(geo[i]);  // in local bins
       ++summary.used_points;
     }
   }
@@ -855,9 +930,9 @@ Status SkeletonFromCloud(const PointCloud& cloud,
     std::stable_sort(by_bin.begin(), by_bin.end(), [&](int a, int b) {
       return cluster_bin[a] > cluster_bin[b];
     });
-    const float join = static_cast<float>(kSplitGap * w);
-    const float join_coarse = static_cast<float>(kStemGap * w);
-    const double band2 = kBandRadius * kBandRadius * w * w;
+    // Geodesic distances inside a component are in local bins.
+    const float join = static_cast<float>(kSplitGap);
+    const float join_coarse = static_cast<float>(kStemGap);
     std::vector<float> dist(n, std::numeric_limits<float>::infinity());
     std::vector<int> lab(n, -1);
     int next_id = nc;
@@ -869,6 +944,10 @@ Status SkeletonFromCloud(const PointCloud& cloud,
       std::sort(labels.begin(), labels.end());
       labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
       if (labels.size() < 2) continue;
+      double wc = 0.0;  // the component's mean local bin
+      for (int i : members[c]) wc += wloc[i];
+      wc /= static_cast<double>(members[c].size());
+      const double band2 = kBandRadius * kBandRadius * wc * wc;
       const auto index = [&](int l) {
         return static_cast<int>(
             std::lower_bound(labels.begin(), labels.end(), l) - labels.begin());
@@ -1100,7 +1179,14 @@ Status SkeletonFromCloud(const PointCloud& cloud,
     }
     for (int ch : kchildren[c]) {
       const double r = reach[ch] + (centroid[ch] - centroid[c]).norm();
-      if (ch == main_child || r - 2.0 * bark >= min_branch) {
+      // The reach needed, in the side branch's own local bins.
+      double need = min_branch;
+      if (options.min_branch_length <= 0) {
+        double wc = 0.0;
+        for (int i : members[ch]) wc += wloc[i];
+        need = kMinBranchBins * wc / static_cast<double>(members[ch].size());
+      }
+      if (ch == main_child || r - 2.0 * bark >= need) {
         alive[ch] = 1;
       } else {
         ++summary.pruned_branches;

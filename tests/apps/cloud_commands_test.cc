@@ -98,9 +98,10 @@ TEST(CloudCommands, GymnocladusAgainstSimpleForestQsm) {
   EXPECT_NEAR(c["b"]["dbh_m"].get<double>(), 0.0786, 0.0005);
   EXPECT_NEAR(c["b"]["total_length_m"].get<double>(), 31.4, 0.1);
   EXPECT_EQ(c["b"]["tips"], 69);
-  // Recorded (see docs/point_clouds.md): length 27.7 m (-11.8 %), DBH
-  // 7.21 cm (-8.3 %), volume 0.0212 m3 (-29.4 %), 43 tips (0.62x); before
-  // the bark-relative pruning and the tip ends 25.9 m, 0.0208 m3, 35 tips.
+  // Recorded (see docs/point_clouds.md): length 28.4 m (-9.7 %), DBH
+  // 7.21 cm (-8.3 %), volume 0.0212 m3 (-29.2 %), 48 tips (0.70x); with one
+  // bin everywhere 27.7 m, 43 tips; before the bark-relative pruning and the
+  // tip ends 25.9 m, 0.0208 m3, 35 tips.
   // The targets: tips within 2x, length +-30 %, DBH +-10 %.
   const nlohmann::json& rel = c["a_relative_to_b"];
   EXPECT_LE(std::abs(rel["total_length"].get<double>()), 0.30);

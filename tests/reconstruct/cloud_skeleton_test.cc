@@ -285,7 +285,7 @@ TEST(CloudSkeletonTest, DenseFoliageGivesNoLongChords) {
 // 5 cm, as aRchi's TLS trees are (Tree_1: nearest-neighbour distances q25
 // 5.04 cm, median 5.2 cm): a twig is a string of points 5 cm apart, the bin
 // 26 cm.
-PlantGraph TwigTreeSkeleton() {
+PlantGraph TwigTreeSkeleton(double twig_length = 0.8) {
   PlantGraph g;
   std::vector<int> trunk{g.AddRoot(Eigen::Vector3d::Zero(), 0.25)};
   for (int i = 1; i <= 20; ++i) {
@@ -316,7 +316,8 @@ PlantGraph TwigTreeSkeleton() {
       const Eigen::Vector3d tdir =
           (0.4 * dir + 0.8 * side * across + 0.45 * Eigen::Vector3d::UnitZ())
               .normalized();
-      const double len = 0.8 + 0.05 * ((l + b) % 5);  // 0.8 - 1.0 m
+      // 0.8 - 1.0 m by default
+      const double len = twig_length + 0.05 * ((l + b) % 5);
       int prev = on;
       for (int s = 1; s <= 4; ++s) {
         prev =
@@ -413,7 +414,8 @@ TEST(CloudSkeletonTest, ShortTwigsAtCoarseSpacingAreFound) {
               << " m\n";
     // Pruned at 4 bins from the junction's centroid: 5-6 of 30 branches,
     // length 28.6-29.6 m (-42 %). Beyond bark + radius by 1.5 bins: 20-22,
-    // 38.3-39.8 m (seeds 1-3).
+    // 38.3-39.8 m (seeds 1-3); with the fine bin on the twig strings: 23-25,
+    // 41.2-41.6 m.
     EXPECT_GE(s.found.branches, 0.6 * s.truth.branches);
     EXPECT_LE(s.found.branches, s.truth.branches + 2);
     EXPECT_GE(s.found.total_length, 0.7 * s.truth.total_length);
@@ -432,6 +434,132 @@ TEST(CloudSkeletonTest, ShortTwigsAtCoarseSpacingAreFound) {
     EXPECT_NEAR(top, 10.0, 0.05);
     ASSERT_TRUE(s.found.has_dbh);
     EXPECT_NEAR(s.found.dbh / s.truth.dbh, 1.0, 0.05);
+  }
+}
+
+// Distance from q to the segment ab.
+double SegmentDistance(const Eigen::Vector3d& q,
+                       const Eigen::Vector3d& a,
+                       const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double t = std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (q - a - t * ab).norm();
+}
+
+// The twig tree with shorter twigs (0.6-0.8 m, about 2.5-3 coarse bins),
+// space-subsampled to 5 cm; the twigs of the odd side branches end in
+// foliage: leaves as scattered points (not subsampled, as a leafy scan is
+// not), 260 per twig uniformly within 25 cm of its outer half, a density
+// whose own nearest-neighbour distances are about the bark's 5 cm.
+// Returns the cloud; *leafy_twigs and *bare_twigs get each twig's (base,
+// tip).
+PointCloud HalfLeafyTwigScan(
+    const PlantGraph& truth,
+    unsigned seed,
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>* leafy_twigs,
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>* bare_twigs) {
+  PointCloud cloud = SubsampledBarkScan(truth, 0.05, seed);
+  std::mt19937 rng(seed + 100);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  int side_branch = -1;
+  for (int i = 1; i < truth.size(); ++i) {
+    const PlantNode& n = truth.node(i);
+    if (n.branch_type == BranchType::kMainBranch &&
+        n.edge == EdgeType::kBranch) {
+      ++side_branch;
+    }
+    if (n.branch_type != BranchType::kLateralBranch ||
+        n.edge != EdgeType::kBranch) {
+      continue;
+    }
+    int tip = i;
+    while (tip + 1 < truth.size() && truth.node(tip + 1).parent == tip &&
+           truth.node(tip + 1).edge == EdgeType::kSuccessor) {
+      ++tip;
+    }
+    const Eigen::Vector3d base = truth.node(n.parent).position;
+    const Eigen::Vector3d end = truth.node(tip).position;
+    if (side_branch % 2 == 0) {
+      bare_twigs->push_back({base, end});
+      continue;
+    }
+    leafy_twigs->push_back({base, end});
+    for (int l = 0; l < 260; ++l) {
+      Eigen::Vector3d v;
+      do {
+        v = Eigen::Vector3d(uni(rng), uni(rng), uni(rng));
+      } while (v.squaredNorm() > 1.0);
+      const double t = 0.75 + 0.25 * uni(rng);
+      cloud.positions.push_back(base + t * (end - base) + 0.25 * v);
+    }
+  }
+  return cloud;
+}
+
+TEST(CloudSkeletonTest, BinFollowsTheCloudTwigsInTheBareCrownNoneInTheLeaves) {
+  const PlantGraph truth = TwigTreeSkeleton(0.6);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE(seed);
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> leafy, bare;
+    const PointCloud cloud = HalfLeafyTwigScan(truth, seed, &leafy, &bare);
+    ASSERT_EQ(leafy.size(), 12u);
+    ASSERT_EQ(bare.size(), 12u);
+    const auto run = [&](const CloudSkeletonOptions& options,
+                         CloudSkeletonSummary* summary) {
+      PlantGraph g;
+      EXPECT_TRUE(SkeletonFromCloud(cloud, options, &g, summary).ok());
+      ExpectInvariants(g);
+      // A bare twig is found when a skeleton node lies within 6 cm of the
+      // outer 40 % of its axis.
+      int found = 0;
+      for (const auto& [a, b] : bare) {
+        const Eigen::Vector3d from = a + 0.6 * (b - a);
+        bool hit = false;
+        for (int i = 0; i < g.size() && !hit; ++i) {
+          hit = SegmentDistance(g.node(i).position, from, b) < 0.06;
+        }
+        found += hit;
+      }
+      // Tips in the foliage: childless nodes within 40 cm of a leafy twig
+      // (its 12 twig tips and the ends of 3 side branches are true).
+      std::vector<int> children(g.size(), 0);
+      for (int i = 1; i < g.size(); ++i) ++children[g.node(i).parent];
+      int leaf_tips = 0;
+      for (int i = 1; i < g.size(); ++i) {
+        if (children[i] > 0) continue;
+        for (const auto& [a, b] : leafy) {
+          if (SegmentDistance(g.node(i).position, a, b) < 0.4) {
+            ++leaf_tips;
+            break;
+          }
+        }
+      }
+      std::cerr << summary->BriefReport() << "\nbare twigs found " << found
+                << " of 12, tips in the leaves " << leaf_tips << "\n";
+      return std::make_pair(found, leaf_tips);
+    };
+    CloudSkeletonSummary adaptive;
+    const auto [found, leaf_tips] = run(CloudSkeletonOptions(), &adaptive);
+    EXPECT_GT(adaptive.fine_bin_points, 0);
+    // The coarse bin everywhere (as before the bin followed the cloud).
+    CloudSkeletonOptions coarse;
+    coarse.bin_width = adaptive.bin_width;
+    CloudSkeletonSummary s_coarse;
+    const auto [found_coarse, leaf_tips_coarse] = run(coarse, &s_coarse);
+    // The fine bin everywhere.
+    CloudSkeletonOptions fine;
+    fine.bin_width = 0.6 * adaptive.bin_width;
+    CloudSkeletonSummary s_fine;
+    const auto [found_fine, leaf_tips_fine] = run(fine, &s_fine);
+    // Seeds 1-3: bare twigs found 7-8 of 12 (coarse bin everywhere 2-4, fine
+    // bin everywhere 4-5); tips in the leaves 4-6, as many as with the coarse
+    // bin (4-6), the fine bin everywhere 6-8. (The twigs inside the leaves
+    // are not resolved by any bin: 15 true ends there.)
+    EXPECT_GE(found, 6);
+    EXPECT_GT(found, found_coarse);
+    EXPECT_GE(found, found_fine);
+    EXPECT_LE(leaf_tips, leaf_tips_coarse + 1);
+    EXPECT_LT(leaf_tips, leaf_tips_fine);
   }
 }
 

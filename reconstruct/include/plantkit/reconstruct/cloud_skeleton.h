@@ -14,11 +14,15 @@
 ///  2. Base: the largest connected cluster of the lowest `bin_width` slab
 ///     (or the points near `base` when given). Dijkstra shortest paths from it.
 ///  3. Level sets: geodesic distance binned by `bin_width`, each bin split
-///     into connected clusters; a cluster spanning a leafy crown (wider than
-///     a stem section, feeding children far apart) is split by the
-///     shortest-path tree into the cells of the nodes it feeds. A cluster's
-///     centroid is a skeleton node, its parent the cluster its shortest path
-///     enters from.
+///     into connected clusters. The bin follows the cloud: on strings of
+///     evenly spaced points (leaf-free twigs of a space-subsampled scan: no
+///     isolated points around, the k-th neighbour far) it is 0.6 x
+///     `bin_width`, elsewhere (bark surfaces, foliage) `bin_width`; the
+///     level sets run on the geodesic distance in local bins; a cluster
+///     spanning a leafy crown (wider than a stem section, feeding children far
+///     apart) is split by the shortest-path tree into the cells of the nodes it
+///     feeds. A cluster's centroid is a skeleton node, its parent the cluster
+///     its shortest path enters from.
 ///  4. Pruning: a side branch is removed when it reaches less than
 ///     `min_branch_length` beyond the bark of its bearing stem plus one more
 ///     stem radius (the radius: median distance of the bearing cluster's
@@ -49,14 +53,16 @@ namespace plantkit {
 struct CloudSkeletonOptions {
   /// Neighbours per point in the graph.
   int neighbours = 10;
-  /// [m] width of a geodesic level set; 0: max(5 x point spacing,
-  /// plant extent / 125).
+  /// [m] width of a geodesic level set, used everywhere; 0: max(5 x point
+  /// spacing, plant extent / 125), and 0.6 x that on strings of evenly
+  /// spaced points (leaf-free twigs).
   double bin_width = 0.0;
   /// [m] longest link bridging two parts of the cloud; 0: max(3 x bin_width,
   /// plant extent / 40).
   double max_gap = 0.0;
   /// [m] side branches reaching less than this beyond the bark of their
-  /// bearing stem plus one more stem radius are pruned; 0: 1.5 x bin_width.
+  /// bearing stem plus one more stem radius are pruned; 0: 1.5 x the local
+  /// bin width of the side branch's first cluster.
   double min_branch_length = 0.0;
   /// Parts of the cloud that cannot be bridged are dropped when they hold at
   /// most this fraction of the points, else the cloud is refused.
@@ -78,13 +84,16 @@ struct CloudSkeletonOptions {
 
 struct CloudSkeletonSummary {
   int input_points = 0;
-  int used_points = 0;             ///< points reached from the base
-  int dropped_points = 0;          ///< in parts that could not be bridged
-  int bridged_parts = 0;           ///< separate parts joined across a gap
-  double point_spacing = 0.0;      ///< [m] median nearest-neighbour distance
-  double bin_width = 0.0;          ///< [m] as used
+  int used_points = 0;         ///< points reached from the base
+  int dropped_points = 0;      ///< in parts that could not be bridged
+  int bridged_parts = 0;       ///< separate parts joined across a gap
+  double point_spacing = 0.0;  ///< [m] median nearest-neighbour distance
+  double bin_width = 0.0;      ///< [m] as used (the coarse bin)
+  /// Points given the fine bin (kFineBin x bin_width): strings of evenly
+  /// spaced points (leaf-free twigs); 0 when bin_width is set.
+  int fine_bin_points = 0;
   double max_gap = 0.0;            ///< [m] as used
-  double min_branch_length = 0.0;  ///< [m] as used
+  double min_branch_length = 0.0;  ///< [m] as used (on the coarse bin)
   bool recentred = false;
   /// [m] subtracted from every point (zero when not recentred).
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
