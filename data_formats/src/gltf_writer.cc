@@ -2,6 +2,7 @@
 // conventions.
 #include <tiny_gltf.h>
 
+#include <cctype>
 #include <charconv>
 #include <cstring>
 #include <limits>
@@ -682,15 +683,15 @@ bool Splice(const std::string& placeholder,
 // the caller writes after it from `bin` itself: the buffer is then never
 // copied (each copy of a 40 MB buffer into fresh memory cost more than the
 // rest of the write).
-Status AssembleDocument(const std::string& path,
-                        const std::string& tinygltf_output,
-                        const NodesJson& nodes,
-                        const SceneWriteOptions& options,
-                        bool binary,
-                        const std::vector<unsigned char>* bin,
-                        std::string* document) {
+// The general path: tinygltf's JSON parsed, the nodes and the buffer put in,
+// dumped again (a scene without nodes, or top-level extras of its own).
+Status ParseAndSplice(const std::string& path,
+                      const std::string& tinygltf_output,
+                      const NodesJson& nodes,
+                      bool binary,
+                      const std::vector<unsigned char>* bin,
+                      std::string* out) {
   std::string json_text;
-  std::string bin_chunk;  // length, type and data of the BIN chunk
   if (bin != nullptr) {
     json_text = tinygltf_output;
   } else if (binary) {
@@ -700,7 +701,6 @@ Status AssembleDocument(const std::string& path,
     }
     const std::uint32_t json_length = ReadU32(tinygltf_output, 12);
     json_text = tinygltf_output.substr(20, json_length);
-    bin_chunk = tinygltf_output.substr(20 + json_length);
   } else {
     json_text = tinygltf_output;
   }
@@ -739,6 +739,72 @@ Status AssembleDocument(const std::string& path,
               "\"data:application/octet-stream;base64," + Base64(*bin) + "\"",
               &text)) {
     return Status::IoError(path + ": could not place the glTF buffer");
+  }
+  *out = std::move(text);
+  return Status::Ok();
+}
+
+// Placeholders the fast path gives tinygltf (see WriteGltf): a node of this
+// name stands for the node array, the scene's name for its name and roots.
+const char kNodesPlaceholder[] = "\x01plantkit node array\x01";
+const char kScenePlaceholder[] = "\x01plantkit scene\x01";
+
+// The text path: tinygltf's JSON with the placeholders and its empty buffer
+// replaced as text. No JSON parser reads the document, which describes every
+// mesh (a parse and dump of it was a tenth of writing 10^4 axes).
+bool SpliceIntoText(const NodesJson& nodes,
+                    const std::string& scene_name,
+                    bool binary,
+                    const std::vector<unsigned char>& bin,
+                    std::string* text) {
+  const std::string empty_buffer =
+      "{\"byteLength\":0,\"uri\":\"data:application/octet-stream;base64,\"}";
+  std::string buffer = "{\"byteLength\":" + std::to_string(bin.size());
+  if (!binary) {
+    buffer +=
+        ",\"uri\":\"data:application/octet-stream;base64," + Base64(bin) + "\"";
+  }
+  buffer += "}";
+  std::string scene =
+      scene_name.empty()
+          ? std::string()
+          : "\"name\":" + nlohmann::json(scene_name).dump() + ",";
+  scene += "\"nodes\":" + nodes.roots;
+  return Splice("[{\"name\":" + nlohmann::json(kNodesPlaceholder).dump() + "}]",
+                nodes.nodes, text) &&
+         Splice("\"name\":" + nlohmann::json(kScenePlaceholder).dump(), scene,
+                text) &&
+         Splice(empty_buffer, buffer, text);
+}
+
+Status AssembleDocument(const std::string& path,
+                        const std::string& tinygltf_output,
+                        const NodesJson& nodes,
+                        const SceneWriteOptions& options,
+                        bool binary,
+                        const std::vector<unsigned char>* bin,
+                        const std::string* scene_name,
+                        std::string* document) {
+  std::string text;
+  if (scene_name != nullptr) {
+    text = tinygltf_output;
+    // tinygltf ends its stream with a newline; the parse path does not.
+    while (!text.empty() &&
+           std::isspace(static_cast<unsigned char>(text.back())))
+      text.pop_back();
+    if (bin == nullptr ||
+        !SpliceIntoText(nodes, *scene_name, binary, *bin, &text)) {
+      return Status::IoError(path + ": could not place the glTF nodes");
+    }
+  } else {
+    Status status =
+        ParseAndSplice(path, tinygltf_output, nodes, binary, bin, &text);
+    if (!status.ok()) return status;
+  }
+  std::string bin_chunk;  // length, type and data of the BIN chunk
+  if (bin == nullptr && binary) {
+    const std::uint32_t json_length = ReadU32(tinygltf_output, 12);
+    bin_chunk = tinygltf_output.substr(20 + json_length);
   }
   if (!binary) {
     *document = options.pretty_json ? nlohmann::json::parse(text).dump(2)
@@ -786,6 +852,22 @@ Status WriteGltf(const std::string& path,
   const bool direct_bin =
       model.buffers.size() == 1 && !model.buffers[0].data.empty();
   if (direct_bin) bin.swap(model.buffers[0].data);
+  // The text path (see SpliceIntoText) wherever its placeholders are free:
+  // a buffer taken out, one scene, nodes and roots to put in, no top-level
+  // extras of the model's own.
+  const bool text_path = direct_bin && model.scenes.size() == 1 &&
+                         model.nodes.empty() && nodes.nodes != "[]" &&
+                         nodes.roots != "[]";
+  std::string scene_name;
+  if (text_path) {
+    // A node of the placeholder's name: tinygltf writes the node array where
+    // it belongs, so the document is the same text the parse path writes.
+    tinygltf::Node placeholder;
+    placeholder.name = kNodesPlaceholder;
+    model.nodes.push_back(placeholder);
+    scene_name.swap(model.scenes[0].name);
+    model.scenes[0].name = kScenePlaceholder;
+  }
   std::ostringstream serialized;
   tinygltf::TinyGLTF gltf;
   if (!gltf.WriteGltfSceneToStream(&model, serialized, /*prettyPrint=*/false,
@@ -794,7 +876,8 @@ Status WriteGltf(const std::string& path,
   }
   std::string document;
   status = AssembleDocument(path, serialized.str(), nodes, options, binary,
-                            direct_bin ? &bin : nullptr, &document);
+                            direct_bin ? &bin : nullptr,
+                            text_path ? &scene_name : nullptr, &document);
   if (!binary) bin.clear();  // it is in the document
   if (!status.ok()) return status;
   return WriteFileAtomically(
