@@ -232,6 +232,35 @@ typename BSplineCurveN<Dim>::Point BSplineCurveN<Dim>::Evaluate(
   return point;
 }
 
+namespace {
+
+// The point (and, when asked, the derivative) at u, which lies in knot span
+// `span`: the p + 1 non-zero basis functions times their control points.
+template <typename Points, typename Point>
+void EvaluateInSpan(const std::vector<double>& knots,
+                    const Points& control_points,
+                    int degree,
+                    int span,
+                    double u,
+                    Point* point,
+                    Point* derivative) {
+  double n[kMaxDegree + 1];
+  double dn[kMaxDegree + 1];
+  internal::BasisFunctions(knots, span, u, degree, n,
+                           derivative ? dn : nullptr);
+  Point c = Point::Zero();
+  Point d = Point::Zero();
+  for (int j = 0; j <= degree; ++j) {
+    const Point& cp = control_points[span - degree + j];
+    c += n[j] * cp;
+    if (derivative) d += dn[j] * cp;
+  }
+  *point = c;
+  if (derivative) *derivative = d;
+}
+
+}  // namespace
+
 template <int Dim>
 void BSplineCurveN<Dim>::EvaluateSorted(const double* u,
                                         int count,
@@ -242,8 +271,6 @@ void BSplineCurveN<Dim>::EvaluateSorted(const double* u,
   const int p = degree_;
   int span = p;
   double previous = 0.0;
-  double n[kMaxDegree + 1];
-  double dn[kMaxDegree + 1];
   for (int i = 0; i < count; ++i) {
     const double ui = std::min(1.0, std::max(0.0, u[i]));
     PLANTKIT_CHECK(i == 0 || ui >= previous)
@@ -258,17 +285,8 @@ void BSplineCurveN<Dim>::EvaluateSorted(const double* u,
     } else {
       while (span < last && ui >= knots_[span + 1]) ++span;
     }
-    internal::BasisFunctions(knots_, span, ui, p, n,
-                             derivatives ? dn : nullptr);
-    Point c = Point::Zero();
-    Point d = Point::Zero();
-    for (int j = 0; j <= p; ++j) {
-      const Point& cp = control_points_[span - p + j];
-      c += n[j] * cp;
-      if (derivatives) d += dn[j] * cp;
-    }
-    points[i] = c;
-    if (derivatives) derivatives[i] = d;
+    EvaluateInSpan(knots_, control_points_, p, span, ui, &points[i],
+                   derivatives ? &derivatives[i] : nullptr);
   }
 }
 
@@ -278,20 +296,10 @@ void BSplineCurveN<Dim>::Evaluate(double u,
                                   Point* derivative) const {
   PLANTKIT_CHECK(!control_points_.empty()) << "the curve has not been fitted";
   u = std::min(1.0, std::max(0.0, u));
-  const int span = FindSpan(u);
-  double n[kMaxDegree + 1];
-  double dn[kMaxDegree + 1];
-  internal::BasisFunctions(knots_, span, u, degree_, n,
-                           derivative ? dn : nullptr);
-  Point c = Point::Zero();
-  Point d = Point::Zero();
-  for (int j = 0; j <= degree_; ++j) {
-    const Point& cp = control_points_[span - degree_ + j];
-    c += n[j] * cp;
-    if (derivative) d += dn[j] * cp;
-  }
+  Point c;
+  EvaluateInSpan(knots_, control_points_, degree_, FindSpan(u), u, &c,
+                 derivative);
   if (point) *point = c;
-  if (derivative) *derivative = d;
 }
 
 template <int Dim>
