@@ -684,7 +684,8 @@ bool Splice(const std::string& placeholder,
 // copied (each copy of a 40 MB buffer into fresh memory cost more than the
 // rest of the write).
 // The general path: tinygltf's JSON parsed, the nodes and the buffer put in,
-// dumped again (a scene without nodes, or top-level extras of its own).
+// dumped again (a document whose buffer stayed in the model, or without
+// nodes; the text path below serves every other).
 Status ParseAndSplice(const std::string& path,
                       const std::string& tinygltf_output,
                       const NodesJson& nodes,
@@ -852,9 +853,9 @@ Status WriteGltf(const std::string& path,
   const bool direct_bin =
       model.buffers.size() == 1 && !model.buffers[0].data.empty();
   if (direct_bin) bin.swap(model.buffers[0].data);
-  // The text path (see SpliceIntoText) wherever its placeholders are free:
-  // a buffer taken out, one scene, nodes and roots to put in, no top-level
-  // extras of the model's own.
+  // The text path (see SpliceIntoText) wherever its placeholders fit: a
+  // buffer taken out, one scene, nodes and roots to put in, and no glTF node
+  // in the model yet (plantkit's nodes are streamed as text beside it).
   const bool text_path = direct_bin && model.scenes.size() == 1 &&
                          model.nodes.empty() && nodes.nodes != "[]" &&
                          nodes.roots != "[]";
