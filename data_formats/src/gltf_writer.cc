@@ -629,11 +629,7 @@ Status BuildModel(const Scene& scene,
   return Status::Ok();
 }
 
-std::uint32_t ReadU32(const std::string& bytes, size_t at) {
-  std::uint32_t v;
-  std::memcpy(&v, bytes.data() + at, 4);  // GLB is little endian, as we are
-  return v;
-}
+// GLB is little endian, as we are.
 void AppendU32(std::uint32_t v, std::string* out) {
   out->append(reinterpret_cast<const char*>(&v), 4);
 }
@@ -676,88 +672,26 @@ bool Splice(const std::string& placeholder,
   return true;
 }
 
-// tinygltf's serialization of the node-less model with the streamed node
-// array put in: the JSON text (for .gltf) or a GLB with the same BIN chunk.
-// With `bin` (a GLB whose buffer was taken out of the model before tinygltf
-// wrote it as JSON), *document is the GLB up to the BIN chunk's data, which
-// the caller writes after it from `bin` itself: the buffer is then never
-// copied (each copy of a 40 MB buffer into fresh memory cost more than the
-// rest of the write).
-// The general path: tinygltf's JSON parsed, the nodes and the buffer put in,
-// dumped again (a document whose buffer stayed in the model, or without
-// nodes; the text path below serves every other).
-Status ParseAndSplice(const std::string& path,
-                      const std::string& tinygltf_output,
-                      const NodesJson& nodes,
-                      bool binary,
-                      const std::vector<unsigned char>* bin,
-                      std::string* out) {
-  std::string json_text;
-  if (bin != nullptr) {
-    json_text = tinygltf_output;
-  } else if (binary) {
-    if (tinygltf_output.size() < 20 ||
-        ReadU32(tinygltf_output, 12) + 20 > tinygltf_output.size()) {
-      return Status::IoError(path + ": tinygltf wrote a malformed GLB");
-    }
-    const std::uint32_t json_length = ReadU32(tinygltf_output, 12);
-    json_text = tinygltf_output.substr(20, json_length);
-  } else {
-    json_text = tinygltf_output;
-  }
-  nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("scenes") ||
-      j["scenes"].empty()) {
-    return Status::IoError(path + ": tinygltf wrote unreadable JSON");
-  }
-  static const std::string kNodes = "\x01plantkit nodes\x01";
-  static const std::string kRoots = "\x01plantkit roots\x01";
-  // glTF forbids empty arrays: a scene without nodes has neither key.
-  const bool has_nodes = nodes.nodes != "[]";
-  const bool has_roots = nodes.roots != "[]";
-  if (has_nodes) j["nodes"] = kNodes;
-  if (has_roots) j["scenes"][0]["nodes"] = kRoots;
-  static const std::string kUri = "\x01plantkit buffer\x01";
-  if (bin != nullptr) {
-    // As tinygltf writes the buffer: of a GLB its length only, of a .gltf
-    // also the data URI (spliced in below).
-    if (!j.contains("buffers") || !j["buffers"].is_array() ||
-        j["buffers"].size() != 1) {
-      return Status::IoError(path + ": tinygltf wrote no buffer");
-    }
-    j["buffers"][0] = nlohmann::json::object({{"byteLength", bin->size()}});
-    if (!binary) j["buffers"][0]["uri"] = kUri;
-  }
-  std::string text = j.dump();
-  if ((has_nodes &&
-       !Splice(nlohmann::json(kNodes).dump(), nodes.nodes, &text)) ||
-      (has_roots &&
-       !Splice(nlohmann::json(kRoots).dump(), nodes.roots, &text))) {
-    return Status::IoError(path + ": could not place the glTF nodes");
-  }
-  if (bin != nullptr && !binary &&
-      !Splice(nlohmann::json(kUri).dump(),
-              "\"data:application/octet-stream;base64," + Base64(*bin) + "\"",
-              &text)) {
-    return Status::IoError(path + ": could not place the glTF buffer");
-  }
-  *out = std::move(text);
-  return Status::Ok();
-}
-
-// Placeholders the fast path gives tinygltf (see WriteGltf): a node of this
-// name stands for the node array, the scene's name for its name and roots.
+// Placeholders given to tinygltf (see WriteGltf): a node of this name stands
+// for the node array, the scene's name for its name and roots.
 const char kNodesPlaceholder[] = "\x01plantkit node array\x01";
 const char kScenePlaceholder[] = "\x01plantkit scene\x01";
 
-// The text path: tinygltf's JSON with the placeholders and its empty buffer
-// replaced as text. No JSON parser reads the document, which describes every
-// mesh (a parse and dump of it was a tenth of writing 10^4 axes).
+// tinygltf's JSON of the model with the placeholders and its empty buffer
+// replaced as text: the streamed node array, the scene's roots, and the
+// buffer (its length for a GLB, also its base64 data URI for a .gltf). No
+// JSON parser reads the document, which describes every mesh (a parse and
+// dump of it was a tenth of writing 10^4 axes), nor a string of tens of
+// megabytes.
 bool SpliceIntoText(const NodesJson& nodes,
                     const std::string& scene_name,
                     bool binary,
                     const std::vector<unsigned char>& bin,
                     std::string* text) {
+  // tinygltf ends its stream with a newline.
+  while (!text->empty() &&
+         std::isspace(static_cast<unsigned char>(text->back())))
+    text->pop_back();
   const std::string empty_buffer =
       "{\"byteLength\":0,\"uri\":\"data:application/octet-stream;base64,\"}";
   std::string buffer = "{\"byteLength\":" + std::to_string(bin.size());
@@ -778,47 +712,26 @@ bool SpliceIntoText(const NodesJson& nodes,
          Splice(empty_buffer, buffer, text);
 }
 
+// The .gltf text (pretty printed on request), or a GLB up to the BIN chunk's
+// data, which the caller writes after it from `bin` itself: the buffer is
+// then never copied (each copy of a 40 MB buffer into fresh memory cost more
+// than the rest of the write).
 Status AssembleDocument(const std::string& path,
-                        const std::string& tinygltf_output,
-                        const NodesJson& nodes,
+                        std::string text,
                         const SceneWriteOptions& options,
                         bool binary,
-                        const std::vector<unsigned char>* bin,
-                        const std::string* scene_name,
+                        const std::vector<unsigned char>& bin,
                         std::string* document) {
-  std::string text;
-  if (scene_name != nullptr) {
-    text = tinygltf_output;
-    // tinygltf ends its stream with a newline; the parse path does not.
-    while (!text.empty() &&
-           std::isspace(static_cast<unsigned char>(text.back())))
-      text.pop_back();
-    if (bin == nullptr ||
-        !SpliceIntoText(nodes, *scene_name, binary, *bin, &text)) {
-      return Status::IoError(path + ": could not place the glTF nodes");
-    }
-  } else {
-    Status status =
-        ParseAndSplice(path, tinygltf_output, nodes, binary, bin, &text);
-    if (!status.ok()) return status;
-  }
-  std::string bin_chunk;  // length, type and data of the BIN chunk
-  if (bin == nullptr && binary) {
-    const std::uint32_t json_length = ReadU32(tinygltf_output, 12);
-    bin_chunk = tinygltf_output.substr(20 + json_length);
-  }
   if (!binary) {
     *document = options.pretty_json ? nlohmann::json::parse(text).dump(2)
                                     : std::move(text);
     return Status::Ok();
   }
   while (text.size() % 4 != 0) text.push_back(' ');  // JSON chunk padding
-  if (bin != nullptr) {
-    AppendU32(static_cast<std::uint32_t>(bin->size()), &bin_chunk);
-    bin_chunk.append("BIN\0", 4);
-  }
-  const size_t total =
-      20 + text.size() + bin_chunk.size() + (bin ? bin->size() : 0);
+  std::string bin_chunk;  // length and type of the BIN chunk
+  AppendU32(static_cast<std::uint32_t>(bin.size()), &bin_chunk);
+  bin_chunk.append("BIN\0", 4);
+  const size_t total = 20 + text.size() + bin_chunk.size() + bin.size();
   if (total > 0xffffffffu) {
     return Status::InvalidInput(path + ": " + std::to_string(total) +
                                 " bytes, more than a GLB can hold (4 GiB)");
@@ -845,40 +758,36 @@ Status WriteGltf(const std::string& path,
   NodesJson nodes;
   Status status = BuildModel(scene, options, &model, &nodes);
   if (!status.ok()) return status;
-  // A GLB's buffer leaves the model before tinygltf sees it (tinygltf then
-  // writes only the JSON) and goes to the file as it is.
-  // A .gltf's buffer is base64-encoded here and spliced into the JSON text,
-  // so that no JSON parser sees a string of tens of megabytes.
-  std::vector<unsigned char> bin;
-  const bool direct_bin =
-      model.buffers.size() == 1 && !model.buffers[0].data.empty();
-  if (direct_bin) bin.swap(model.buffers[0].data);
-  // The text path (see SpliceIntoText) wherever its placeholders fit: a
-  // buffer taken out, one scene, nodes and roots to put in, and no glTF node
-  // in the model yet (plantkit's nodes are streamed as text beside it).
-  const bool text_path = direct_bin && model.scenes.size() == 1 &&
-                         model.nodes.empty() && nodes.nodes != "[]" &&
-                         nodes.roots != "[]";
-  std::string scene_name;
-  if (text_path) {
-    // A node of the placeholder's name: tinygltf writes the node array where
-    // it belongs, so the document is the same text the parse path writes.
-    tinygltf::Node placeholder;
-    placeholder.name = kNodesPlaceholder;
-    model.nodes.push_back(placeholder);
-    scene_name.swap(model.scenes[0].name);
-    model.scenes[0].name = kScenePlaceholder;
+  // The buffer leaves the model before tinygltf sees it (tinygltf then writes
+  // only the JSON) and goes to the file as it is, or base64-encoded into the
+  // .gltf text. The nodes are streamed as text beside the model.
+  // CheckSceneForWriting guarantees a triangle, so a node, a root and data.
+  if (model.buffers.size() != 1 || model.buffers[0].data.empty() ||
+      model.scenes.size() != 1 || !model.nodes.empty() || nodes.nodes == "[]" ||
+      nodes.roots == "[]") {
+    return Status::IoError(path + ": internal: no buffer, scene or node");
   }
+  std::vector<unsigned char> bin;
+  bin.swap(model.buffers[0].data);
+  tinygltf::Node placeholder;
+  placeholder.name = kNodesPlaceholder;
+  model.nodes.push_back(placeholder);
+  std::string scene_name;
+  scene_name.swap(model.scenes[0].name);
+  model.scenes[0].name = kScenePlaceholder;
   std::ostringstream serialized;
   tinygltf::TinyGLTF gltf;
   if (!gltf.WriteGltfSceneToStream(&model, serialized, /*prettyPrint=*/false,
-                                   binary && !direct_bin)) {
+                                   /*writeBinary=*/false)) {
     return Status::IoError(path + ": tinygltf could not serialize");
   }
+  std::string text = serialized.str();
+  if (!SpliceIntoText(nodes, scene_name, binary, bin, &text)) {
+    return Status::IoError(path + ": could not place the glTF nodes");
+  }
   std::string document;
-  status = AssembleDocument(path, serialized.str(), nodes, options, binary,
-                            direct_bin ? &bin : nullptr,
-                            text_path ? &scene_name : nullptr, &document);
+  status =
+      AssembleDocument(path, std::move(text), options, binary, bin, &document);
   if (!binary) bin.clear();  // it is in the document
   if (!status.ok()) return status;
   return WriteFileAtomically(

@@ -898,6 +898,13 @@ Status SkeletonFromCloud(const PointCloud& cloud,
     members[c].push_back(i);
     if (geo[i] < geo[cluster_entry[c]]) cluster_entry[c] = i;
   }
+  // The mean local bin of a cluster's points (the scale its splits and its
+  // pruning use).
+  const auto mean_bin = [&](int c) {
+    double sum = 0.0;
+    for (int i : members[c]) sum += wloc[i];
+    return sum / static_cast<double>(members[c].size());
+  };
   // A level-set component may span a whole leafy crown (the geodesic level
   // set of a dense foliage shell is one connected band), and its centroid
   // then lies in the air: every child joined it by a long straight chord.
@@ -944,9 +951,7 @@ Status SkeletonFromCloud(const PointCloud& cloud,
       std::sort(labels.begin(), labels.end());
       labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
       if (labels.size() < 2) continue;
-      double wc = 0.0;  // the component's mean local bin
-      for (int i : members[c]) wc += wloc[i];
-      wc /= static_cast<double>(members[c].size());
+      const double wc = mean_bin(c);
       const double band2 = kBandRadius * kBandRadius * wc * wc;
       const auto index = [&](int l) {
         return static_cast<int>(
@@ -1181,11 +1186,7 @@ Status SkeletonFromCloud(const PointCloud& cloud,
       const double r = reach[ch] + (centroid[ch] - centroid[c]).norm();
       // The reach needed, in the side branch's own local bins.
       double need = min_branch;
-      if (options.min_branch_length <= 0) {
-        double wc = 0.0;
-        for (int i : members[ch]) wc += wloc[i];
-        need = kMinBranchBins * wc / static_cast<double>(members[ch].size());
-      }
+      if (options.min_branch_length <= 0) need = kMinBranchBins * mean_bin(ch);
       if (ch == main_child || r - 2.0 * bark >= need) {
         alive[ch] = 1;
       } else {
